@@ -1,0 +1,152 @@
+//! Factor types: plain data, validated once by [`ChainProblem::try_new`](crate::ChainProblem).
+//!
+//! Factors are plain `Copy` structs with public fields so that a caller can fill a slice of
+//! 100,000 of them in place (from a prior map, or from flash on a microcontroller) without
+//! going through a constructor per element. Validity (finite values, symmetric positive definite
+//! information, node indices in range, valid kernel scales) is checked once for the whole slice
+//! when the [`ChainProblem`](crate::ChainProblem) is built, and the solver trusts it afterwards.
+//!
+//! # Residual conventions
+//!
+//! * [`Between`] `i` joins node `i` and node `i + 1`:
+//!   `eᵢ = (x_{i+1} − x_i) − δᵢ`, cost `½ eᵢᵀ Ωᵢ eᵢ`.
+//! * [`Unary`] on node `k`: `e = x_k − z`, cost `½ ρ(eᵀ W e)`. (The opposite sign convention,
+//!   `z − x_k`, gives the same cost, gradient and Hessian; this crate uses `x_k − z`.)
+
+use nalgebra::{Matrix2, Vector2};
+
+use crate::kernel::Kernel;
+use crate::sym2::Sym2;
+
+/// A quadratic relative ("shape") factor between consecutive nodes `i` and `i + 1`.
+///
+/// The factor's position in the between slice is `i`; there are exactly `n − 1` of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Between {
+    /// Expected displacement `δ = x_{i+1} − x_i`, metres.
+    pub delta: Vector2<f64>,
+    /// Information `Ω` (inverse covariance, 1/m²), symmetric positive definite.
+    pub information: Matrix2<f64>,
+}
+
+impl Between {
+    /// A between factor with a full information matrix.
+    ///
+    /// ```
+    /// use cable_graph::Between;
+    /// use nalgebra::{Matrix2, Vector2};
+    /// let f = Between::new(Vector2::new(1.2, 0.0), Matrix2::new(4.0, 0.0, 0.0, 4.0));
+    /// assert_eq!(f.information.m22, 4.0);
+    /// ```
+    pub const fn new(delta: Vector2<f64>, information: Matrix2<f64>) -> Self {
+        Between { delta, information }
+    }
+
+    /// A between factor with the same standard deviation `sigma_m` on both axes:
+    /// `Ω = I / σ²`.
+    ///
+    /// ```
+    /// use cable_graph::Between;
+    /// use nalgebra::Vector2;
+    /// let f = Between::isotropic(Vector2::new(1.2, 0.0), 0.5);
+    /// assert_eq!(f.information.m11, 4.0);
+    /// ```
+    pub fn isotropic(delta: Vector2<f64>, sigma_m: f64) -> Self {
+        Between {
+            delta,
+            information: isotropic_information(sigma_m),
+        }
+    }
+}
+
+/// An absolute factor on one node: a prior anchor or an observation, optionally robust.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unary {
+    /// The node it acts on, `0..n`.
+    pub node: usize,
+    /// Target position `z`, metres. Residual `e = x_node − z`.
+    pub target: Vector2<f64>,
+    /// Information `W` (inverse covariance, 1/m²), symmetric positive definite.
+    pub information: Matrix2<f64>,
+    /// Loss on `s = eᵀ W e`.
+    pub kernel: Kernel,
+}
+
+impl Unary {
+    /// A quadratic unary factor with a full information matrix.
+    ///
+    /// ```
+    /// use cable_graph::{Kernel, Unary};
+    /// use nalgebra::{Matrix2, Vector2};
+    /// let f = Unary::new(3, Vector2::new(3.6, 7.5), Matrix2::identity() / 9.0)
+    ///     .with_kernel(Kernel::Cauchy { c: 1.0 });
+    /// assert_eq!(f.node, 3);
+    /// ```
+    pub const fn new(node: usize, target: Vector2<f64>, information: Matrix2<f64>) -> Self {
+        Unary {
+            node,
+            target,
+            information,
+            kernel: Kernel::Quadratic,
+        }
+    }
+
+    /// A quadratic unary factor with standard deviation `sigma_m` on both axes.
+    ///
+    /// ```
+    /// use cable_graph::Unary;
+    /// use nalgebra::Vector2;
+    /// let anchor = Unary::isotropic(0, Vector2::new(0.0, 0.0), 10.0);
+    /// assert_eq!(anchor.information.m11, 0.01);
+    /// ```
+    pub fn isotropic(node: usize, target: Vector2<f64>, sigma_m: f64) -> Self {
+        Unary::new(node, target, isotropic_information(sigma_m))
+    }
+
+    /// The same factor with another kernel.
+    pub const fn with_kernel(mut self, kernel: Kernel) -> Self {
+        self.kernel = kernel;
+        self
+    }
+}
+
+/// `I / σ²`. A non-finite or zero `σ` gives a non-finite or infinite information that
+/// [`ChainProblem::try_new`](crate::ChainProblem::try_new) then rejects.
+fn isotropic_information(sigma_m: f64) -> Matrix2<f64> {
+    let w = 1.0 / (sigma_m * sigma_m);
+    Matrix2::new(w, 0.0, 0.0, w)
+}
+
+/// How much `m12` and `m21` may differ, relative to the diagonal, before an information matrix
+/// counts as asymmetric. Products such as `Rᵀ R` or a 2×2 inverse computed in floating point
+/// are symmetric to a few ulps; anything larger is a caller mistake, not rounding.
+const SYMMETRY_TOLERANCE: f64 = 1e-12;
+
+/// Why an information matrix was rejected.
+pub(crate) enum InformationFault {
+    NonFinite,
+    NotPositiveDefinite,
+}
+
+/// Validate an information matrix and return its symmetric part.
+pub(crate) fn check_information(m: &Matrix2<f64>) -> Result<Sym2, InformationFault> {
+    if !(m.m11.is_finite() && m.m12.is_finite() && m.m21.is_finite() && m.m22.is_finite()) {
+        return Err(InformationFault::NonFinite);
+    }
+    let scale = m.m11.abs() + m.m22.abs();
+    if (m.m12 - m.m21).abs() > SYMMETRY_TOLERANCE * scale {
+        return Err(InformationFault::NotPositiveDefinite);
+    }
+    let s = Sym2::from_matrix(m);
+    if s.is_positive_definite() {
+        Ok(s)
+    } else {
+        Err(InformationFault::NotPositiveDefinite)
+    }
+}
+
+/// Whether both components are finite.
+#[inline]
+pub(crate) fn is_finite_vec(v: &Vector2<f64>) -> bool {
+    v.x.is_finite() && v.y.is_finite()
+}

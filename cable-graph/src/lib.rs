@@ -1,0 +1,36 @@
+#![doc = include_str!("../README.md")]
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+//! # Modules
+//!
+//! * [`factors`]: the plain-data factor types and their residual conventions.
+//! * [`kernel`]: robust kernels on the whitened residual norm.
+//! * [`problem`]: the validated problem, its cost and its normal equations.
+//! * [`block_tridiagonal`]: the O(n) block LDLᵀ solve and the marginal covariances.
+//! * [`solver`]: the Gauss-Newton / Levenberg-Marquardt loop and its settings.
+//! * [`report`]: what a solve did and why it stopped.
+//! * [`workspace`]: caller-provided storage.
+//! * [`bench_problem`]: the standard benchmark chain.
+//! * [`error`]: the crate's error type.
+
+pub mod bench_problem;
+pub mod block_tridiagonal;
+pub mod error;
+pub mod factors;
+pub mod kernel;
+pub mod problem;
+pub mod report;
+pub mod solver;
+mod sym2;
+pub mod workspace;
+
+pub use block_tridiagonal::marginal_covariances;
+pub use error::{Error, Input};
+pub use factors::{Between, Unary};
+pub use kernel::Kernel;
+pub use problem::ChainProblem;
+pub use report::{Criterion, Report, Termination};
+pub use solver::{Method, Solver, SolverConfig};
+pub use workspace::{FixedWorkspace, NodeScratch, Workspace};

@@ -1,0 +1,318 @@
+//! The Gauss-Newton / Levenberg-Marquardt loop.
+//!
+//! # One iteration
+//!
+//! At the accepted estimate `x` the cost `F`, the gradient `g` and the IRLS Hessian blocks are
+//! known (see [`problem`](crate::problem)). An iteration
+//!
+//! 1. factorises `H + λ diag(H)` and solves `(H + λ diag(H)) Δx = −g` in one forward and one
+//!    backward sweep ([`block_tridiagonal`](crate::block_tridiagonal));
+//! 2. linearises at the trial point `x + Δx`, which yields `F(x + Δx)`, the new gradient and the
+//!    new Hessian in one pass (the work is needed for the next iteration anyway if the step is
+//!    accepted, which is the common case);
+//! 3. Gauss-Newton accepts every step. Levenberg-Marquardt accepts it if `F` did not increase,
+//!    and then divides `λ` by `lambda_factor` (back to exactly 0 below `lambda_floor`, so an
+//!    undamped problem stays pure Gauss-Newton); otherwise it rejects it, raises `λ` (to
+//!    `lambda_floor` from 0, else times `lambda_factor`) and re-linearises at `x`.
+//!
+//! The solve stops when `max |g| < gradient_tolerance` at the accepted estimate, when the
+//! largest step component is below `step_tolerance_m`, after `max_iterations` linear solves,
+//! or when the damped Hessian cannot be factorised with `λ ≤ lambda_max`.
+//!
+//! A linear problem takes one iteration: the Gauss-Newton step is exact, and the gradient at
+//! the trial point (computed in step 2 at no extra cost) passes the test. With Huber or Cauchy
+//! kernels the reweighted step never increases `F` (see [`kernel`](crate::kernel)), so
+//! Levenberg-Marquardt's damping stays at 0 unless rounding or an ill-posed problem needs it.
+//!
+//! # Precision
+//!
+//! Everything is `f64`. A 100 km route has coordinates up to 10⁵ m; f64's 2⁻⁵² relative
+//! precision gives about 2·10⁻¹¹ m resolution there, so centimetre accuracy is kept with a
+//! wide margin, and the 10⁻¹⁰ m step and 10⁻⁹ gradient tolerances remain meaningful. In f32
+//! the same coordinates would resolve only about 8 mm.
+
+use nalgebra::Vector2;
+
+use crate::block_tridiagonal::{back_substitute, factor_forward};
+use crate::error::{Error, Input};
+use crate::problem::ChainProblem;
+use crate::report::{Criterion, Report, Termination};
+use crate::workspace::{NodeScratch, Workspace};
+
+/// The optimisation method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Method {
+    /// Full Gauss-Newton steps (iteratively reweighted for robust kernels), never damped.
+    GaussNewton,
+    /// Gauss-Newton steps, damped only after a step that would increase the cost.
+    #[default]
+    LevenbergMarquardt,
+}
+
+/// Solver settings. Build a [`Solver`] from them with [`Solver::try_new`], which checks them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverConfig {
+    /// Gauss-Newton or Levenberg-Marquardt.
+    pub method: Method,
+    /// Upper bound on linear solves (accepted or rejected); at least 1. Default 100.
+    pub max_iterations: u32,
+    /// Converged when `max |∂F/∂x| <` this (cost units per metre); ≥ 0. Default `1e-9`.
+    pub gradient_tolerance: f64,
+    /// Converged when the largest step component is `<` this, metres; ≥ 0. Default `1e-10`.
+    pub step_tolerance_m: f64,
+    /// Initial damping `λ` (Levenberg-Marquardt only); ≥ 0. Default 0: start as Gauss-Newton.
+    pub initial_lambda: f64,
+    /// `λ` after the first rejection from 0, and the level below which `λ` returns to 0;
+    /// > 0. Default `1e-6`.
+    pub lambda_floor: f64,
+    /// Factor by which `λ` grows on rejection and shrinks on acceptance; > 1. Default 10.
+    pub lambda_factor: f64,
+    /// Damping beyond which the solve gives up with [`Termination::NumericalFailure`];
+    /// ≥ `lambda_floor`. Default `1e12`.
+    pub lambda_max: f64,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        SolverConfig {
+            method: Method::LevenbergMarquardt,
+            max_iterations: 100,
+            gradient_tolerance: 1e-9,
+            step_tolerance_m: 1e-10,
+            initial_lambda: 0.0,
+            lambda_floor: 1e-6,
+            lambda_factor: 10.0,
+            lambda_max: 1e12,
+        }
+    }
+}
+
+/// A validated solver. Cheap to copy; holds no state between solves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solver {
+    config: SolverConfig,
+}
+
+impl Solver {
+    /// Check `config` and build a solver.
+    ///
+    /// ```
+    /// use cable_graph::{Error, Solver, SolverConfig};
+    /// assert!(Solver::try_new(SolverConfig::default()).is_ok());
+    /// let bad = SolverConfig { max_iterations: 0, ..SolverConfig::default() };
+    /// assert_eq!(Solver::try_new(bad).unwrap_err(), Error::InvalidConfig);
+    /// ```
+    pub fn try_new(config: SolverConfig) -> Result<Self, Error> {
+        let non_negative = |v: f64| v.is_finite() && v >= 0.0;
+        let ok = config.max_iterations >= 1
+            && non_negative(config.gradient_tolerance)
+            && non_negative(config.step_tolerance_m)
+            && non_negative(config.initial_lambda)
+            && config.lambda_floor.is_finite()
+            && config.lambda_floor > 0.0
+            && config.lambda_factor.is_finite()
+            && config.lambda_factor > 1.0
+            && config.lambda_max.is_finite()
+            && config.lambda_max >= config.lambda_floor
+            && config.initial_lambda <= config.lambda_max;
+        if ok {
+            Ok(Solver { config })
+        } else {
+            Err(Error::InvalidConfig)
+        }
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &SolverConfig {
+        &self.config
+    }
+
+    /// Minimise the problem's cost starting from `nodes`, and write the result back to `nodes`.
+    ///
+    /// All inputs are checked before anything the caller owns is written: on `Err`, `nodes`
+    /// is exactly as it was. On `Ok`, `nodes` holds the best accepted estimate, whatever the
+    /// [`Termination`]. The solve works in `workspace` (at least one entry per node), never
+    /// allocates, and uses O(1) stack.
+    ///
+    /// ```
+    /// use cable_graph::{Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unary, Workspace};
+    /// use nalgebra::Vector2;
+    /// // Three nodes 1 m apart, node 0 anchored at the origin, node 2 observed at (2, 1).
+    /// let between = [Between::isotropic(Vector2::new(1.0, 0.0), 0.1); 2];
+    /// let unary = [
+    ///     Unary::isotropic(0, Vector2::zeros(), 0.01),
+    ///     Unary::isotropic(2, Vector2::new(2.0, 1.0), 0.1),
+    /// ];
+    /// let problem = ChainProblem::try_new(3, &between, &unary).unwrap();
+    /// let mut nodes = [Vector2::zeros(); 3];
+    /// let mut storage = [NodeScratch::ZERO; 3];
+    /// let solver = Solver::try_new(SolverConfig::default()).unwrap();
+    /// let report = solver.solve(&problem, &mut nodes, &mut Workspace::new(&mut storage)).unwrap();
+    /// assert!(report.termination.is_converged());
+    /// assert_eq!(report.iterations, 1); // linear: one exact step
+    /// assert!(report.final_cost < report.initial_cost);
+    /// ```
+    pub fn solve(
+        &self,
+        problem: &ChainProblem<'_>,
+        nodes: &mut [Vector2<f64>],
+        workspace: &mut Workspace<'_>,
+    ) -> Result<Report, Error> {
+        let n = problem.len();
+        if nodes.len() != n {
+            return Err(Error::LengthMismatch {
+                input: Input::Node,
+                expected: n,
+                found: nodes.len(),
+            });
+        }
+        let ws = workspace.nodes_mut(n)?;
+        // Validate while copying into the workspace, which is ours to scribble on: one pass.
+        for (index, (s, x)) in ws.iter_mut().zip(nodes.iter()).enumerate() {
+            if !(x.x.is_finite() && x.y.is_finite()) {
+                return Err(Error::NonFinite {
+                    input: Input::Node,
+                    index,
+                });
+            }
+            *s = NodeScratch {
+                x: *x,
+                ..NodeScratch::ZERO
+            };
+        }
+
+        let (report, committed) = self.iterate(problem, ws);
+
+        if report.final_cost.is_finite() {
+            // `committed` false: the last accepted point is `x`; true: it is `x + dx` (the
+            // trial point that was accepted last and not yet folded into `x`).
+            for (dst, s) in nodes.iter_mut().zip(ws.iter()) {
+                *dst = if committed { s.x + s.dx } else { s.x };
+            }
+        }
+        Ok(report)
+    }
+
+    /// The iteration proper, on validated workspace content. Returns the report and whether the
+    /// final estimate is `x + dx` (true) or `x` (false).
+    fn iterate(&self, problem: &ChainProblem<'_>, ws: &mut [NodeScratch]) -> (Report, bool) {
+        let cfg = &self.config;
+        let damped = cfg.method == Method::LevenbergMarquardt;
+        let mut lambda = if damped { cfg.initial_lambda } else { 0.0 };
+
+        let lin = problem.linearise(ws, 0.0);
+        let mut report = Report {
+            iterations: 0,
+            initial_cost: lin.cost,
+            final_cost: lin.cost,
+            max_gradient: lin.max_gradient,
+            lambda,
+            termination: Termination::NumericalFailure,
+        };
+        if !(lin.cost.is_finite() && lin.max_gradient.is_finite()) {
+            return (report, false);
+        }
+        if lin.max_gradient < cfg.gradient_tolerance {
+            report.termination = Termination::Converged(Criterion::Gradient);
+            return (report, false);
+        }
+
+        // Whether the last trial point `x + dx` was accepted but not yet folded into `x`.
+        let mut pending = false;
+        let termination = loop {
+            if report.iterations >= cfg.max_iterations {
+                break Termination::IterationLimit;
+            }
+            report.iterations += 1;
+
+            if factor_forward(ws, problem.between(), lambda).is_err() {
+                if !damped {
+                    break Termination::NumericalFailure;
+                }
+                // A and g are intact: retry with more damping.
+                match self.raise(lambda) {
+                    Some(l) => {
+                        lambda = l;
+                        continue;
+                    }
+                    None => break Termination::NumericalFailure,
+                }
+            }
+            // Also zeroes A and g for the next linearisation.
+            let max_step = back_substitute(ws, pending);
+            pending = false;
+            if !max_step.is_finite() {
+                // The previous accepted estimate is now in x; drop the unusable step.
+                ws_zero_dx(ws);
+                break Termination::NumericalFailure;
+            }
+
+            let trial = problem.linearise(ws, 1.0);
+            let accept = trial.cost.is_finite()
+                && trial.max_gradient.is_finite()
+                && (!damped || trial.cost <= report.final_cost);
+            if accept {
+                pending = true;
+                report.final_cost = trial.cost;
+                report.max_gradient = trial.max_gradient;
+                if damped && lambda > 0.0 {
+                    lambda /= cfg.lambda_factor;
+                    if lambda < cfg.lambda_floor {
+                        lambda = 0.0;
+                    }
+                }
+                if trial.max_gradient < cfg.gradient_tolerance {
+                    break Termination::Converged(Criterion::Gradient);
+                }
+                if max_step < cfg.step_tolerance_m {
+                    break Termination::Converged(Criterion::Step);
+                }
+            } else {
+                // Restore the linearisation at x (the trial pass overwrote A and g).
+                let ws = ws_zero_accumulators(ws);
+                problem.linearise(ws, 0.0);
+                if max_step < cfg.step_tolerance_m {
+                    break Termination::Converged(Criterion::Step);
+                }
+                if !damped {
+                    // Gauss-Newton accepts every finite step; a non-finite one ends the solve.
+                    break Termination::NumericalFailure;
+                }
+                match self.raise(lambda) {
+                    Some(l) => lambda = l,
+                    None => break Termination::NumericalFailure,
+                }
+            }
+        };
+        report.lambda = lambda;
+        report.termination = termination;
+        (report, pending)
+    }
+
+    /// The next, larger damping, or `None` past `lambda_max`.
+    fn raise(&self, lambda: f64) -> Option<f64> {
+        let cfg = &self.config;
+        let next = if lambda < cfg.lambda_floor {
+            cfg.lambda_floor
+        } else {
+            lambda * cfg.lambda_factor
+        };
+        (next <= cfg.lambda_max).then_some(next)
+    }
+}
+
+/// Zero `A` and `g` (before re-linearising at `x`).
+fn ws_zero_accumulators(ws: &mut [NodeScratch]) -> &mut [NodeScratch] {
+    for s in ws.iter_mut() {
+        s.a = crate::sym2::Sym2::ZERO;
+        s.g = Vector2::zeros();
+    }
+    ws
+}
+
+/// Zero `dx`: the estimate is `x` alone.
+fn ws_zero_dx(ws: &mut [NodeScratch]) {
+    for s in ws.iter_mut() {
+        s.dx = Vector2::zeros();
+    }
+}

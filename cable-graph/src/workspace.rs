@@ -1,0 +1,127 @@
+//! Caller-provided working storage.
+//!
+//! The solver needs a few numbers per node (the current estimate, the step, the diagonal
+//! Hessian block and gradient, and the forward-elimination results). They live in one slice of
+//! [`NodeScratch`] that the caller owns, so that the library never allocates and never puts an
+//! O(n) array on the stack:
+//!
+//! * on a host, `vec![NodeScratch::ZERO; n]` (or a `Box<[_]>`) for 100,000 nodes;
+//! * on a microcontroller, a `static` array or a [`FixedWorkspace`] with const capacity.
+//!
+//! One array of structs rather than several parallel slices: each pass of the solver touches
+//! all the fields of a node together, so this keeps them in one or two cache lines, and the
+//! caller has a single length to get right.
+
+use nalgebra::{Matrix2, Vector2};
+
+use crate::sym2::Sym2;
+
+/// Per-node working storage for the solver. Opaque: its contents between calls mean nothing
+/// to the caller. 120 bytes per node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeScratch {
+    /// Accepted estimate.
+    pub(crate) x: Vector2<f64>,
+    /// Last computed step; the trial point is `x + dx`.
+    pub(crate) dx: Vector2<f64>,
+    /// Diagonal Hessian block `Aᵢ` (or `Dᵢ⁻¹` during the marginal computation).
+    pub(crate) a: Sym2,
+    /// Gradient `gᵢ` of the cost at the linearisation point.
+    pub(crate) g: Vector2<f64>,
+    /// `Gᵢ = Dᵢ⁻¹ Ωᵢ` from the forward elimination.
+    pub(crate) gain: Matrix2<f64>,
+    /// `uᵢ = Dᵢ⁻¹ yᵢ` from the forward elimination.
+    pub(crate) u: Vector2<f64>,
+}
+
+impl NodeScratch {
+    /// An all-zero entry, for initialising arrays (`[NodeScratch::ZERO; N]`, including in
+    /// `static`s).
+    pub const ZERO: NodeScratch = NodeScratch {
+        x: Vector2::new(0.0, 0.0),
+        dx: Vector2::new(0.0, 0.0),
+        a: Sym2::ZERO,
+        g: Vector2::new(0.0, 0.0),
+        gain: Matrix2::new(0.0, 0.0, 0.0, 0.0),
+        u: Vector2::new(0.0, 0.0),
+    };
+}
+
+impl Default for NodeScratch {
+    fn default() -> Self {
+        NodeScratch::ZERO
+    }
+}
+
+/// A view of caller-provided working storage: one [`NodeScratch`] per node, at least.
+///
+/// ```
+/// use cable_graph::{NodeScratch, Workspace};
+/// let mut storage = vec![NodeScratch::ZERO; 1000];
+/// let workspace = Workspace::new(&mut storage);
+/// assert_eq!(workspace.capacity(), 1000);
+/// ```
+#[derive(Debug)]
+pub struct Workspace<'a> {
+    storage: &'a mut [NodeScratch],
+}
+
+impl<'a> Workspace<'a> {
+    /// Wrap caller storage. Any length is accepted here; a solve checks that it holds at least
+    /// one entry per node and returns [`Error::StorageTooSmall`](crate::Error) otherwise.
+    pub fn new(storage: &'a mut [NodeScratch]) -> Self {
+        Workspace { storage }
+    }
+
+    /// The largest chain (in nodes) this workspace can solve.
+    pub fn capacity(&self) -> usize {
+        self.storage.len()
+    }
+
+    /// The first `n` entries, or the size error.
+    pub(crate) fn nodes_mut(&mut self, n: usize) -> Result<&mut [NodeScratch], crate::Error> {
+        let provided = self.storage.len();
+        self.storage
+            .get_mut(..n)
+            .ok_or(crate::Error::StorageTooSmall {
+                required: n,
+                provided,
+            })
+    }
+}
+
+/// Working storage with a compile-time capacity of `N` nodes, holding its own array: for a
+/// microcontroller (100 nodes take 12 kB) or for small chains on a host. Place it in a
+/// `static` or inside a larger state struct; it is too big to be a casual stack local for large
+/// `N`.
+///
+/// ```
+/// use cable_graph::FixedWorkspace;
+/// let mut fixed = FixedWorkspace::<100>::new();
+/// assert_eq!(fixed.workspace().capacity(), 100);
+/// ```
+#[derive(Debug, Clone)]
+pub struct FixedWorkspace<const N: usize> {
+    storage: [NodeScratch; N],
+}
+
+impl<const N: usize> FixedWorkspace<N> {
+    /// Zeroed storage for `N` nodes. `N < 2` is rejected at compile time: no chain fits.
+    pub const fn new() -> Self {
+        const { assert!(N >= 2, "a chain has at least two nodes") };
+        FixedWorkspace {
+            storage: [NodeScratch::ZERO; N],
+        }
+    }
+
+    /// A [`Workspace`] view of the storage.
+    pub fn workspace(&mut self) -> Workspace<'_> {
+        Workspace::new(&mut self.storage)
+    }
+}
+
+impl<const N: usize> Default for FixedWorkspace<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
