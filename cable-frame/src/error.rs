@@ -1,0 +1,68 @@
+//! The one error type of this crate.
+
+use core::fmt;
+
+/// Why a pose, an offset, a prior route or a resampling request was rejected.
+///
+/// Every fallible function of this crate returns this type and leaves its inputs and any
+/// caller storage as they were when it fails.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Error {
+    /// A coordinate, heading, range or interval bound was NaN or infinite.
+    NonFinite,
+    /// A range (a length) was negative.
+    NegativeLength,
+    /// The prior route has fewer than two points.
+    TooFewPoints,
+    /// Every point of the prior route is the same point: it defines no direction.
+    CoincidentPoints,
+    /// The prior route does not advance strictly along `x_c`: point `index` is not beyond
+    /// point `index - 1`. The cable frame assumes each along-route distance has one lateral
+    /// offset; split such a route into segments that each satisfy it.
+    DoublesBack {
+        /// Index of the first prior point that does not advance along `x_c`.
+        index: usize,
+    },
+    /// Fewer than two nodes were asked for.
+    TooFewNodes,
+    /// More nodes were asked for than the storage holds.
+    CapacityExceeded {
+        /// Nodes asked for.
+        requested: usize,
+        /// Nodes the storage holds.
+        capacity: usize,
+    },
+    /// The survey interval's end is not beyond its start.
+    EmptyInterval,
+    /// The survey interval reaches beyond the first or last prior point along `x_c`.
+    IntervalOutsidePrior,
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::NonFinite => f.write_str("a value is NaN or infinite"),
+            Self::NegativeLength => f.write_str("a length is negative"),
+            Self::TooFewPoints => f.write_str("the prior route has fewer than two points"),
+            Self::CoincidentPoints => f.write_str("all prior route points coincide"),
+            Self::DoublesBack { index } => write!(
+                f,
+                "prior point {index} does not advance along the cable frame's x_c axis"
+            ),
+            Self::TooFewNodes => f.write_str("at least two nodes are needed"),
+            Self::CapacityExceeded {
+                requested,
+                capacity,
+            } => write!(
+                f,
+                "{requested} nodes requested but the storage holds {capacity}"
+            ),
+            Self::EmptyInterval => f.write_str("the survey interval's end is not beyond its start"),
+            Self::IntervalOutsidePrior => {
+                f.write_str("the survey interval reaches beyond the prior route")
+            }
+        }
+    }
+}
+
+impl core::error::Error for Error {}
