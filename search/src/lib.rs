@@ -1,0 +1,17 @@
+#![doc = include_str!("../README.md")]
+#![no_std]
+#![forbid(unsafe_code)]
+
+mod corridor;
+mod error;
+pub mod lawnmower;
+pub mod los;
+pub mod recovery;
+pub mod zigzag;
+
+pub use corridor::{Corridor, SampledCorridor, UniformCorridor};
+pub use error::Error;
+pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};
+pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
+pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
+pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

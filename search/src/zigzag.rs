@@ -1,0 +1,531 @@
+//! The catenary-bounded zig-zag search of the paper ("Cable Search").
+//!
+//! When the cable is lost, the vehicle sweeps the envelope `centre(x_c) +/- sigma(x_c)`
+//! about the estimated route with straight legs. Each leg starts at the vehicle's position
+//! and runs to the envelope edge on one side, the sides alternate, and every leg advances
+//! in the survey direction along `x_c`.
+//!
+//! # The zig angle `beta`
+//!
+//! `beta` is the angle between a leg and the `x_c` axis (the paper's `beta_i`, "relative to
+//! the cable coordinate frame"), in `(0, pi/2)`: `0` would run along the route and never
+//! reach the edge, `pi/2` would cross it without advancing. It grows linearly with the
+//! envelope half width at the leg's start:
+//!
+//! ```text
+//! beta(sigma) = beta_min + (beta_max - beta_min) (sigma - sigma_min) / (sigma_max - sigma_min)
+//! ```
+//!
+//! clamped to `[beta_min, beta_max]`, and `beta_min` when `sigma_max == sigma_min` (or
+//! when `sigma_max` is infinite). The default is the paper's 30 to 50 degrees over
+//! `[3, 14.14] m`. Steeper legs where the envelope is wide keep the along-track advance
+//! per leg bounded: in a straight envelope of constant width `2 sigma`, a leg from one edge
+//! to the other covers a lateral `2 sigma` and therefore advances
+//!
+//! ```text
+//! advance = 2 sigma / tan(beta)
+//! ```
+//!
+//! along `x_c` (34.6 m for `sigma = 3 m`, `beta = 30 deg`; 23.7 m for `sigma = 14.14 m`,
+//! `beta = 50 deg`); the leg length is `2 sigma / sin(beta)`. The paper uses the envelope
+//! at each waypoint; this planner uses `sigma` at the leg's *start*, which is known when
+//! the leg is planned, keeps a leg a single straight line at a single angle, and equals the
+//! paper's choice wherever `sigma` is constant over a leg.
+//!
+//! # The leg end
+//!
+//! From the vehicle at `(x_v, y_v)`, towards side `s = +/-1` (of `y_c`) in survey direction
+//! `d = +/-1`, the leg is the ray
+//!
+//! ```text
+//! x(t) = x_v + d t,     y(t) = y_v + s tan(beta) t,       t >= 0 the along-track advance
+//! ```
+//!
+//! and it ends where it first leaves the envelope, the smallest `t > 0` with
+//!
+//! ```text
+//! h(t) = |y(t) - centre(x(t))| - sigma(x(t)) > 0 .
+//! ```
+//!
+//! Because `centre` and `sigma` vary with `x_c`, `h` is found numerically: a march in steps
+//! of `t_nom / 16`, where `t_nom = (sigma(x_v) - s (y_v - centre(x_v))) / tan(beta)` is the
+//! advance at which a straight, constant envelope would be met, for at most
+//! [`MAX_MARCH_STEPS`] steps, then a bisection of the bracketing step for at most
+//! [`MAX_BISECTIONS`] halvings (or until it is narrower than 1e-9 m). The returned end is
+//! always the *inside* end of the final bracket, a point where `h <= 0` was evaluated, so
+//! the waypoint lies inside the envelope by construction. The march can step over an
+//! excursion of the edge shorter than one step; that only makes the leg longer, never puts
+//! the waypoint outside. Should the march run out (an envelope widening faster than the
+//! leg climbs), the leg ends at the last inside point ([`LegEnd::MarchLimit`]). The leg is
+//! clamped to the corridor's along range, the end of the survey ([`LegEnd::SurveyEnd`]).
+//!
+//! # Sides, and a start outside the envelope
+//!
+//! The first leg heads across the estimated route (towards the side opposite the
+//! vehicle's current offset), where the cable is most likely to be; after that the sides
+//! alternate. A vehicle outside the envelope (but not far enough out for the return to
+//! route to take over) heads back towards the inside first: its leg targets the far side,
+//! enters the envelope and ends at the far edge. If the ray does not re-enter before the
+//! march limit or the end of the range, the leg ends at the last marched point moved
+//! laterally into the envelope ([`LegEnd::Clamped`]).
+//!
+//! Planning is O(number of corridor samples), at most `MAX_MARCH_STEPS + MAX_BISECTIONS`
+//! samples, with no allocation.
+
+use cable_frame::CablePoint;
+use catenary::SigmaLimits;
+use core::f64::consts::FRAC_PI_2;
+use detect_tiles::SurveyDirection;
+
+use crate::corridor::{Corridor, checked_range, sample};
+use crate::error::Error;
+use crate::los::PathSegment;
+
+/// Maximum number of march steps when looking for the envelope edge.
+pub const MAX_MARCH_STEPS: usize = 1024;
+/// Maximum number of bisection halvings of the bracketing step.
+pub const MAX_BISECTIONS: usize = 64;
+/// March steps per nominal leg advance `t_nom`.
+const STEPS_PER_NOMINAL: f64 = 16.0;
+/// Smallest march step, m: keeps a zero-width envelope from stalling the march.
+const MIN_STEP_M: f64 = 1e-3;
+/// Bisection stops once the bracket is narrower than this, m.
+const BISECTION_TOLERANCE_M: f64 = 1e-9;
+/// A leg that advances less than this, m, is degenerate (the vehicle is already on the
+/// target edge): the other side is taken instead.
+pub const MIN_LEG_ADVANCE_M: f64 = 1e-6;
+
+/// A side of the estimated route, by the sign of `y_c - centre`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// Towards `+y_c`.
+    Positive,
+    /// Towards `-y_c`.
+    Negative,
+}
+
+impl Side {
+    /// `+1` or `-1`.
+    #[must_use]
+    pub fn sign(self) -> f64 {
+        match self {
+            Self::Positive => 1.0,
+            Self::Negative => -1.0,
+        }
+    }
+
+    /// The other side.
+    #[must_use]
+    pub fn opposite(self) -> Self {
+        match self {
+            Self::Positive => Self::Negative,
+            Self::Negative => Self::Positive,
+        }
+    }
+}
+
+/// Why a leg ends where it does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LegEnd {
+    /// On the envelope edge (within the bisection tolerance, on the inside).
+    Edge,
+    /// At the end of the corridor's along range in the survey direction.
+    SurveyEnd,
+    /// At the last inside point of the march ([`MAX_MARCH_STEPS`] ran out).
+    MarchLimit,
+    /// The leg started outside and never re-entered: its end was moved laterally inside.
+    Clamped,
+}
+
+/// One zig-zag leg, in the cable frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leg {
+    /// Where the leg starts (the vehicle when it was planned).
+    pub start: CablePoint,
+    /// The waypoint at the leg's end, inside the envelope.
+    pub end: CablePoint,
+    /// The side the leg heads for.
+    pub side: Side,
+    /// The zig angle `beta` of the leg relative to `x_c`, rad.
+    pub beta_rad: f64,
+    /// `sigma` at the leg's start, m, from which `beta` was taken.
+    pub sigma_m: f64,
+    /// Why the leg ends there.
+    pub end_kind: LegEnd,
+}
+
+impl Leg {
+    /// The direction from start to end relative to `x_c`, rad, in `[-pi, pi]`.
+    #[must_use]
+    pub fn heading_rad(&self) -> f64 {
+        libm::atan2(
+            self.end.normal_m - self.start.normal_m,
+            self.end.along_m - self.start.along_m,
+        )
+    }
+
+    /// The leg's length, m.
+    #[must_use]
+    pub fn length_m(&self) -> f64 {
+        libm::hypot(
+            self.end.normal_m - self.start.normal_m,
+            self.end.along_m - self.start.along_m,
+        )
+    }
+
+    /// The leg as a LOS path segment.
+    ///
+    /// # Errors
+    /// [`Error::DegenerateSegment`] for a leg shorter than [`crate::los::MIN_SEGMENT_M`].
+    pub fn segment(&self) -> Result<PathSegment, Error> {
+        PathSegment::try_new(self.start, self.end)
+    }
+}
+
+/// Validated zig-zag parameters: `beta_min`, `beta_max` and the `sigma` limits over which
+/// `beta` scales.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZigZagConfig {
+    beta_min_rad: f64,
+    beta_max_rad: f64,
+    limits: SigmaLimits,
+}
+
+impl ZigZagConfig {
+    /// The paper's field-trial setting: 30 to 50 degrees over `sigma` in `[3, 14.14] m`.
+    ///
+    /// ```
+    /// use search::ZigZagConfig;
+    /// let c = ZigZagConfig::paper_trial();
+    /// assert!((c.beta_rad(3.0).to_degrees() - 30.0).abs() < 1e-12);
+    /// assert!((c.beta_rad(14.14).to_degrees() - 50.0).abs() < 1e-12);
+    /// ```
+    #[must_use]
+    pub fn paper_trial() -> Self {
+        Self {
+            beta_min_rad: 30f64.to_radians(),
+            beta_max_rad: 50f64.to_radians(),
+            limits: SigmaLimits::PAPER_TRIAL,
+        }
+    }
+
+    /// `beta` from `beta_min_rad` at `limits.min_m()` to `beta_max_rad` at `limits.max_m()`.
+    ///
+    /// ```
+    /// use catenary::SigmaLimits;
+    /// use search::ZigZagConfig;
+    /// let limits = SigmaLimits::try_new(2.0, 10.0).map_err(|_| search::Error::InvalidCorridor)?;
+    /// let c = ZigZagConfig::try_new(0.5, 1.0, limits)?;
+    /// assert!((c.beta_rad(6.0) - 0.75).abs() < 1e-15);
+    /// assert!(ZigZagConfig::try_new(1.0, 0.5, limits).is_err());
+    /// # Ok::<(), search::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`], [`Error::InvalidAngle`] unless both angles lie in
+    /// `(0, pi/2)`, [`Error::AngleOrder`] when `beta_min_rad > beta_max_rad`.
+    pub fn try_new(
+        beta_min_rad: f64,
+        beta_max_rad: f64,
+        limits: SigmaLimits,
+    ) -> Result<Self, Error> {
+        if !(beta_min_rad.is_finite() && beta_max_rad.is_finite()) {
+            return Err(Error::NonFinite);
+        }
+        let open = |b: f64| b > 0.0 && b < FRAC_PI_2;
+        if !(open(beta_min_rad) && open(beta_max_rad)) {
+            return Err(Error::InvalidAngle);
+        }
+        if beta_min_rad > beta_max_rad {
+            return Err(Error::AngleOrder);
+        }
+        Ok(Self {
+            beta_min_rad,
+            beta_max_rad,
+            limits,
+        })
+    }
+
+    /// `beta_min`, rad.
+    #[must_use]
+    pub fn beta_min_rad(&self) -> f64 {
+        self.beta_min_rad
+    }
+
+    /// `beta_max`, rad.
+    #[must_use]
+    pub fn beta_max_rad(&self) -> f64 {
+        self.beta_max_rad
+    }
+
+    /// The `sigma` limits.
+    #[must_use]
+    pub fn limits(&self) -> SigmaLimits {
+        self.limits
+    }
+
+    /// `beta(sigma)` (module docs), rad, always in `[beta_min, beta_max]`. A NaN `sigma`
+    /// gives `beta_min`.
+    #[must_use]
+    pub fn beta_rad(&self, sigma_m: f64) -> f64 {
+        let lo = self.limits.min_m();
+        let span = self.limits.max_m() - lo;
+        let fraction = if span > 0.0 {
+            (sigma_m - lo) / span
+        } else {
+            0.0
+        };
+        // `!(x > 0)` also catches NaN (sigma NaN, or inf / inf).
+        let fraction = if fraction > 0.0 {
+            fraction.min(1.0)
+        } else {
+            0.0
+        };
+        self.beta_min_rad + (self.beta_max_rad - self.beta_min_rad) * fraction
+    }
+}
+
+/// The zig-zag planner: configuration plus the side the next leg heads for and the last
+/// leg planned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZigZag {
+    config: ZigZagConfig,
+    next_side: Option<Side>,
+    last: Option<Leg>,
+}
+
+/// A point on the ray and its envelope test value `h`.
+#[derive(Clone, Copy)]
+struct Probe {
+    t: f64,
+    point: CablePoint,
+    h: f64,
+}
+
+struct Ray {
+    x_v: f64,
+    y_v: f64,
+    d: f64,
+    slope: f64,
+    t_max: f64,
+    x_limit: f64,
+}
+
+impl Ray {
+    fn probe(&self, corridor: &impl Corridor, t: f64) -> Result<Probe, Error> {
+        let t = t.min(self.t_max);
+        // At the range end use the end exactly: `x_v + d t_max` may round past it.
+        let x = if t >= self.t_max {
+            self.x_limit
+        } else {
+            self.x_v + self.d * t
+        };
+        let y = self.y_v + self.slope * t;
+        let (centre, sigma) = sample(corridor, x)?;
+        Ok(Probe {
+            t,
+            point: CablePoint::new(x, y),
+            h: libm::fabs(y - centre) - sigma,
+        })
+    }
+}
+
+impl ZigZag {
+    /// A planner with no leg planned yet.
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use detect_tiles::SurveyDirection;
+    /// use search::{Corridor, UniformCorridor, ZigZag, ZigZagConfig};
+    /// let corridor = UniformCorridor::try_new(0.0, 120.0, 0.0, 3.0)?;
+    /// let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
+    /// let leg = zz.next_leg(&corridor, CablePoint::new(0.0, 0.0), SurveyDirection::Increasing)?;
+    /// // From the centre to the +3 m edge at 30 degrees: 3 / tan(30 deg) along x_c.
+    /// assert!((leg.end.along_m - 3.0 / 30f64.to_radians().tan()).abs() < 1e-6);
+    /// assert!((leg.end.normal_m - 3.0).abs() < 1e-6);
+    /// # Ok::<(), search::Error>(())
+    /// ```
+    #[must_use]
+    pub fn new(config: ZigZagConfig) -> Self {
+        Self {
+            config,
+            next_side: None,
+            last: None,
+        }
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &ZigZagConfig {
+        &self.config
+    }
+
+    /// The last leg planned, if any.
+    #[must_use]
+    pub fn last_leg(&self) -> Option<&Leg> {
+        self.last.as_ref()
+    }
+
+    /// The side the next leg will head for (when the vehicle is inside), if fixed yet.
+    #[must_use]
+    pub fn next_side(&self) -> Option<Side> {
+        self.next_side
+    }
+
+    /// Forgets the sides and the last leg: the next leg is planned as a first one.
+    pub fn reset(&mut self) {
+        self.next_side = None;
+        self.last = None;
+    }
+
+    /// Plans the next leg from `vehicle` (module docs) and remembers it.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN / infinite position, [`Error::OutsideCorridor`] when
+    /// `vehicle.along_m` lies outside the corridor's range, [`Error::CorridorEnd`] when
+    /// there is no room left in `direction`, [`Error::InvalidCorridor`] when the corridor
+    /// breaks its contract. The planner's state is unchanged on error.
+    pub fn next_leg(
+        &mut self,
+        corridor: &impl Corridor,
+        vehicle: CablePoint,
+        direction: SurveyDirection,
+    ) -> Result<Leg, Error> {
+        if !vehicle.is_finite() {
+            return Err(Error::NonFinite);
+        }
+        let (first, last) = checked_range(corridor)?;
+        if !(vehicle.along_m >= first && vehicle.along_m <= last) {
+            return Err(Error::OutsideCorridor);
+        }
+        let d = direction.sign();
+        let (t_max, x_limit) = match direction {
+            SurveyDirection::Increasing => (last - vehicle.along_m, last),
+            SurveyDirection::Decreasing => (vehicle.along_m - first, first),
+        };
+        if t_max <= MIN_LEG_ADVANCE_M {
+            return Err(Error::CorridorEnd);
+        }
+        let (centre, sigma) = sample(corridor, vehicle.along_m)?;
+        let offset = vehicle.normal_m - centre;
+        let inside = libm::fabs(offset) <= sigma;
+        let away_from_offset = if offset > 0.0 {
+            Side::Negative
+        } else {
+            Side::Positive
+        };
+        let side = if inside {
+            self.next_side.unwrap_or(away_from_offset)
+        } else {
+            away_from_offset
+        };
+        let beta = self.config.beta_rad(sigma);
+        let plan = |side: Side| -> Result<Leg, Error> {
+            let slope = side.sign() * libm::tan(beta);
+            let ray = Ray {
+                x_v: vehicle.along_m,
+                y_v: vehicle.normal_m,
+                d,
+                slope,
+                t_max,
+                x_limit,
+            };
+            let lateral_to_go = if inside {
+                sigma - side.sign() * offset
+            } else {
+                libm::fabs(offset) + sigma
+            };
+            let t_nom = lateral_to_go / libm::fabs(slope);
+            let step = (t_nom / STEPS_PER_NOMINAL).max(MIN_STEP_M);
+            let (point, end_kind) = march(corridor, &ray, step, inside)?;
+            Ok(Leg {
+                start: vehicle,
+                end: point,
+                side,
+                beta_rad: beta,
+                sigma_m: sigma,
+                end_kind,
+            })
+        };
+        let mut leg = plan(side)?;
+        if inside && d * (leg.end.along_m - vehicle.along_m) < MIN_LEG_ADVANCE_M {
+            // Already on the target edge (e.g. after a return to the route): sweep the
+            // other way instead of stalling with a zero-length leg.
+            leg = plan(side.opposite())?;
+        }
+        self.next_side = Some(leg.side.opposite());
+        self.last = Some(leg);
+        Ok(leg)
+    }
+}
+
+/// Marches along the ray to the first exit from the envelope (after entering it first when
+/// starting outside) and bisects the bracketing step.
+fn march(
+    corridor: &impl Corridor,
+    ray: &Ray,
+    step: f64,
+    inside: bool,
+) -> Result<(CablePoint, LegEnd), Error> {
+    let mut prev = ray.probe(corridor, 0.0)?;
+    let mut entered = inside;
+    for _ in 0..MAX_MARCH_STEPS {
+        let next = ray.probe(corridor, prev.t + step)?;
+        if !entered {
+            if next.h <= 0.0 {
+                entered = true;
+            } else if next.t >= ray.t_max {
+                return Ok((clamp_inside(corridor, next.point)?, LegEnd::Clamped));
+            }
+            prev = next;
+            continue;
+        }
+        if next.h > 0.0 {
+            return Ok((bisect(corridor, ray, prev, next)?, LegEnd::Edge));
+        }
+        if next.t >= ray.t_max {
+            return Ok((next.point, LegEnd::SurveyEnd));
+        }
+        prev = next;
+    }
+    if entered {
+        Ok((prev.point, LegEnd::MarchLimit))
+    } else {
+        Ok((clamp_inside(corridor, prev.point)?, LegEnd::Clamped))
+    }
+}
+
+/// Halves `[inside, outside]` and returns the inside end.
+fn bisect(
+    corridor: &impl Corridor,
+    ray: &Ray,
+    inside: Probe,
+    outside: Probe,
+) -> Result<CablePoint, Error> {
+    let mut lo = inside;
+    let mut hi = outside;
+    for _ in 0..MAX_BISECTIONS {
+        if hi.t - lo.t <= BISECTION_TOLERANCE_M {
+            break;
+        }
+        let mid = ray.probe(corridor, 0.5 * (lo.t + hi.t))?;
+        if mid.h <= 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(lo.point)
+}
+
+/// Moves `point` laterally to the nearest point of the envelope at its `x_c`.
+fn clamp_inside(corridor: &impl Corridor, point: CablePoint) -> Result<CablePoint, Error> {
+    let (centre, sigma) = sample(corridor, point.along_m)?;
+    let lateral = (point.normal_m - centre).clamp(-sigma, sigma);
+    let mut y = centre + lateral;
+    // `centre + lateral` may round a hair outside; pull it in by an ulp-scale margin.
+    if libm::fabs(y - centre) > sigma {
+        y = centre + lateral * (1.0 - f64::EPSILON);
+    }
+    Ok(CablePoint::new(point.along_m, y))
+}
