@@ -12,12 +12,46 @@
 //! The scale `c` acts on the norm `√s` of the whitened residual, i.e. in units of standard
 //! deviations of the whole 2-D factor, not per axis.
 //!
-//! The gradient of `½ ρ(s)` with respect to the node is `ρ'(s) W e`. The solver uses the
-//! iteratively reweighted (IRLS) Hessian `ρ'(s) W`, dropping the `ρ''` term: for Huber and
-//! Cauchy `ρ` is concave in `s`, so `ρ'(s) W` is positive semidefinite (the true Hessian of an
-//! outlier's Cauchy cost is indefinite), and the reweighted quadratic majorises the robust cost,
-//! so a full reweighted step never increases it. Shape factors stay quadratic; only unary factors
-//! carry a kernel.
+//! # Gradient and the two Hessians
+//!
+//! The gradient of `½ ρ(s)` with respect to the node is `ρ'(s) W e`. Its exact Hessian is
+//!
+//! ```text
+//! ∇² ½ρ = ρ'(s) W + 2 ρ''(s) (W e)(W e)ᵀ
+//! ```
+//!
+//! whose eigenvalue along the whitened residual ("radial") is `ρ' + 2 s ρ''` and across it
+//! `ρ'`. Two approximations are offered ([`RobustHessian`]):
+//!
+//! * **IRLS**, `ρ'(s) W`: drop the `ρ''` term. For Huber and Cauchy `ρ` is concave in `s`, so
+//!   the reweighted quadratic majorises the robust cost; as every residual here is linear in
+//!   the nodes, a full reweighted step never increases the cost (majorise–minimise). But the
+//!   convergence is only linear: about a factor 3 per iteration on the benchmark chain, 30
+//!   iterations to a 10⁻⁹ gradient.
+//! * **Newton**, the exact Hessian `ρ'(s) W + 2 ρ''(s) (W e)(W e)ᵀ` (Triggs' second-order
+//!   correction). A single Cauchy factor beyond `√s = c` has negative radial curvature, but
+//!   the total Hessian (shape and prior factors included) is usually still positive definite,
+//!   and the block factorisation checks exactly that. Where it holds, the step is a true
+//!   Newton step and converges quadratically: 3 iterations on the benchmark chain. The solver
+//!   falls back to an IRLS step from the same point whenever the Newton Hessian is not
+//!   positive definite or its step would increase the cost, so the decrease guarantee is kept.
+//!   Clamping only the negative radial curvatures at zero (Ceres drops the term instead) was
+//!   tried and rejected: on the benchmark even the inliers sit just beyond `√s = c`, and the
+//!   clamp there slowed convergence to linear again (10 iterations). For Huber the exact
+//!   radial curvature beyond `c` is exactly zero, so both views agree.
+//!
+//! Shape factors stay quadratic; only unary factors carry a kernel.
+
+/// Which Hessian approximation the solver uses for robust unary factors (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum RobustHessian {
+    /// `ρ'(s) W`: plain iteratively reweighted least squares.
+    Irls,
+    /// `ρ'(s) W + 2 ρ''(s) (W e)(W e)ᵀ`, the exact Hessian; the solver falls back to IRLS for
+    /// a step where it is not positive definite or would increase the cost.
+    #[default]
+    Newton,
+}
 
 /// The loss applied to the squared whitened residual `s = eᵀ W e` of a unary factor.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -63,6 +97,59 @@ impl Kernel {
     #[inline]
     pub fn weight(&self, s: f64) -> f64 {
         self.rho_and_weight(s).1
+    }
+
+    /// `(ρ(s), ρ'(s), 2 ρ''(s))`: the last is the coefficient of the second-order term
+    /// `2 ρ'' (W e)(W e)ᵀ` of [`RobustHessian::Newton`].
+    #[inline]
+    pub(crate) fn rho_weight_curvature(&self, s: f64) -> (f64, f64, f64) {
+        match *self {
+            Kernel::Quadratic => (s, 1.0, 0.0),
+            Kernel::Huber { c } => {
+                let r = libm::sqrt(s);
+                if r <= c {
+                    (s, 1.0, 0.0)
+                } else {
+                    // 2ρ'' = −c s^(−3/2) = −w/s: the radial curvature ρ' + 2sρ'' is exactly 0.
+                    let w = c / r;
+                    (2.0 * c * r - c * c, w, -w / s)
+                }
+            }
+            Kernel::Cauchy { c } => {
+                let c2 = c * c;
+                let w = c2 / (c2 + s);
+                // ρ'' = −w²/c²; the radial curvature ρ' + 2sρ'' = w(1 − s/c²)/(1 + s/c²) is
+                // negative beyond s = c²; the factorisation decides if the total survives it.
+                let beta = -2.0 * w * w / c2;
+                (c2 * libm::log1p(s / c2), w, beta)
+            }
+        }
+    }
+
+    /// `ρ(s_old + ds) − ρ(s_old)`, computed without the cancellation of subtracting two nearly
+    /// equal costs: near convergence the cost changes by less than its own rounding error, and
+    /// the step acceptance test must still see the sign right.
+    #[inline]
+    pub(crate) fn rho_difference(&self, s_old: f64, ds: f64, s_new: f64) -> f64 {
+        match *self {
+            Kernel::Quadratic => ds,
+            Kernel::Huber { c } => {
+                let c2 = c * c;
+                if s_old <= c2 && s_new <= c2 {
+                    ds
+                } else if s_old > c2 && s_new > c2 {
+                    // 2c(√s_new − √s_old), rationalised.
+                    2.0 * c * ds / (libm::sqrt(s_new) + libm::sqrt(s_old))
+                } else {
+                    // Crossing the knee: the change is not small, plain subtraction is fine.
+                    self.rho(s_new) - self.rho(s_old)
+                }
+            }
+            Kernel::Cauchy { c } => {
+                let c2 = c * c;
+                c2 * libm::log1p(ds / (c2 + s_old))
+            }
+        }
     }
 
     /// `(ρ(s), ρ'(s))` together, as the solver's inner loop needs both.

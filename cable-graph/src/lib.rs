@@ -29,7 +29,7 @@ pub mod workspace;
 pub use block_tridiagonal::marginal_covariances;
 pub use error::{Error, Input};
 pub use factors::{Between, Unary};
-pub use kernel::Kernel;
+pub use kernel::{Kernel, RobustHessian};
 pub use problem::ChainProblem;
 pub use report::{Criterion, Report, Termination};
 pub use solver::{Method, Solver, SolverConfig};

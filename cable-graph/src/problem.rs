@@ -12,15 +12,19 @@
 //!
 //! # Linearisation (normal equations)
 //!
-//! With IRLS weights `w_u = ρ'_u(s_u)` the gradient and the Gauss-Newton Hessian are
+//! With weights `w_u = ρ'_u(s_u)` the gradient and the Hessian are
 //!
 //! ```text
 //! g_j = Σ_{u on j} w_u W_u e_u  +  Ω_{j−1} e_{j−1}  −  Ω_j e_j
-//! H_jj = A_j = Σ_{u on j} w_u W_u  +  Ω_{j−1}  +  Ω_j            (terms that exist)
+//! H_jj = A_j = Σ_{u on j} K_u  +  Ω_{j−1}  +  Ω_j            (terms that exist)
 //! H_j,j+1 = H_j+1,jᵀ = −Ω_j,                 all other blocks zero
 //! ```
 //!
-//! so `H Δx = −g` is block tridiagonal with 2×2 blocks; see
+//! where `K_u = w_u W_u` (IRLS) or `K_u = w_u W_u + β_u (W_u e_u)(W_u e_u)ᵀ` with `β_u = 2ρ''_u(s_u)` (Newton,
+//! see [`kernel`](crate::kernel)); for a quadratic factor both are `W_u`, and for a linear
+//! problem `H` is the exact Hessian of `F`.
+//!
+//! `H Δx = −g` is block tridiagonal with 2×2 blocks; see
 //! [`block_tridiagonal`](crate::block_tridiagonal) for its solution. The off-diagonal blocks
 //! are the between informations themselves, so only `A_j` and `g_j` are stored.
 
@@ -28,6 +32,7 @@ use nalgebra::Vector2;
 
 use crate::error::{Error, Input};
 use crate::factors::{Between, InformationFault, Unary, check_information, is_finite_vec};
+use crate::kernel::{Kernel, RobustHessian};
 use crate::sym2::Sym2;
 use crate::workspace::NodeScratch;
 
@@ -42,6 +47,7 @@ pub struct ChainProblem<'a> {
     n: usize,
     between: &'a [Between],
     unary: &'a [Unary],
+    robust: bool,
 }
 
 impl<'a> ChainProblem<'a> {
@@ -112,6 +118,7 @@ impl<'a> ChainProblem<'a> {
             n: nodes,
             between,
             unary,
+            robust: unary.iter().any(|f| f.kernel != Kernel::Quadratic),
         })
     }
 
@@ -123,6 +130,11 @@ impl<'a> ChainProblem<'a> {
     /// Always false: a chain has at least two nodes. (Present for API symmetry with `len`.)
     pub fn is_empty(&self) -> bool {
         false
+    }
+
+    /// Whether any unary factor has a robust kernel (otherwise the problem is linear).
+    pub fn is_robust(&self) -> bool {
+        self.robust
     }
 
     /// The between factors.
@@ -182,51 +194,100 @@ impl<'a> ChainProblem<'a> {
         }
     }
 
-    /// Accumulate the cost, gradient and diagonal Hessian blocks at `x + step_scale · dx` into
-    /// `ws` (whose `a` and `g` must be zero on entry and whose length must be `n`).
+    /// Accumulate the cost, gradient and diagonal Hessian blocks into `ws` (whose `a` and `g`
+    /// must be zero on entry and whose length must be `n`), at `x` (`TRIAL = false`) or at the
+    /// trial point `x + dx` (`TRIAL = true`).
     ///
-    /// `step_scale` is 0 (linearise at the accepted estimate) or 1 (at the trial point): reading
-    /// the trial point as `x + dx` saves storing it. Unary factors are scattered first (they may
-    /// come in any order); the between pass then streams through the chain once and finalises
-    /// each node's gradient as it leaves it, so the gradient's max-norm comes for free.
-    pub(crate) fn linearise(&self, ws: &mut [NodeScratch], step_scale: f64) -> Linearisation {
+    /// Reading the trial point as `x + dx` saves storing it, and lets the trial pass also sum
+    /// the cost *change* factor by factor, `ΔF = ½ Σ (ρ(s + Δs) − ρ(s))` with
+    /// `Δs = Δeᵀ W (2e + Δe)`: near convergence `ΔF` is far below the rounding error of `F`
+    /// itself (F ≈ 10³ on the benchmark, its last bit ≈ 10⁻¹³), so comparing two totals would
+    /// reject good steps at random.
+    ///
+    /// Unary factors are scattered first (they may come in any order); the between pass then
+    /// streams through the chain once and finalises each node's gradient as it leaves it, so
+    /// the gradient's max-norm comes for free.
+    ///
+    /// With `HESSIAN = false` only the cost and gradient are formed and `A` is left alone:
+    /// without robust kernels the Hessian is the same at every point, so the solver forms it
+    /// once per solve. The factor-by-factor cost change is only summed for robust problems
+    /// (for a quadratic `F` the solver knows the sign of the change without it).
+    pub(crate) fn linearise<const TRIAL: bool, const HESSIAN: bool>(
+        &self,
+        ws: &mut [NodeScratch],
+        hessian: RobustHessian,
+    ) -> Linearisation {
+        let newton = hessian == RobustHessian::Newton;
+        let with_delta = TRIAL && self.robust;
         let mut sum = 0.0;
+        let mut delta = 0.0;
         for f in self.unary {
             // Validated at construction: every index is in range.
             if let Some(node) = ws.get_mut(f.node) {
-                let e = node.x + node.dx * step_scale - f.target;
+                let x = if TRIAL { node.x + node.dx } else { node.x };
+                let e = x - f.target;
                 let w = Sym2::from_matrix(&f.information);
                 let we = w.mul_vec(&e);
                 let s = e.dot(&we);
-                let (rho, weight) = f.kernel.rho_and_weight(s);
+                let (rho, weight, beta) = if newton {
+                    f.kernel.rho_weight_curvature(s)
+                } else {
+                    let (rho, weight) = f.kernel.rho_and_weight(s);
+                    (rho, weight, 0.0)
+                };
                 sum += rho;
+                if with_delta {
+                    let e_old = node.x - f.target;
+                    let ds = node.dx.dot(&w.mul_vec(&(2.0 * e_old + node.dx)));
+                    delta += f.kernel.rho_difference(w.quad(&e_old), ds, s);
+                }
                 node.g += we * weight;
-                node.a = node.a.add(w.scale(weight));
+                if HESSIAN {
+                    let mut h = w.scale(weight);
+                    if beta != 0.0 {
+                        h = h.add(Sym2 {
+                            a: beta * we.x * we.x,
+                            b: beta * we.x * we.y,
+                            c: beta * we.y * we.y,
+                        });
+                    }
+                    node.a = node.a.add(h);
+                }
             }
         }
 
         let mut max_gradient = 0.0;
         let mut iter = ws.iter_mut();
         if let Some(mut prev) = iter.next() {
-            let mut x_prev = prev.x + prev.dx * step_scale;
             for (cur, f) in iter.zip(self.between) {
-                let x_cur = cur.x + cur.dx * step_scale;
+                let (x_prev, x_cur) = if TRIAL {
+                    (prev.x + prev.dx, cur.x + cur.dx)
+                } else {
+                    (prev.x, cur.x)
+                };
                 let e = x_cur - x_prev - f.delta;
                 let w = Sym2::from_matrix(&f.information);
                 let we = w.mul_vec(&e);
                 sum += e.dot(&we);
+                if with_delta {
+                    let e_old = cur.x - prev.x - f.delta;
+                    let de = cur.dx - prev.dx;
+                    delta += de.dot(&w.mul_vec(&(2.0 * e_old + de)));
+                }
                 prev.g -= we;
-                prev.a = prev.a.add(w);
                 max_gradient = max_abs(max_gradient, &prev.g);
                 cur.g += we;
-                cur.a = cur.a.add(w);
+                if HESSIAN {
+                    prev.a = prev.a.add(w);
+                    cur.a = cur.a.add(w);
+                }
                 prev = cur;
-                x_prev = x_cur;
             }
             max_gradient = max_abs(max_gradient, &prev.g);
         }
         Linearisation {
             cost: 0.5 * sum,
+            delta: 0.5 * delta,
             max_gradient,
         }
     }
@@ -256,6 +317,11 @@ fn max_abs(m: f64, v: &Vector2<f64>) -> f64 {
 /// Result of one linearisation pass.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Linearisation {
+    /// `F` at the linearisation point.
     pub cost: f64,
+    /// `F(x + dx) − F(x)` summed factor by factor (trial passes of robust problems only,
+    /// else 0).
+    pub delta: f64,
+    /// `max |g|` over all components.
     pub max_gradient: f64,
 }

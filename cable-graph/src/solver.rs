@@ -10,10 +10,15 @@
 //! 2. linearises at the trial point `x + Δx`, which yields `F(x + Δx)`, the new gradient and the
 //!    new Hessian in one pass (the work is needed for the next iteration anyway if the step is
 //!    accepted, which is the common case);
-//! 3. Gauss-Newton accepts every step. Levenberg-Marquardt accepts it if `F` did not increase,
-//!    and then divides `λ` by `lambda_factor` (back to exactly 0 below `lambda_floor`, so an
-//!    undamped problem stays pure Gauss-Newton); otherwise it rejects it, raises `λ` (to
-//!    `lambda_floor` from 0, else times `lambda_factor`) and re-linearises at `x`.
+//! 3. accepts the step if `F` did not increase, judged by the change `ΔF` summed factor by
+//!    factor (accurate where `F(x + Δx) − F(x)` would be rounding noise). Then
+//!    Levenberg-Marquardt divides `λ` by `lambda_factor`, back to exactly 0 below
+//!    `lambda_floor`, so an undamped problem stays pure Gauss-Newton.
+//! 4. A rejected step with the Newton Hessian ([`RobustHessian`]) is retried as an
+//!    IRLS step from the same point, which cannot increase `F`; only a rejected IRLS step (or a
+//!    factorisation that fails with the IRLS Hessian) raises `λ`, to `lambda_floor` from 0,
+//!    else times `lambda_factor`. [`Method::GaussNewton`] never damps: it stops with
+//!    [`Termination::NumericalFailure`] where Levenberg-Marquardt would damp.
 //!
 //! The solve stops when `max |g| < gradient_tolerance` at the accepted estimate, when the
 //! largest step component is below `step_tolerance_m`, after `max_iterations` linear solves,
@@ -21,7 +26,8 @@
 //!
 //! A linear problem takes one iteration: the Gauss-Newton step is exact, and the gradient at
 //! the trial point (computed in step 2 at no extra cost) passes the test. With Huber or Cauchy
-//! kernels the reweighted step never increases `F` (see [`kernel`](crate::kernel)), so
+//! kernels the Newton steps converge quadratically once the inliers are identified, and
+//! the IRLS fallback never increases `F` (see [`kernel`](crate::kernel)), so
 //! Levenberg-Marquardt's damping stays at 0 unless rounding or an ill-posed problem needs it.
 //!
 //! # Precision
@@ -35,6 +41,7 @@ use nalgebra::Vector2;
 
 use crate::block_tridiagonal::{back_substitute, factor_forward};
 use crate::error::{Error, Input};
+use crate::kernel::RobustHessian;
 use crate::problem::ChainProblem;
 use crate::report::{Criterion, Report, Termination};
 use crate::workspace::{NodeScratch, Workspace};
@@ -70,6 +77,8 @@ pub struct SolverConfig {
     /// Damping beyond which the solve gives up with [`Termination::NumericalFailure`];
     /// ≥ `lambda_floor`. Default `1e12`.
     pub lambda_max: f64,
+    /// Hessian of robust unary factors: exact Newton with IRLS fallback (default), or IRLS.
+    pub robust_hessian: RobustHessian,
 }
 
 impl Default for SolverConfig {
@@ -83,6 +92,7 @@ impl Default for SolverConfig {
             lambda_floor: 1e-6,
             lambda_factor: 10.0,
             lambda_max: 1e12,
+            robust_hessian: RobustHessian::Newton,
         }
     }
 }
@@ -199,8 +209,17 @@ impl Solver {
         let cfg = &self.config;
         let damped = cfg.method == Method::LevenbergMarquardt;
         let mut lambda = if damped { cfg.initial_lambda } else { 0.0 };
+        let robust = problem.is_robust();
+        // Without robust kernels both Hessians are the same exact one; skip the fallback.
+        let preferred = if robust {
+            cfg.robust_hessian
+        } else {
+            RobustHessian::Irls
+        };
+        // The Hessian type of the linearisation currently held at x.
+        let mut mode = preferred;
 
-        let lin = problem.linearise(ws, 0.0);
+        let lin = problem.linearise::<false, true>(ws, mode);
         let mut report = Report {
             iterations: 0,
             initial_cost: lin.cost,
@@ -226,6 +245,13 @@ impl Solver {
             report.iterations += 1;
 
             if factor_forward(ws, problem.between(), lambda).is_err() {
+                if mode == RobustHessian::Newton {
+                    // Negative curvature of outliers can make the exact H indefinite; the IRLS
+                    // Hessian is positive definite whenever the problem is well posed.
+                    mode = RobustHessian::Irls;
+                    problem.linearise::<false, true>(zero_accumulators(ws, true), mode);
+                    continue;
+                }
                 if !damped {
                     break Termination::NumericalFailure;
                 }
@@ -238,24 +264,33 @@ impl Solver {
                     None => break Termination::NumericalFailure,
                 }
             }
-            // Also zeroes A and g for the next linearisation.
-            let max_step = back_substitute(ws, pending);
+            // Also zeroes g (and A where it changes) for the next linearisation.
+            let max_step = back_substitute(ws, problem.between(), pending, robust);
             pending = false;
             if !max_step.is_finite() {
                 // The previous accepted estimate is now in x; drop the unusable step.
-                ws_zero_dx(ws);
+                zero_steps(ws);
                 break Termination::NumericalFailure;
             }
 
-            let trial = problem.linearise(ws, 1.0);
+            let trial = if robust {
+                problem.linearise::<true, true>(ws, preferred)
+            } else {
+                problem.linearise::<true, false>(ws, preferred)
+            };
+            // `delta` is the cost change summed factor by factor, accurate where the
+            // difference of the two totals would be rounding noise. Without robust kernels
+            // F is quadratic with Hessian H, and the step solves (H + λ diag H) Δx = −g, so
+            // ΔF = ½ gᵀΔx − ½ λ Δxᵀ diag(H) Δx < 0 exactly: no test needed, only finiteness.
             let accept = trial.cost.is_finite()
                 && trial.max_gradient.is_finite()
-                && (!damped || trial.cost <= report.final_cost);
+                && (!robust || trial.delta <= 0.0);
             if accept {
                 pending = true;
+                mode = preferred;
                 report.final_cost = trial.cost;
                 report.max_gradient = trial.max_gradient;
-                if damped && lambda > 0.0 {
+                if lambda > 0.0 {
                     lambda /= cfg.lambda_factor;
                     if lambda < cfg.lambda_floor {
                         lambda = 0.0;
@@ -268,14 +303,23 @@ impl Solver {
                     break Termination::Converged(Criterion::Step);
                 }
             } else {
-                // Restore the linearisation at x (the trial pass overwrote A and g).
-                let ws = ws_zero_accumulators(ws);
-                problem.linearise(ws, 0.0);
+                // Restore a linearisation at x (the trial pass overwrote A and g), with the
+                // IRLS Hessian: its full step cannot increase the cost (kernel docs).
+                let rejected = mode;
+                mode = RobustHessian::Irls;
+                if robust {
+                    problem.linearise::<false, true>(zero_accumulators(ws, true), mode);
+                } else {
+                    problem.linearise::<false, false>(zero_accumulators(ws, false), mode);
+                }
                 if max_step < cfg.step_tolerance_m {
                     break Termination::Converged(Criterion::Step);
                 }
+                if rejected == RobustHessian::Newton {
+                    // Retry as an IRLS step before damping anything.
+                    continue;
+                }
                 if !damped {
-                    // Gauss-Newton accepts every finite step; a non-finite one ends the solve.
                     break Termination::NumericalFailure;
                 }
                 match self.raise(lambda) {
@@ -301,17 +345,19 @@ impl Solver {
     }
 }
 
-/// Zero `A` and `g` (before re-linearising at `x`).
-fn ws_zero_accumulators(ws: &mut [NodeScratch]) -> &mut [NodeScratch] {
+/// Zero `g`, and `A` if `hessian` (before re-linearising at `x`).
+fn zero_accumulators(ws: &mut [NodeScratch], hessian: bool) -> &mut [NodeScratch] {
     for s in ws.iter_mut() {
-        s.a = crate::sym2::Sym2::ZERO;
+        if hessian {
+            s.a = crate::sym2::Sym2::ZERO;
+        }
         s.g = Vector2::zeros();
     }
     ws
 }
 
 /// Zero `dx`: the estimate is `x` alone.
-fn ws_zero_dx(ws: &mut [NodeScratch]) {
+fn zero_steps(ws: &mut [NodeScratch]) {
     for s in ws.iter_mut() {
         s.dx = Vector2::zeros();
     }

@@ -76,7 +76,8 @@ impl Sym2 {
     }
 
     /// The inverse of a positive definite matrix, or `None` if it is not positive definite.
-    #[inline]
+    /// (The solver inlines this into its elimination step; kept as the tested reference.)
+    #[cfg(test)]
     pub fn try_inverse_spd(self) -> Option<Sym2> {
         let det = self.a * self.c - self.b * self.b;
         // `!(x > 0)` rather than `x <= 0` so that NaN also fails.
