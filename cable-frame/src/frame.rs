@@ -86,6 +86,7 @@ impl CableFrame {
     /// [`Error::TooFewPoints`] for fewer than two points, [`Error::NonFinite`] for a NaN
     /// or infinite coordinate, [`Error::CoincidentPoints`] when all points are one point,
     /// [`Error::DoublesBack`] when the points do not advance strictly along the fitted axis.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn fit(prior: &[Point2<f64>]) -> Result<Self, Error> {
         if prior.len() < 2 {
             return Err(Error::TooFewPoints);
@@ -135,6 +136,7 @@ impl CableFrame {
     ///
     /// # Errors
     /// [`Error::NonFinite`] or [`Error::DoublesBack`].
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn check_advances(&self, prior: &[Point2<f64>]) -> Result<(), Error> {
         let mut previous = f64::NEG_INFINITY;
         for (index, p) in prior.iter().enumerate() {
@@ -210,6 +212,7 @@ impl CableFrame {
 
     /// World point to cable frame: `t_C = H_CI t_I`.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn world_to_cable(&self, world: &Point2<f64>) -> CablePoint {
         let c = self.h_ci * world;
         CablePoint::new(c.x, c.y)
@@ -217,12 +220,14 @@ impl CableFrame {
 
     /// Cable-frame point to world: `t_I = H_IC t_C`.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn cable_to_world(&self, cable: &CablePoint) -> Point2<f64> {
         self.h_ic * Point2::new(cable.along_m, cable.normal_m)
     }
 
     /// A vehicle pose in the cable frame: position `H_CI t_IB`, heading relative to `x_c`.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn pose_to_cable(&self, pose: &Pose2) -> CablePose {
         CablePose {
             position: self.world_to_cable(&pose.position()),
@@ -244,6 +249,7 @@ impl CableFrame {
     /// # Ok::<(), cable_frame::Error>(())
     /// ```
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn project_detection(&self, pose: &Pose2, offset: &BodyOffset) -> CablePoint {
         let c = self.h_ci * pose.h_ib() * Point2::from(offset.vector());
         CablePoint::new(c.x, c.y)
@@ -251,6 +257,7 @@ impl CableFrame {
 
     /// A world heading (from north) as an angle relative to `x_c`, in `[-pi, pi]`.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn heading_to_cable_rad(&self, world_heading_rad: f64) -> f64 {
         wrap_angle_rad(world_heading_rad - self.heading_rad())
     }
@@ -264,6 +271,7 @@ impl CableFrame {
     /// The bearing relative to `x_c` of a line seen at `body_bearing_rad` (from forward
     /// towards starboard) by a vehicle at `pose`.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn body_bearing_to_cable_rad(&self, pose: &Pose2, body_bearing_rad: f64) -> f64 {
         self.heading_to_cable_rad(pose.heading_rad() + body_bearing_rad)
     }

@@ -38,6 +38,7 @@ impl Pose2 {
     ///
     /// # Errors
     /// [`Error::NonFinite`] when any argument is NaN or infinite.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn try_new(x_m: f64, y_m: f64, heading_rad: f64) -> Result<Self, Error> {
         if !(x_m.is_finite() && y_m.is_finite() && heading_rad.is_finite()) {
             return Err(Error::NonFinite);
@@ -79,6 +80,7 @@ impl Pose2 {
 
     /// The world position of a point given in the body frame: `H_IB t_BB'`.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn body_to_world(&self, offset: &BodyOffset) -> Point2<f64> {
         self.h_ib * Point2::from(offset.vector())
     }
@@ -129,6 +131,7 @@ impl BodyOffset {
     /// # Errors
     /// [`Error::NonFinite`] for NaN or infinite input, [`Error::NegativeLength`] for a
     /// negative range.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn from_range_bearing(range_m: f64, bearing_rad: f64) -> Result<Self, Error> {
         if !(range_m.is_finite() && bearing_rad.is_finite()) {
             return Err(Error::NonFinite);

@@ -107,6 +107,7 @@ impl CableFrame {
     /// [`Error::TooFewNodes`] for `n < 2`, [`Error::CapacityExceeded`] for `n > out.len()`,
     /// [`Error::IntervalOutsidePrior`] when the interval is not within the prior's span
     /// along `x_c`, and those of [`CableFrame::check_advances`]. On error `out` is untouched.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn resample_into<'a>(
         &self,
         prior: &[Point2<f64>],

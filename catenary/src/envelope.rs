@@ -95,7 +95,8 @@ impl SigmaLimits {
         if lateral_m.is_nan() {
             self.max_m
         } else {
-            lateral_m.clamp(self.min_m, self.max_m)
+            // Not `f64::clamp`, which asserts `min <= max`: that was checked at construction.
+            lateral_m.max(self.min_m).min(self.max_m)
         }
     }
 }
@@ -170,6 +171,7 @@ impl<const N: usize> Envelope<N> {
     /// accepted observation. The distance's sign is ignored (the envelope grows both ways);
     /// NaN gives `sigma_max`. O(1), no branches on the table's contents.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn sigma_m(&self, distance_m: f64) -> f64 {
         self.limits.clamp_m(self.unclamped_lateral_m(distance_m))
     }
@@ -177,6 +179,7 @@ impl<const N: usize> Envelope<N> {
     /// The catenary's lateral displacement `y(x = |d|)`, linearly interpolated, or
     /// `sigma_max` beyond the table (and for NaN), unclamped below.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn unclamped_lateral_m(&self, distance_m: f64) -> f64 {
         let position = libm::fabs(distance_m) / self.step_m;
         // `position` is finite and non-negative here, so the cast truncates towards zero;
@@ -208,6 +211,7 @@ impl<const N: usize> Envelope<N> {
     /// the floor keeps the information finite at `d = 0`, where `y' = 0`. A non-positive or
     /// non-finite spacing gives the floor of a unit spacing; validate spacings at setup.
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn segment_allowance_m(&self, distance_m: f64, spacing_m: f64) -> f64 {
         let spacing = if spacing_m.is_finite() && spacing_m > 0.0 {
             spacing_m
@@ -225,7 +229,7 @@ impl<const N: usize> Envelope<N> {
         if shift.is_nan() {
             spacing
         } else {
-            shift.clamp(floor, spacing)
+            shift.max(floor).min(spacing)
         }
     }
 

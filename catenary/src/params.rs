@@ -42,6 +42,7 @@ impl CableParams {
     /// normal friction, lay tension or breaking load that is not above zero,
     /// [`Error::Negative`] for a negative axial friction, and
     /// [`Error::LayTensionAtOrAboveMbl`] unless `T0 < T_MBL`.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn try_new(
         wet_weight_n_per_m: f64,
         mu_normal: f64,
