@@ -84,7 +84,8 @@ impl Lawnmower {
             return Err(Error::InvalidSwath);
         }
         let needed = libm::ceil(2.0 * half_width_m / swath_m);
-        if !(needed <= MAX_TRACKS as f64) {
+        // `2 hw / swath` overflows to infinity for absurd ratios; that is caught here too.
+        if needed.is_nan() || needed > MAX_TRACKS as f64 {
             return Err(Error::TooManyTracks);
         }
         // `needed` is a non-negative integer no larger than MAX_TRACKS: the cast is exact.
@@ -176,8 +177,8 @@ impl Lawnmower {
         };
         // Even tracks run in the survey direction, odd ones back: the track's start is
         // `first` exactly when (track even) == (waypoint is a start).
-        let forward_track = (i / 2) % 2 == 0;
-        let is_start = i % 2 == 0;
+        let forward_track = (i / 2).is_multiple_of(2);
+        let is_start = i.is_multiple_of(2);
         let x = if forward_track == is_start {
             first
         } else {
