@@ -1,0 +1,31 @@
+//! The command line.
+
+use std::path::PathBuf;
+
+use clap::Parser;
+
+/// Closed-loop simulator of the cable search-and-tracking method of Djauhari et al.:
+/// runs the tracker (initial and follow-up surveys) and the lawnmower baseline in a
+/// simulated world and reports the paper's efficiency metrics.
+#[derive(Clone, Debug, Parser)]
+#[command(name = "cable-survey", version)]
+pub struct Cli {
+    /// Scenario TOML file (default: the embedded field trial, scenarios/field-trial.toml).
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Number of runs (seeds seed, seed+1, ...), in parallel.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub runs: u64,
+    /// First seed (default: the scenario's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Output directory for CSVs and SVG plots (default: out/<scenario name>).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print a machine-readable JSON summary on stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Write files for at most this many runs (the first ones).
+    #[arg(long, default_value_t = 20)]
+    pub max_plots: u64,
+}

@@ -1,0 +1,406 @@
+//! The closed loop: vehicle, camera, classifier latency and an [`Autopilot`], and the trial
+//! that runs the tracker (initial and follow-up surveys) and the lawnmower in the same world.
+//!
+//! Timing per control step `dt`: an image is taken every capture period from the TRUE pose
+//! (it marks the inspected cable points and fixes what its tiles show, with the ESTIMATED
+//! pose recorded beside it); the classifier, when free, takes the latest image and delivers
+//! its tiles one processing period later, with the estimated pose at which the image was
+//! taken; the autopilot steps on the current estimated pose (and the result, if one
+//! arrived); the vehicle then moves for `dt`.
+
+use cable_frame::{CableFrame, SurveyInterval};
+use nalgebra::Point2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::autopilot::{Autopilot, Frame, PilotInput, RouteRow};
+use crate::camera::CameraModel;
+use crate::detector::{self, DerivedRates};
+use crate::metrics::{Coverage, distance_efficiency};
+use crate::scenario::{Direction, Scenario};
+use crate::vehicle::Vehicle;
+use crate::world::World;
+
+/// Everything a run needs that does not change between seeds.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The world.
+    pub world: World,
+    /// The camera.
+    pub camera: CameraModel,
+    /// Per-tile rates.
+    pub rates: DerivedRates,
+    /// The cable frame fitted to the prior.
+    pub frame: CableFrame,
+    /// The survey interval (the prior's span along `x_c`).
+    pub interval: SurveyInterval,
+    /// Fresh coverage (nothing inspected).
+    pub coverage: Coverage,
+}
+
+impl Setup {
+    /// Builds the world of a scenario.
+    ///
+    /// # Errors
+    /// A message for a camera or prior that the libraries reject.
+    pub fn new(scenario: Scenario) -> Result<Self, String> {
+        let c = &scenario.camera;
+        let camera = CameraModel::new(c.hfov_deg, c.vfov_deg, scenario.vehicle.altitude_m)
+            .map_err(|e| format!("camera: {e}"))?;
+        let rates = detector::derive_rates(&scenario, &camera);
+        let world = World::new(&scenario, &rates.substrate);
+        let frame = CableFrame::fit(&world.prior).map_err(|e| format!("prior: {e}"))?;
+        let interval = frame
+            .prior_interval(&world.prior)
+            .map_err(|e| format!("prior: {e}"))?;
+        let coverage = Coverage::new(&world, scenario.metrics.inspection_points);
+        Ok(Self {
+            scenario,
+            world,
+            camera,
+            rates,
+            frame,
+            interval,
+            coverage,
+        })
+    }
+
+    /// The time limit of one survey, seconds.
+    pub fn time_limit_s(&self) -> f64 {
+        self.scenario.sim.max_time_factor * self.interval.length_m()
+            / self.scenario.vehicle.surge_m_s
+    }
+}
+
+/// One logged trajectory sample.
+#[derive(Clone, Copy, Debug)]
+pub struct TrajRow {
+    /// Time, s.
+    pub time_s: f64,
+    /// True position.
+    pub truth: Point2<f64>,
+    /// Estimated position.
+    pub estimate: Point2<f64>,
+    /// True heading, rad.
+    pub heading_rad: f64,
+    /// Pilot mode.
+    pub mode: &'static str,
+}
+
+/// One observation the pilot made.
+#[derive(Clone, Copy, Debug)]
+pub struct ObsRow {
+    /// Time, s.
+    pub time_s: f64,
+    /// World position (projected with the estimated pose).
+    pub position: Point2<f64>,
+    /// Whether visible cable was truly in the image's tiles.
+    pub true_cable_in_image: bool,
+    /// The route was re-solved at this step.
+    pub route_updated: bool,
+}
+
+/// What one survey did.
+#[derive(Clone, Debug)]
+pub struct SurveyOutcome {
+    /// True distance over ground, m.
+    pub distance_m: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Stopped by the time limit rather than by the pilot.
+    pub timed_out: bool,
+    /// Points inspected in this survey.
+    pub coverage: Coverage,
+    /// Images taken.
+    pub images: usize,
+    /// Classifier results delivered.
+    pub frames: usize,
+    /// Frames whose tiles truly held visible cable.
+    pub frames_with_cable: usize,
+    /// Trajectory samples.
+    pub trajectory: Vec<TrajRow>,
+    /// Observations.
+    pub observations: Vec<ObsRow>,
+    /// The route estimate at the end, if the pilot keeps one.
+    pub route: Option<Vec<RouteRow>>,
+    /// The pilot's error, if it stopped the survey.
+    pub error: Option<String>,
+}
+
+impl SurveyOutcome {
+    /// Inspection efficiency of this survey, `[0, 1]`.
+    pub fn inspection(&self) -> f64 {
+        self.coverage.inspection_efficiency()
+    }
+}
+
+/// The vehicle's random streams.
+pub struct Streams {
+    /// Navigation noise.
+    pub nav: ChaCha8Rng,
+    /// Classifier draws.
+    pub det: ChaCha8Rng,
+}
+
+impl Streams {
+    /// Streams `2k` and `2k + 1` of the ChaCha8 generator seeded with `seed`.
+    pub fn new(seed: u64, k: u64) -> Self {
+        let mut nav = ChaCha8Rng::seed_from_u64(seed);
+        nav.set_stream(2 * k);
+        let mut det = ChaCha8Rng::seed_from_u64(seed);
+        det.set_stream(2 * k + 1);
+        Self { nav, det }
+    }
+}
+
+/// Flies one survey with `pilot` from the vehicle's current state, starting at `t0`.
+pub fn fly(
+    setup: &Setup,
+    vehicle: &mut Vehicle,
+    pilot: &mut dyn Autopilot,
+    streams: &mut Streams,
+    t0_s: f64,
+) -> SurveyOutcome {
+    let sc = &setup.scenario;
+    let dt = sc.sim.dt_s;
+    let limit = setup.time_limit_s();
+    let log_period = sc.output.trajectory_period_s;
+    let d0 = vehicle.distance_m;
+    let mut out = SurveyOutcome {
+        distance_m: 0.0,
+        duration_s: 0.0,
+        timed_out: false,
+        coverage: setup.coverage.cleared(),
+        images: 0,
+        frames: 0,
+        frames_with_cable: 0,
+        trajectory: Vec::new(),
+        observations: Vec::new(),
+        route: None,
+        error: None,
+    };
+    let mut next_capture = t0_s;
+    let mut next_log = t0_s;
+    let mut latest: Option<(Frame, bool)> = None;
+    let mut pending: Option<(f64, Frame, bool)> = None;
+    let mut mode = "start";
+    let mut step: u64 = 0;
+    loop {
+        let t = t0_s + step as f64 * dt;
+        let (truth, est) = match (vehicle.true_pose(), vehicle.estimated_pose()) {
+            (Ok(a), Ok(b)) => (a, b),
+            _ => {
+                out.error = Some("vehicle state became non-finite".into());
+                break;
+            }
+        };
+        if t + 1e-9 >= next_capture {
+            out.coverage.mark_image(&setup.world, &setup.camera, &truth);
+            let tiles_truth = setup.camera.truth(&setup.world, &truth);
+            let tiles = detector::draw(&tiles_truth, &setup.world, &mut streams.det);
+            let has_cable = tiles_truth.cable.iter().flatten().any(|v| *v);
+            latest = Some((
+                Frame {
+                    pose_at_image: est,
+                    tiles,
+                },
+                has_cable,
+            ));
+            out.images += 1;
+            next_capture += sc.camera.capture_period_s;
+        }
+        let mut delivered = None;
+        if let Some((ready, frame, cable)) = pending
+            && t + 1e-9 >= ready
+        {
+            delivered = Some((frame, cable));
+            pending = None;
+        }
+        if pending.is_none()
+            && let Some((frame, cable)) = latest.take()
+        {
+            pending = Some((t + sc.camera.processing_period_s, frame, cable));
+        }
+        if delivered.is_some() {
+            out.frames += 1;
+            if delivered.is_some_and(|d| d.1) {
+                out.frames_with_cable += 1;
+            }
+        }
+        let input = PilotInput {
+            time_s: t,
+            pose: est,
+            frame: delivered.as_ref().map(|d| &d.0),
+        };
+        let cmd = match pilot.step(&input) {
+            Ok(c) => c,
+            Err(e) => {
+                out.error = Some(e);
+                break;
+            }
+        };
+        if let Some(p) = cmd.observation {
+            out.observations.push(ObsRow {
+                time_s: t,
+                position: p,
+                true_cable_in_image: delivered.is_some_and(|d| d.1),
+                route_updated: cmd.route_updated,
+            });
+        }
+        if t + 1e-9 >= next_log || cmd.mode != mode || cmd.done {
+            out.trajectory.push(TrajRow {
+                time_s: t,
+                truth: truth.position(),
+                estimate: est.position(),
+                heading_rad: truth.heading_rad(),
+                mode: cmd.mode,
+            });
+            if t + 1e-9 >= next_log {
+                next_log += log_period;
+            }
+            mode = cmd.mode;
+        }
+        if cmd.done {
+            break;
+        }
+        if t - t0_s >= limit {
+            out.timed_out = true;
+            break;
+        }
+        vehicle.step(
+            cmd.heading_rad,
+            setup.world.current_m_s(t),
+            dt,
+            &mut streams.nav,
+        );
+        step += 1;
+    }
+    out.duration_s = step as f64 * dt;
+    out.distance_m = vehicle.distance_m - d0;
+    out.route = pilot.route();
+    out
+}
+
+/// The vehicle at the start of the survey interval on the prior, heading along it.
+pub fn start_vehicle(setup: &Setup, direction: Direction, streams: &mut Streams) -> Vehicle {
+    let (x, heading_c) = match direction {
+        Direction::Increasing => (setup.interval.start_m(), 0.0),
+        Direction::Decreasing => (setup.interval.end_m(), std::f64::consts::PI),
+    };
+    let prior_y = prior_normal_at(setup, x);
+    let p = setup
+        .frame
+        .cable_to_world(&cable_frame::CablePoint::new(x, prior_y));
+    let heading = setup.frame.heading_to_world_rad(heading_c);
+    Vehicle::new(
+        setup.scenario.vehicle,
+        setup.scenario.navigation,
+        p.x,
+        p.y,
+        heading,
+        &mut streams.nav,
+    )
+}
+
+/// The prior's `y_c` at `x_c` (linear interpolation over the prior points).
+pub fn prior_normal_at(setup: &Setup, along_m: f64) -> f64 {
+    let pts: Vec<cable_frame::CablePoint> = setup
+        .world
+        .prior
+        .iter()
+        .map(|p| setup.frame.world_to_cable(p))
+        .collect();
+    let i = pts.partition_point(|p| p.along_m < along_m);
+    match (i.checked_sub(1).and_then(|j| pts.get(j)), pts.get(i)) {
+        (Some(a), Some(b)) if b.along_m > a.along_m => {
+            a.normal_m + (b.normal_m - a.normal_m) * (along_m - a.along_m) / (b.along_m - a.along_m)
+        }
+        (_, Some(b)) => b.normal_m,
+        (Some(a), None) => a.normal_m,
+        (None, None) => 0.0,
+    }
+}
+
+/// The paper's headline figures of one trial, as fractions.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct Metrics {
+    /// Tracker, initial survey inspection.
+    pub inspection_initial: f64,
+    /// Tracker, follow-up survey inspection (NaN without a follow-up).
+    pub inspection_followup: f64,
+    /// Tracker, either survey.
+    pub inspection_combined: f64,
+    /// Tracker distance efficiency (of the combined surveys when there is a follow-up).
+    pub distance_efficiency: f64,
+    /// Tracker survey efficiency (combined).
+    pub survey_efficiency: f64,
+    /// Tracker, initial survey alone: distance efficiency.
+    pub distance_efficiency_initial: f64,
+    /// Tracker, initial survey alone: survey efficiency.
+    pub survey_efficiency_initial: f64,
+    /// Lawnmower inspection.
+    pub lawnmower_inspection: f64,
+    /// Lawnmower distance efficiency.
+    pub lawnmower_distance_efficiency: f64,
+    /// Lawnmower survey efficiency.
+    pub lawnmower_survey_efficiency: f64,
+}
+
+/// The surveys of one seed.
+#[derive(Clone, Debug)]
+pub struct Trial {
+    /// The seed.
+    pub seed: u64,
+    /// Tracker initial survey.
+    pub initial: Option<SurveyOutcome>,
+    /// Tracker follow-up survey.
+    pub follow_up: Option<SurveyOutcome>,
+    /// Lawnmower.
+    pub lawnmower: Option<SurveyOutcome>,
+    /// Wall time, s.
+    pub wall_s: f64,
+}
+
+impl Trial {
+    /// The headline metrics (NaN where a survey did not run).
+    pub fn metrics(&self, setup: &Setup) -> Metrics {
+        let len = setup.world.cable.length_m();
+        let nan = f64::NAN;
+        let mut m = Metrics {
+            inspection_initial: nan,
+            inspection_followup: nan,
+            inspection_combined: nan,
+            distance_efficiency: nan,
+            survey_efficiency: nan,
+            distance_efficiency_initial: nan,
+            survey_efficiency_initial: nan,
+            lawnmower_inspection: nan,
+            lawnmower_distance_efficiency: nan,
+            lawnmower_survey_efficiency: nan,
+        };
+        if let Some(i) = &self.initial {
+            m.inspection_initial = i.inspection();
+            m.distance_efficiency_initial = distance_efficiency(len, i.distance_m);
+            m.survey_efficiency_initial = m.inspection_initial * m.distance_efficiency_initial;
+            let (cov, dist) = match &self.follow_up {
+                Some(f) => {
+                    m.inspection_followup = f.inspection();
+                    (i.coverage.union(&f.coverage), i.distance_m + f.distance_m)
+                }
+                None => (i.coverage.clone(), i.distance_m),
+            };
+            m.inspection_combined = cov.inspection_efficiency();
+            m.distance_efficiency = distance_efficiency(len, dist);
+            m.survey_efficiency = m.inspection_combined * m.distance_efficiency;
+        }
+        if let Some(l) = &self.lawnmower {
+            m.lawnmower_inspection = l.inspection();
+            m.lawnmower_distance_efficiency = distance_efficiency(len, l.distance_m);
+            m.lawnmower_survey_efficiency =
+                m.lawnmower_inspection * m.lawnmower_distance_efficiency;
+        }
+        m
+    }
+}

@@ -1,0 +1,588 @@
+//! The scenario file: every parameter of one simulated survey, read from TOML.
+//!
+//! Every table rejects unknown fields (`deny_unknown_fields`), so a misspelt key is an error
+//! that names it rather than a silently ignored default. The field trial is embedded in the
+//! binary (`include_str!` of `scenarios/field-trial.toml`). Geometry is given in *site
+//! coordinates*: `along_m` from the true cable's start along its nominal heading and
+//! `across_m` to the right of it (the world frame is NED; see `world.rs`).
+
+use serde::Deserialize;
+
+/// The embedded default scenario: the paper's field trial.
+pub const FIELD_TRIAL_TOML: &str = include_str!("../scenarios/field-trial.toml");
+
+/// One complete scenario.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// A short name, used in reports and file names.
+    pub name: String,
+    /// Free text: what this scenario reproduces.
+    #[serde(default)]
+    pub description: String,
+    /// The default seed (overridden by `--seed`).
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// The simulation.
+    pub sim: SimConfig,
+    /// The true cable.
+    pub cable: CableConfig,
+    /// The prior route handed to the vehicle.
+    pub prior: PriorConfig,
+    /// Seabed substrates; the first is the background.
+    pub substrate: Vec<SubstrateConfig>,
+    /// Linear seabed features that cause correlated false positives.
+    #[serde(default)]
+    pub feature: Vec<FeatureConfig>,
+    /// Water current.
+    #[serde(default)]
+    pub current: CurrentConfig,
+    /// Vehicle kinematics.
+    pub vehicle: VehicleConfig,
+    /// Navigation error model.
+    pub navigation: NavigationConfig,
+    /// Camera and classifier timing.
+    pub camera: CameraConfig,
+    /// Detector (per-image or per-tile) defaults.
+    pub detector: DetectorModelConfig,
+    /// Tracker parameters.
+    pub tracker: TrackerParams,
+    /// What surveys to run.
+    pub survey: SurveyConfig,
+    /// The lawnmower baseline.
+    pub lawnmower: LawnmowerConfig,
+    /// Metric settings.
+    #[serde(default)]
+    pub metrics: MetricsConfig,
+    /// Output settings.
+    #[serde(default)]
+    pub output: OutputConfig,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+/// Simulation settings.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimConfig {
+    /// Integration and control step, seconds.
+    pub dt_s: f64,
+    /// A survey is stopped (and reported as timed out) after this many times the time the
+    /// vehicle would need to drive the survey interval once at surge speed.
+    pub max_time_factor: f64,
+}
+
+/// The true cable.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CableConfig {
+    /// World position (north, east) of the cable's start, metres.
+    pub start_ne_m: [f64; 2],
+    /// Nominal heading of the cable from its start, degrees from north towards east.
+    pub heading_deg: f64,
+    /// Along-site length of the cable, metres.
+    pub length_m: f64,
+    /// Polyline sampling interval, metres.
+    pub sample_spacing_m: f64,
+    /// Lateral meander of the true cable about its nominal line (sum of sines).
+    #[serde(default)]
+    pub meander: Vec<MeanderConfig>,
+    /// Buried (invisible) intervals, as arc length from the cable's start.
+    #[serde(default)]
+    pub buried: Vec<IntervalConfig>,
+    /// Immersed weight per metre, N/m (catenary).
+    pub wet_weight_n_per_m: f64,
+    /// Normal seabed friction coefficient.
+    pub mu_normal: f64,
+    /// Axial seabed friction coefficient.
+    pub mu_axial: f64,
+    /// Lay tension, N.
+    pub lay_tension_n: f64,
+    /// Minimum breaking load, N.
+    pub mbl_n: f64,
+}
+
+/// One sine term of a lateral meander: `amplitude sin(2 pi along / wavelength + phase)`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeanderConfig {
+    /// Amplitude, metres.
+    pub amplitude_m: f64,
+    /// Wavelength along the site, metres.
+    pub wavelength_m: f64,
+    /// Phase, degrees.
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// An interval `[from_m, to_m]`.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntervalConfig {
+    /// Start, metres.
+    pub from_m: f64,
+    /// End, metres.
+    pub to_m: f64,
+}
+
+/// The prior route: the true cable displaced and distorted.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PriorConfig {
+    /// Constant lateral offset of the prior from the true cable, metres, positive to the
+    /// right of the cable's heading.
+    pub lateral_offset_m: f64,
+    /// Rotation of the prior about the cable's mid-point, degrees (positive clockwise seen
+    /// from above, i.e. from north towards east).
+    #[serde(default)]
+    pub rotation_deg: f64,
+    /// Extra lateral distortion of the prior (sum of sines), metres.
+    #[serde(default)]
+    pub meander: Vec<MeanderConfig>,
+    /// Number of graph nodes the prior is resampled into (evenly spaced along `x_c`).
+    pub nodes: usize,
+}
+
+/// A seabed substrate and its classifier error rates.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SubstrateConfig {
+    /// Name, e.g. "sediment".
+    pub name: String,
+    /// False-positive rate per *image* (paper Table: 0.78 % sediment); converted to a
+    /// per-tile rate (see README). Give this or `fp_per_tile`.
+    pub fp_per_image: Option<f64>,
+    /// False-positive rate per tile. Give this or `fp_per_image`.
+    pub fp_per_tile: Option<f64>,
+    /// Per-tile false-negative rate on this substrate; default `detector.cable_fn_per_tile`
+    /// (or the one derived from `detector.cable_recall_per_image`).
+    pub fn_per_tile: Option<f64>,
+    /// Along-site extent `[from, to]`, metres; with `across_m` a rectangle (band).
+    pub along_m: Option<[f64; 2]>,
+    /// Across-site extent `[from, to]`, metres; default unlimited.
+    pub across_m: Option<[f64; 2]>,
+    /// A polygon of site points `[along, across]` instead of a band.
+    pub polygon: Option<Vec<[f64; 2]>>,
+}
+
+/// A linear seabed feature (rock ridge, rope, trawl scar): tiles it crosses are marked
+/// as cable with their own probability.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeatureConfig {
+    /// Name, e.g. "rope".
+    pub name: String,
+    /// Polyline of site points `[along, across]`, metres.
+    pub points: Vec<[f64; 2]>,
+    /// Probability that a tile the feature crosses is marked as cable.
+    pub tile_detect_probability: f64,
+}
+
+/// A constant current plus a slow sinusoidal variation of its speed.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurrentConfig {
+    /// Mean current speed, m/s.
+    #[serde(default)]
+    pub speed_m_s: f64,
+    /// Direction the current flows towards, degrees from north.
+    #[serde(default)]
+    pub direction_deg: f64,
+    /// Amplitude of the speed variation, m/s.
+    #[serde(default)]
+    pub variation_m_s: f64,
+    /// Period of the variation, seconds (0: none).
+    #[serde(default)]
+    pub variation_period_s: f64,
+}
+
+/// Vehicle kinematics.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleConfig {
+    /// Surge speed through the water, m/s.
+    pub surge_m_s: f64,
+    /// Largest turn rate, degrees per second.
+    pub max_turn_rate_deg_s: f64,
+    /// Heading controller gain: commanded turn rate per radian of heading error, 1/s.
+    pub heading_gain_per_s: f64,
+    /// Altitude above the seabed, metres.
+    pub altitude_m: f64,
+}
+
+/// Navigation error: a first-order Gauss-Markov position error per axis.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NavigationConfig {
+    /// Stationary standard deviation of the position error per axis, metres (the bound
+    /// that USBL fixes keep the DVL-INS drift within).
+    pub position_sigma_m: f64,
+    /// Correlation time of the error, seconds (how slowly it wanders).
+    pub correlation_time_s: f64,
+    /// Constant heading bias of the estimate, degrees.
+    #[serde(default)]
+    pub heading_bias_deg: f64,
+}
+
+/// Camera geometry and timing.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraConfig {
+    /// Horizontal (athwartships) field of view, degrees.
+    pub hfov_deg: f64,
+    /// Vertical (fore-aft) field of view, degrees.
+    pub vfov_deg: f64,
+    /// One image is taken every this many seconds (inspection imagery).
+    pub capture_period_s: f64,
+    /// The classifier needs this long per image; it always takes the latest image.
+    pub processing_period_s: f64,
+}
+
+/// Detector defaults.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DetectorModelConfig {
+    /// Paper-style cable recall per image (0.133 in the trial); converted to a per-tile
+    /// false-negative rate. Give this or `cable_fn_per_tile`.
+    pub cable_recall_per_image: Option<f64>,
+    /// Per-tile false-negative rate on tiles with visible cable.
+    pub cable_fn_per_tile: Option<f64>,
+}
+
+/// Tracker parameters (the paper's unless stated).
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackerParams {
+    /// Look-ahead `L_wp`, metres.
+    pub look_ahead_m: f64,
+    /// Smallest zig-zag angle, degrees.
+    pub beta_min_deg: f64,
+    /// Largest zig-zag angle, degrees.
+    pub beta_max_deg: f64,
+    /// Return threshold beyond the envelope, metres.
+    pub return_threshold_m: f64,
+    /// Envelope floor `sigma_min`, metres.
+    pub sigma_min_m: f64,
+    /// Envelope ceiling `sigma_max`, metres.
+    pub sigma_max_m: f64,
+    /// Observation position uncertainty, metres (standard deviation).
+    pub observation_sigma_m: f64,
+    /// Consecutive filter distance `d_obs`, metres.
+    pub d_obs_m: f64,
+    /// Consecutive filter count `N_obs`.
+    pub n_obs: usize,
+}
+
+/// Which surveys to run.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurveyConfig {
+    /// Direction of the initial survey along `x_c`.
+    pub direction: Direction,
+    /// Run the follow-up survey back along the route.
+    pub follow_up: bool,
+}
+
+/// A survey direction along `x_c`.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// Towards increasing `x_c`.
+    Increasing,
+    /// Towards decreasing `x_c`.
+    Decreasing,
+}
+
+/// The lawnmower baseline.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LawnmowerConfig {
+    /// Run it.
+    pub enabled: bool,
+    /// Track spacing as a fraction of the footprint width (1.0: edge to edge).
+    pub swath_fraction: f64,
+}
+
+/// Metric settings.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MetricsConfig {
+    /// Number `N` of evenly spaced true-cable points (the paper: 100).
+    pub inspection_points: usize,
+}
+
+impl Default for MetricsConfig {
+    fn default() -> Self {
+        Self {
+            inspection_points: 100,
+        }
+    }
+}
+
+/// Output settings.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Trajectory CSV/SVG sampling period, seconds.
+    pub trajectory_period_s: f64,
+}
+
+impl Default for OutputConfig {
+    fn default() -> Self {
+        Self {
+            trajectory_period_s: 1.0,
+        }
+    }
+}
+
+/// A scenario that could not be read.
+#[derive(Debug)]
+pub enum ScenarioError {
+    /// TOML syntax or schema error (the message names the field).
+    Parse(String),
+    /// A value out of range.
+    Invalid(String),
+}
+
+impl std::fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Parse(m) => write!(f, "scenario does not parse: {m}"),
+            Self::Invalid(m) => write!(f, "invalid scenario: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+fn check(ok: bool, what: &str) -> Result<(), ScenarioError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ScenarioError::Invalid(what.to_string()))
+    }
+}
+
+fn is_prob(p: f64) -> bool {
+    (0.0..=1.0).contains(&p)
+}
+
+impl Scenario {
+    /// Parses and validates a scenario.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] with toml's message (which names the offending key and
+    /// line) for syntax, type and unknown-field errors; [`ScenarioError::Invalid`] naming
+    /// the field for values out of range.
+    pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The embedded field trial.
+    ///
+    /// # Errors
+    /// Only if the embedded file were broken (a test guards against that).
+    pub fn field_trial() -> Result<Self, ScenarioError> {
+        Self::from_toml(FIELD_TRIAL_TOML)
+    }
+
+    fn validate(&self) -> Result<(), ScenarioError> {
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        check(pos(self.sim.dt_s), "sim.dt_s must be > 0")?;
+        check(
+            pos(self.sim.max_time_factor),
+            "sim.max_time_factor must be > 0",
+        )?;
+        let c = &self.cable;
+        check(
+            c.start_ne_m.iter().all(|v| v.is_finite()) && c.heading_deg.is_finite(),
+            "cable.start_ne_m and cable.heading_deg must be finite",
+        )?;
+        check(pos(c.length_m), "cable.length_m must be > 0")?;
+        check(
+            pos(c.sample_spacing_m) && c.sample_spacing_m <= c.length_m,
+            "cable.sample_spacing_m must be > 0 and at most cable.length_m",
+        )?;
+        check(
+            c.length_m / c.sample_spacing_m <= 5.0e6,
+            "cable.length_m / cable.sample_spacing_m must be at most 5e6",
+        )?;
+        for m in c.meander.iter().chain(self.prior.meander.iter()) {
+            check(
+                m.amplitude_m.is_finite() && pos(m.wavelength_m) && m.phase_deg.is_finite(),
+                "meander: amplitude_m and phase_deg finite, wavelength_m > 0",
+            )?;
+        }
+        for b in &c.buried {
+            check(
+                b.from_m.is_finite() && b.to_m.is_finite() && b.from_m < b.to_m,
+                "cable.buried: from_m < to_m, both finite",
+            )?;
+        }
+        check(
+            pos(c.wet_weight_n_per_m)
+                && pos(c.mu_normal)
+                && c.mu_axial.is_finite()
+                && c.mu_axial >= 0.0
+                && pos(c.lay_tension_n)
+                && pos(c.mbl_n),
+            "cable: wet_weight_n_per_m, mu_normal, lay_tension_n, mbl_n > 0; mu_axial >= 0",
+        )?;
+        check(
+            self.prior.lateral_offset_m.is_finite() && self.prior.rotation_deg.is_finite(),
+            "prior.lateral_offset_m and prior.rotation_deg must be finite",
+        )?;
+        check(
+            (2..=1_000_000).contains(&self.prior.nodes),
+            "prior.nodes must be in 2..=1000000",
+        )?;
+        check(
+            !self.substrate.is_empty(),
+            "at least one [[substrate]] (the background) is needed",
+        )?;
+        for (i, s) in self.substrate.iter().enumerate() {
+            let name = &s.name;
+            check(
+                s.fp_per_image.is_some() != s.fp_per_tile.is_some(),
+                &format!("substrate '{name}': give exactly one of fp_per_image, fp_per_tile"),
+            )?;
+            let fp = s.fp_per_image.or(s.fp_per_tile).unwrap_or(f64::NAN);
+            check(
+                is_prob(fp),
+                &format!("substrate '{name}': false-positive rate must be in [0, 1]"),
+            )?;
+            check(
+                s.fn_per_tile.is_none_or(is_prob),
+                &format!("substrate '{name}': fn_per_tile must be in [0, 1]"),
+            )?;
+            let has_region = s.along_m.is_some() || s.across_m.is_some() || s.polygon.is_some();
+            if i == 0 {
+                check(
+                    !has_region,
+                    &format!(
+                        "substrate '{name}': the first substrate is the background and takes no region"
+                    ),
+                )?;
+            } else {
+                check(
+                    has_region,
+                    &format!("substrate '{name}': give along_m/across_m or polygon"),
+                )?;
+                check(
+                    !(s.polygon.is_some() && (s.along_m.is_some() || s.across_m.is_some())),
+                    &format!("substrate '{name}': polygon excludes along_m/across_m"),
+                )?;
+                for r in s.along_m.iter().chain(s.across_m.iter()) {
+                    check(
+                        r[0].is_finite() && r[1].is_finite() && r[0] < r[1],
+                        &format!("substrate '{name}': ranges need from < to, finite"),
+                    )?;
+                }
+                if let Some(p) = &s.polygon {
+                    check(
+                        p.len() >= 3 && p.iter().flatten().all(|v| v.is_finite()),
+                        &format!("substrate '{name}': polygon needs >= 3 finite points"),
+                    )?;
+                }
+            }
+        }
+        for f in &self.feature {
+            check(
+                f.points.len() >= 2 && f.points.iter().flatten().all(|v| v.is_finite()),
+                &format!("feature '{}': points needs >= 2 finite points", f.name),
+            )?;
+            check(
+                is_prob(f.tile_detect_probability),
+                &format!("feature '{}': tile_detect_probability in [0, 1]", f.name),
+            )?;
+        }
+        let cur = &self.current;
+        check(
+            cur.speed_m_s.is_finite()
+                && cur.direction_deg.is_finite()
+                && cur.variation_m_s.is_finite()
+                && cur.variation_period_s.is_finite()
+                && cur.variation_period_s >= 0.0,
+            "current: finite values, variation_period_s >= 0",
+        )?;
+        let v = &self.vehicle;
+        check(
+            pos(v.surge_m_s) && pos(v.max_turn_rate_deg_s) && pos(v.heading_gain_per_s),
+            "vehicle: surge_m_s, max_turn_rate_deg_s, heading_gain_per_s > 0",
+        )?;
+        check(
+            (cur.speed_m_s.abs() + cur.variation_m_s.abs()) < v.surge_m_s,
+            "current: speed + variation must stay below vehicle.surge_m_s",
+        )?;
+        check(pos(v.altitude_m), "vehicle.altitude_m must be > 0")?;
+        let n = &self.navigation;
+        check(
+            n.position_sigma_m.is_finite() && n.position_sigma_m >= 0.0,
+            "navigation.position_sigma_m must be >= 0",
+        )?;
+        check(
+            pos(n.correlation_time_s),
+            "navigation.correlation_time_s must be > 0",
+        )?;
+        check(
+            n.heading_bias_deg.is_finite(),
+            "navigation.heading_bias_deg must be finite",
+        )?;
+        let cam = &self.camera;
+        check(
+            cam.hfov_deg > 0.0
+                && cam.hfov_deg < 180.0
+                && cam.vfov_deg > 0.0
+                && cam.vfov_deg < 180.0,
+            "camera.hfov_deg and camera.vfov_deg must be in (0, 180)",
+        )?;
+        check(
+            pos(cam.capture_period_s) && pos(cam.processing_period_s),
+            "camera.capture_period_s and camera.processing_period_s must be > 0",
+        )?;
+        let d = &self.detector;
+        check(
+            d.cable_recall_per_image.is_some() != d.cable_fn_per_tile.is_some(),
+            "detector: give exactly one of cable_recall_per_image, cable_fn_per_tile",
+        )?;
+        check(
+            d.cable_recall_per_image.is_none_or(is_prob) && d.cable_fn_per_tile.is_none_or(is_prob),
+            "detector: rates must be in [0, 1]",
+        )?;
+        let t = &self.tracker;
+        check(pos(t.look_ahead_m), "tracker.look_ahead_m must be > 0")?;
+        check(
+            t.beta_min_deg > 0.0 && t.beta_min_deg <= t.beta_max_deg && t.beta_max_deg < 90.0,
+            "tracker: 0 < beta_min_deg <= beta_max_deg < 90",
+        )?;
+        check(
+            t.return_threshold_m.is_finite() && t.return_threshold_m >= 0.0,
+            "tracker.return_threshold_m must be >= 0",
+        )?;
+        check(
+            pos(t.sigma_min_m) && t.sigma_min_m <= t.sigma_max_m && t.sigma_max_m.is_finite(),
+            "tracker: 0 < sigma_min_m <= sigma_max_m",
+        )?;
+        check(
+            pos(t.observation_sigma_m) && pos(t.d_obs_m) && t.n_obs >= 1,
+            "tracker: observation_sigma_m, d_obs_m > 0, n_obs >= 1",
+        )?;
+        check(
+            pos(self.lawnmower.swath_fraction) && self.lawnmower.swath_fraction <= 2.0,
+            "lawnmower.swath_fraction must be in (0, 2]",
+        )?;
+        check(
+            (1..=1_000_000).contains(&self.metrics.inspection_points),
+            "metrics.inspection_points must be in 1..=1000000",
+        )?;
+        check(
+            pos(self.output.trajectory_period_s),
+            "output.trajectory_period_s must be > 0",
+        )?;
+        Ok(())
+    }
+}

@@ -1,0 +1,432 @@
+//! The simulated world: the true cable (with buried intervals), the prior route handed to
+//! the vehicle, seabed substrates, linear features and the current.
+//!
+//! Everything is in the NED world frame (x north, y east). The scenario describes geometry
+//! in *site coordinates* (`along` the cable's nominal heading from its start, `across` to
+//! the right of it); [`SiteFrame`] converts. The true cable is a polyline sampled on an
+//! even grid of `along` values, so its vertices have increasing `along`: that gives a
+//! binary-search lookup of the cable near any point without a spatial index, for a 100 km
+//! cable as for a 120 m one.
+
+use nalgebra::Point2;
+
+use crate::scenario::{MeanderConfig, Scenario};
+
+/// Site coordinates <-> world (NED) coordinates.
+#[derive(Clone, Copy, Debug)]
+pub struct SiteFrame {
+    origin: Point2<f64>,
+    cos_h: f64,
+    sin_h: f64,
+}
+
+impl SiteFrame {
+    /// A site frame at `origin` with its `along` axis at `heading_rad` from north.
+    pub fn new(origin: Point2<f64>, heading_rad: f64) -> Self {
+        Self {
+            origin,
+            cos_h: heading_rad.cos(),
+            sin_h: heading_rad.sin(),
+        }
+    }
+
+    /// Site `(along, across)` to world.
+    pub fn to_world(&self, along_m: f64, across_m: f64) -> Point2<f64> {
+        // `across` is the along axis turned +90 degrees (towards east for a northbound line).
+        Point2::new(
+            self.origin.x + along_m * self.cos_h - across_m * self.sin_h,
+            self.origin.y + along_m * self.sin_h + across_m * self.cos_h,
+        )
+    }
+
+    /// World to site `(along, across)`.
+    pub fn to_site(&self, p: &Point2<f64>) -> (f64, f64) {
+        let dn = p.x - self.origin.x;
+        let de = p.y - self.origin.y;
+        (
+            dn * self.cos_h + de * self.sin_h,
+            -dn * self.sin_h + de * self.cos_h,
+        )
+    }
+}
+
+/// Where a substrate applies.
+#[derive(Clone, Debug)]
+pub enum Region {
+    /// Everywhere (the background).
+    Everywhere,
+    /// A rectangle in site coordinates.
+    Band {
+        /// `[from, to]` along.
+        along: [f64; 2],
+        /// `[from, to]` across.
+        across: [f64; 2],
+    },
+    /// A polygon in site coordinates.
+    Polygon(Vec<[f64; 2]>),
+}
+
+impl Region {
+    fn contains(&self, along: f64, across: f64) -> bool {
+        match self {
+            Self::Everywhere => true,
+            Self::Band {
+                along: a,
+                across: c,
+            } => (a[0]..=a[1]).contains(&along) && (c[0]..=c[1]).contains(&across),
+            Self::Polygon(p) => point_in_polygon(p, along, across),
+        }
+    }
+}
+
+/// Even-odd ray casting.
+fn point_in_polygon(poly: &[[f64; 2]], x: f64, y: f64) -> bool {
+    let mut inside = false;
+    let mut prev = match poly.last() {
+        Some(p) => *p,
+        None => return false,
+    };
+    for &cur in poly {
+        let ([xi, yi], [xj, yj]) = (cur, prev);
+        if (yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        prev = cur;
+    }
+    inside
+}
+
+/// A substrate with its per-tile classifier error rates.
+#[derive(Clone, Debug)]
+pub struct Substrate {
+    /// Name.
+    pub name: String,
+    /// Per-tile false-positive rate.
+    pub fp_per_tile: f64,
+    /// Per-tile false-negative rate on tiles with visible cable.
+    pub fn_per_tile: f64,
+    /// Where it is.
+    pub region: Region,
+}
+
+/// A line segment in world coordinates.
+#[derive(Clone, Copy, Debug)]
+pub struct Segment {
+    /// Start.
+    pub a: Point2<f64>,
+    /// End.
+    pub b: Point2<f64>,
+}
+
+/// A linear seabed feature.
+#[derive(Clone, Debug)]
+pub struct Feature {
+    /// Name.
+    pub name: String,
+    /// Its segments, world.
+    pub segments: Vec<Segment>,
+    /// Per-tile detection probability where it crosses a tile.
+    pub tile_detect_probability: f64,
+    /// Bounding box (min, max), world.
+    pub bbox: (Point2<f64>, Point2<f64>),
+}
+
+/// The true cable.
+#[derive(Clone, Debug)]
+pub struct TrueCable {
+    /// Vertices, world.
+    pub vertices: Vec<Point2<f64>>,
+    /// Site `along` of each vertex (increasing).
+    pub along_m: Vec<f64>,
+    /// Arc length at each vertex from the start.
+    pub arc_m: Vec<f64>,
+    /// Whether segment `i` (vertex `i` to `i + 1`) is exposed (not buried).
+    pub visible: Vec<bool>,
+    /// Buried intervals of arc length.
+    pub buried: Vec<[f64; 2]>,
+}
+
+impl TrueCable {
+    /// Total arc length, metres.
+    pub fn length_m(&self) -> f64 {
+        self.arc_m.last().copied().unwrap_or(0.0)
+    }
+
+    /// Whether the point at arc length `s` is buried.
+    pub fn is_buried(&self, arc_m: f64) -> bool {
+        self.buried.iter().any(|b| arc_m >= b[0] && arc_m <= b[1])
+    }
+
+    /// The point at arc length `s` (clamped to the cable).
+    pub fn point_at_arc(&self, arc_m: f64) -> Point2<f64> {
+        let i = self.arc_m.partition_point(|&s| s < arc_m);
+        match (
+            i.checked_sub(1)
+                .and_then(|j| self.arc_m.get(j).zip(self.vertices.get(j))),
+            self.arc_m.get(i).zip(self.vertices.get(i)),
+        ) {
+            (Some((&s0, p0)), Some((&s1, p1))) if s1 > s0 => {
+                let t = (arc_m - s0) / (s1 - s0);
+                p0 + (p1 - p0) * t
+            }
+            (_, Some((_, p))) => *p,
+            (Some((_, p)), None) => *p,
+            (None, None) => Point2::origin(),
+        }
+    }
+
+    /// Index range of segments whose start vertex lies within `[lo, hi]` of site `along`,
+    /// widened by one on each side.
+    pub fn segments_near(&self, lo_along: f64, hi_along: f64) -> std::ops::Range<usize> {
+        let start = self
+            .along_m
+            .partition_point(|&a| a < lo_along)
+            .saturating_sub(1);
+        let end = self.along_m.partition_point(|&a| a <= hi_along);
+        let n_seg = self.vertices.len().saturating_sub(1);
+        start.min(n_seg)..end.min(n_seg)
+    }
+
+    /// Segment `i`, world, with its visibility.
+    pub fn segment(&self, i: usize) -> Option<(Segment, bool)> {
+        Some((
+            Segment {
+                a: *self.vertices.get(i)?,
+                b: *self.vertices.get(i + 1)?,
+            },
+            *self.visible.get(i)?,
+        ))
+    }
+}
+
+/// The world of one scenario.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// Site frame.
+    pub site: SiteFrame,
+    /// True cable.
+    pub cable: TrueCable,
+    /// Prior route points, world, in order of increasing node index.
+    pub prior: Vec<Point2<f64>>,
+    /// Substrates; the first is the background, later ones override earlier ones.
+    pub substrates: Vec<Substrate>,
+    /// Linear features.
+    pub features: Vec<Feature>,
+    /// Mean current (north, east), m/s.
+    current_mean: [f64; 2],
+    current_variation: f64,
+    current_period_s: f64,
+    current_dir: [f64; 2],
+}
+
+fn meander(terms: &[MeanderConfig], along: f64) -> f64 {
+    terms
+        .iter()
+        .map(|m| {
+            m.amplitude_m
+                * (std::f64::consts::TAU * along / m.wavelength_m + m.phase_deg.to_radians()).sin()
+        })
+        .sum()
+}
+
+impl World {
+    /// Builds the world; `rates` are the per-tile `(fp, fn)` of each substrate (from
+    /// `detector::derive_rates`).
+    pub fn new(s: &Scenario, rates: &[(f64, f64)]) -> Self {
+        let c = &s.cable;
+        let site = SiteFrame::new(
+            Point2::new(c.start_ne_m[0], c.start_ne_m[1]),
+            c.heading_deg.to_radians(),
+        );
+        let steps = (c.length_m / c.sample_spacing_m).ceil().max(1.0) as usize;
+        let grid: Vec<f64> = (0..=steps)
+            .map(|k| (k as f64 * c.length_m / steps as f64).min(c.length_m))
+            .collect();
+        let site_pts: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
+        // Arc length on the grid, then insert exact vertices at the buried boundaries so
+        // that each segment is wholly buried or wholly exposed.
+        let mut arc = Vec::with_capacity(site_pts.len());
+        let mut acc = 0.0;
+        let mut prev: Option<(f64, f64)> = None;
+        for &(a, y) in &site_pts {
+            if let Some((pa, py)) = prev {
+                acc += ((a - pa).powi(2) + (y - py).powi(2)).sqrt();
+            }
+            arc.push(acc);
+            prev = Some((a, y));
+        }
+        let buried: Vec<[f64; 2]> = c.buried.iter().map(|b| [b.from_m, b.to_m]).collect();
+        let mut cuts: Vec<f64> = buried
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|&s| s > 0.0 && s < acc)
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        let mut verts: Vec<(f64, f64, f64)> = Vec::with_capacity(site_pts.len() + cuts.len());
+        let mut cut_iter = cuts.iter().peekable();
+        for (i, (&(a, y), &s)) in site_pts.iter().zip(arc.iter()).enumerate() {
+            if i > 0
+                && let (Some(&(pa, py)), Some(&ps)) = (site_pts.get(i - 1), arc.get(i - 1))
+            {
+                while let Some(&&cs) = cut_iter.peek() {
+                    if cs >= s {
+                        break;
+                    }
+                    if cs > ps {
+                        let t = (cs - ps) / (s - ps);
+                        verts.push((pa + t * (a - pa), py + t * (y - py), cs));
+                    }
+                    cut_iter.next();
+                }
+            }
+            verts.push((a, y, s));
+        }
+        verts.dedup_by(|b, a| (b.2 - a.2).abs() < 1e-12);
+        let vertices: Vec<Point2<f64>> = verts.iter().map(|v| site.to_world(v.0, v.1)).collect();
+        let along_m: Vec<f64> = verts.iter().map(|v| v.0).collect();
+        let arc_m: Vec<f64> = verts.iter().map(|v| v.2).collect();
+        let visible: Vec<bool> = verts
+            .windows(2)
+            .map(|w| match w {
+                [p, q] => {
+                    let mid = 0.5 * (p.2 + q.2);
+                    !buried.iter().any(|b| mid > b[0] && mid < b[1])
+                }
+                _ => true,
+            })
+            .collect();
+        let cable = TrueCable {
+            vertices,
+            along_m,
+            arc_m,
+            visible,
+            buried,
+        };
+
+        // The prior: the true line displaced laterally, distorted, rotated about the middle.
+        let p = &s.prior;
+        let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
+        let mid = 0.5 * c.length_m;
+        let prior = site_pts
+            .iter()
+            .map(|&(a, y)| {
+                let across = y + p.lateral_offset_m + meander(&p.meander, a);
+                // Rotation clockwise seen from above in site coordinates (along, across)
+                // is the NED rotation towards +across.
+                let (da, dc) = (a - mid, across);
+                site.to_world(mid + rc * da - rs * dc, rs * da + rc * dc)
+            })
+            .collect();
+
+        let substrates = s
+            .substrate
+            .iter()
+            .zip(rates.iter())
+            .map(|(sc, &(fp, fn_))| Substrate {
+                name: sc.name.clone(),
+                fp_per_tile: fp,
+                fn_per_tile: fn_,
+                region: if let Some(poly) = &sc.polygon {
+                    Region::Polygon(poly.clone())
+                } else if sc.along_m.is_some() || sc.across_m.is_some() {
+                    Region::Band {
+                        along: sc.along_m.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]),
+                        across: sc.across_m.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]),
+                    }
+                } else {
+                    Region::Everywhere
+                },
+            })
+            .collect();
+
+        let features = s
+            .feature
+            .iter()
+            .map(|f| {
+                let pts: Vec<Point2<f64>> =
+                    f.points.iter().map(|p| site.to_world(p[0], p[1])).collect();
+                let segments = pts.windows(2).filter_map(|w| match w {
+                    [a, b] => Some(Segment { a: *a, b: *b }),
+                    _ => None,
+                });
+                let min = pts
+                    .iter()
+                    .fold(Point2::new(f64::INFINITY, f64::INFINITY), |m, p| {
+                        Point2::new(m.x.min(p.x), m.y.min(p.y))
+                    });
+                let max = pts
+                    .iter()
+                    .fold(Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY), |m, p| {
+                        Point2::new(m.x.max(p.x), m.y.max(p.y))
+                    });
+                Feature {
+                    name: f.name.clone(),
+                    segments: segments.collect(),
+                    tile_detect_probability: f.tile_detect_probability,
+                    bbox: (min, max),
+                }
+            })
+            .collect();
+
+        let cur = &s.current;
+        let (ds, dc) = cur.direction_deg.to_radians().sin_cos();
+        World {
+            site,
+            cable,
+            prior,
+            substrates,
+            features,
+            current_mean: [cur.speed_m_s * dc, cur.speed_m_s * ds],
+            current_variation: cur.variation_m_s,
+            current_period_s: cur.variation_period_s,
+            current_dir: [dc, ds],
+        }
+    }
+
+    /// The current (north, east) at time `t`, m/s: the mean plus a slow sinusoidal change
+    /// of its speed along the same direction.
+    pub fn current_m_s(&self, time_s: f64) -> [f64; 2] {
+        let extra = if self.current_period_s > 0.0 {
+            self.current_variation * (std::f64::consts::TAU * time_s / self.current_period_s).sin()
+        } else {
+            0.0
+        };
+        [
+            self.current_mean[0] + extra * self.current_dir[0],
+            self.current_mean[1] + extra * self.current_dir[1],
+        ]
+    }
+
+    /// Index of the substrate at a world point (the last listed one whose region holds it).
+    pub fn substrate_at(&self, p: &Point2<f64>) -> usize {
+        let (a, c) = self.site.to_site(p);
+        self.substrates
+            .iter()
+            .rposition(|s| s.region.contains(a, c))
+            .unwrap_or(0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polygon_contains() {
+        let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert!(point_in_polygon(&sq, 0.5, 0.5));
+        assert!(!point_in_polygon(&sq, 1.5, 0.5));
+    }
+
+    #[test]
+    fn site_round_trip() {
+        let f = SiteFrame::new(Point2::new(10.0, -5.0), 1.0);
+        let w = f.to_world(3.0, -2.0);
+        let (a, c) = f.to_site(&w);
+        assert!((a - 3.0).abs() < 1e-12 && (c + 2.0).abs() < 1e-12);
+        // Across is to the right of the heading: heading north, right is east.
+        let g = SiteFrame::new(Point2::origin(), 0.0);
+        assert!((g.to_world(0.0, 1.0).y - 1.0).abs() < 1e-12);
+    }
+}
