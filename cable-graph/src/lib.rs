@@ -12,6 +12,7 @@
 //! * [`solver`]: the Gauss-Newton / Levenberg-Marquardt loop and its settings.
 //! * [`report`]: what a solve did and why it stopped.
 //! * [`workspace`]: caller-provided storage.
+//! * [`route`]: layer 2, the cable route map (filter, association, envelope, queries).
 //! * [`bench_problem`]: the standard benchmark chain.
 //! * [`error`]: the crate's error type.
 
@@ -22,6 +23,7 @@ pub mod factors;
 pub mod kernel;
 pub mod problem;
 pub mod report;
+pub mod route;
 pub mod solver;
 mod sym2;
 pub mod workspace;
@@ -33,4 +35,8 @@ pub use kernel::{Kernel, RobustHessian};
 pub use problem::ChainProblem;
 pub use report::{Criterion, Report, Termination};
 pub use solver::{Method, Solver, SolverConfig};
+pub use route::{
+    AnchorCorrelation, FactorSlot, FilterOutcome, NodeSlot, ObservationSlot, RouteBuffers,
+    RouteError, RouteMap, RouteMapConfig, RouteNode, RouteSlices, RouteStorage, SolveReport,
+};
 pub use workspace::{FixedWorkspace, NodeScratch, Workspace};

@@ -1,0 +1,245 @@
+//! The route map's validated configuration.
+
+use catenary::SigmaLimits;
+
+use super::error::{ConfigField, RouteError};
+use crate::Kernel;
+
+/// How the per-node anchors towards the prior share the prior's uncertainty `sigma_anchor`.
+///
+/// The prior route's error is mostly a lay offset: it is strongly correlated along the route,
+/// not independent from node to node. `n` independent anchors of `sigma_anchor` each would
+/// claim that the mean offset of the route is known to `sigma_anchor / sqrt(n)` (1.4 m for the
+/// trial's 100 nodes and 14.14 m), which contradicts the `sigma_max` envelope, and on the
+/// trial's geometry they hold a 7.5 m-offset route at about 40 % of the way to a 3 m
+/// observation run (the paper's map moved all the way). See the module docs of
+/// [`route`](super) for the numbers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum AnchorCorrelation {
+    /// Every node's anchor has information `1 / sigma_anchor^2`: the literal reading.
+    Independent,
+    /// The nodes within one catenary length `L` (the along-route distance at which the
+    /// envelope reaches `sigma_max`, or the table's length if it never does) share one
+    /// `sigma_anchor` measurement: per-node information `1 / (m sigma_anchor^2)` with
+    /// `m = clamp(round(L / spacing), 1, n)`. A route shorter than `L` then carries about the
+    /// information of one `sigma_max` fix, a longer one one fix per catenary length.
+    #[default]
+    CatenaryLength,
+}
+
+/// Validated settings of a [`RouteMap`](super::RouteMap).
+///
+/// Build with [`RouteMapConfig::try_new`] (or [`RouteMapConfig::paper_trial`]) and refine with
+/// the `with_*` methods, each of which validates its argument.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RouteMapConfig {
+    observation_sigma_m: f64,
+    d_obs_m: f64,
+    n_obs: usize,
+    kernel: Kernel,
+    max_iterations: u32,
+    limits: SigmaLimits,
+    anchor_sigma_m: f64,
+    anchor_correlation: AnchorCorrelation,
+    along_sigma_m: f64,
+}
+
+impl RouteMapConfig {
+    /// A configuration with the given observation standard deviation, consecutive-filter
+    /// distance `d_obs` and count `N_obs`, and envelope limits; the rest at their defaults:
+    /// Cauchy kernel with scale 1 (whitened units), 50 solver iterations, anchors of
+    /// `sigma_max` shared over a catenary length, along-track shape sigma 0.01 m.
+    ///
+    /// ```
+    /// use cable_graph::RouteMapConfig;
+    /// use catenary::SigmaLimits;
+    /// let config = RouteMapConfig::try_new(3.0, 2.0, 3, SigmaLimits::PAPER_TRIAL)?;
+    /// assert_eq!(config, RouteMapConfig::paper_trial());
+    /// # Ok::<(), cable_graph::RouteError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidConfig`] for a non-finite or non-positive sigma or `d_obs`,
+    /// `N_obs < 2` (an isolated detection must never be accepted), or an infinite
+    /// `sigma_max` (it is the anchor's default standard deviation).
+    pub fn try_new(
+        observation_sigma_m: f64,
+        d_obs_m: f64,
+        n_obs: usize,
+        limits: SigmaLimits,
+    ) -> Result<Self, RouteError> {
+        positive(observation_sigma_m, ConfigField::ObservationSigma)?;
+        positive(d_obs_m, ConfigField::DObs)?;
+        if n_obs < 2 {
+            return Err(RouteError::InvalidConfig(ConfigField::NObs));
+        }
+        positive(limits.max_m(), ConfigField::SigmaMax)?;
+        Ok(Self {
+            observation_sigma_m,
+            d_obs_m,
+            n_obs,
+            kernel: Kernel::Cauchy { c: 1.0 },
+            max_iterations: 50,
+            limits,
+            anchor_sigma_m: limits.max_m(),
+            anchor_correlation: AnchorCorrelation::CatenaryLength,
+            along_sigma_m: 0.01,
+        })
+    }
+
+    /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`,
+    /// `sigma_min = 3 m`, `sigma_max = 14.14 m`, Cauchy scale 1, anchors of `sigma_max`.
+    ///
+    /// ```
+    /// use cable_graph::RouteMapConfig;
+    /// let config = RouteMapConfig::paper_trial();
+    /// assert_eq!(config.n_obs(), 3);
+    /// assert_eq!(config.anchor_sigma_m(), 14.14);
+    /// ```
+    #[must_use]
+    pub fn paper_trial() -> Self {
+        Self {
+            observation_sigma_m: 3.0,
+            d_obs_m: 2.0,
+            n_obs: 3,
+            kernel: Kernel::Cauchy { c: 1.0 },
+            max_iterations: 50,
+            limits: SigmaLimits::PAPER_TRIAL,
+            anchor_sigma_m: SigmaLimits::PAPER_TRIAL.max_m(),
+            anchor_correlation: AnchorCorrelation::CatenaryLength,
+            along_sigma_m: 0.01,
+        }
+    }
+
+    /// The same with another robust kernel on observation factors.
+    ///
+    /// ```
+    /// use cable_graph::{Kernel, RouteMapConfig};
+    /// let config = RouteMapConfig::paper_trial().with_kernel(Kernel::Huber { c: 1.345 })?;
+    /// assert_eq!(config.kernel(), Kernel::Huber { c: 1.345 });
+    /// assert!(RouteMapConfig::paper_trial().with_kernel(Kernel::Cauchy { c: 0.0 }).is_err());
+    /// # Ok::<(), cable_graph::RouteError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidConfig`] for a scale that is not finite and positive.
+    pub fn with_kernel(self, kernel: Kernel) -> Result<Self, RouteError> {
+        if !kernel.is_valid() {
+            return Err(RouteError::InvalidConfig(ConfigField::KernelScale));
+        }
+        Ok(Self { kernel, ..self })
+    }
+
+    /// The same with another solver iteration limit (at least 1).
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidConfig`] for 0.
+    pub fn with_max_iterations(self, max_iterations: u32) -> Result<Self, RouteError> {
+        if max_iterations == 0 {
+            return Err(RouteError::InvalidConfig(ConfigField::MaxIterations));
+        }
+        Ok(Self {
+            max_iterations,
+            ..self
+        })
+    }
+
+    /// The same with another anchor standard deviation and sharing rule.
+    ///
+    /// ```
+    /// use cable_graph::{AnchorCorrelation, RouteMapConfig};
+    /// let literal = RouteMapConfig::paper_trial()
+    ///     .with_anchor(14.14, AnchorCorrelation::Independent)?;
+    /// assert_eq!(literal.anchor_correlation(), AnchorCorrelation::Independent);
+    /// # Ok::<(), cable_graph::RouteError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidConfig`] for a sigma that is not finite and positive.
+    pub fn with_anchor(
+        self,
+        anchor_sigma_m: f64,
+        correlation: AnchorCorrelation,
+    ) -> Result<Self, RouteError> {
+        positive(anchor_sigma_m, ConfigField::AnchorSigma)?;
+        Ok(Self {
+            anchor_sigma_m,
+            anchor_correlation: correlation,
+            ..self
+        })
+    }
+
+    /// The same with another along-track standard deviation of the shape factors.
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidConfig`] for a sigma that is not finite and positive.
+    pub fn with_along_sigma_m(self, along_sigma_m: f64) -> Result<Self, RouteError> {
+        positive(along_sigma_m, ConfigField::AlongSigma)?;
+        Ok(Self {
+            along_sigma_m,
+            ..self
+        })
+    }
+
+    /// Observation position standard deviation (both axes), m.
+    #[must_use]
+    pub fn observation_sigma_m(&self) -> f64 {
+        self.observation_sigma_m
+    }
+
+    /// `d_obs`: the largest distance between consecutive observations of one run, m.
+    #[must_use]
+    pub fn d_obs_m(&self) -> f64 {
+        self.d_obs_m
+    }
+
+    /// `N_obs`: the number of consecutive observations that makes a run accepted.
+    #[must_use]
+    pub fn n_obs(&self) -> usize {
+        self.n_obs
+    }
+
+    /// The robust kernel on observation factors.
+    #[must_use]
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// The solver's iteration limit.
+    #[must_use]
+    pub fn max_iterations(&self) -> u32 {
+        self.max_iterations
+    }
+
+    /// The envelope limits `[sigma_min, sigma_max]`.
+    #[must_use]
+    pub fn limits(&self) -> SigmaLimits {
+        self.limits
+    }
+
+    /// The anchor standard deviation (default `sigma_max`), m.
+    #[must_use]
+    pub fn anchor_sigma_m(&self) -> f64 {
+        self.anchor_sigma_m
+    }
+
+    /// How the anchors share [`Self::anchor_sigma_m`].
+    #[must_use]
+    pub fn anchor_correlation(&self) -> AnchorCorrelation {
+        self.anchor_correlation
+    }
+
+    /// Along-track standard deviation of a shape factor, m.
+    #[must_use]
+    pub fn along_sigma_m(&self) -> f64 {
+        self.along_sigma_m
+    }
+}
+
+fn positive(value: f64, field: ConfigField) -> Result<(), RouteError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(RouteError::InvalidConfig(field))
+    }
+}

@@ -1,0 +1,664 @@
+//! The route map: prior nodes, the consecutive-observation filter, association, the robust
+//! solve and the queries the tracker needs.
+
+use cable_frame::{CablePoint, SurveyInterval};
+use catenary::Envelope;
+use nalgebra::{Matrix2, Vector2};
+
+use super::association::associate;
+use super::config::{AnchorCorrelation, RouteMapConfig};
+use super::error::{Capacity, RouteError};
+use super::grid::Grid;
+use super::nearest;
+use super::outcome::{FilterOutcome, RouteNode, SolveReport};
+use super::storage::{FactorSlot, NodeSlot, ObservationSlot, RouteStorage};
+use crate::{
+    Between, ChainProblem, Kernel, Solver, SolverConfig, Unary, Workspace, marginal_covariances,
+};
+
+/// Relative tolerance on the prior's even spacing.
+const SPACING_TOLERANCE: f64 = 1e-6;
+
+/// The run the filter is currently building.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Run {
+    /// Index of its first observation slot (its slots are sorted by `x_c`).
+    start: usize,
+    /// Observations in it.
+    len: usize,
+    /// Whether it reached `N_obs`.
+    accepted: bool,
+    /// Index (after the anchors) of its first observation factor.
+    factor_start: usize,
+    /// The latest observation, in arrival order: the next one must be within `d_obs` of it.
+    last: CablePoint,
+}
+
+/// The cable route map (see the [module docs](super)).
+///
+/// `E` is the capacity of the catenary envelope's table.
+#[derive(Debug)]
+pub struct RouteMap<'a, const E: usize> {
+    config: RouteMapConfig,
+    solver: Solver,
+    envelope: Envelope<E>,
+    storage: RouteStorage<'a>,
+    grid: Grid,
+    interval: SurveyInterval,
+    anchor_information: f64,
+    /// Accepted observations: the envelope sources, `observations[..committed]`.
+    committed: usize,
+    /// Observation factors in use, `unary[n .. n + factors]`.
+    factors: usize,
+    run: Option<Run>,
+    last_time_s: f64,
+}
+
+impl<'a, const E: usize> RouteMap<'a, E> {
+    /// A route map over `prior` (cable-frame nodes evenly spaced along `x_c`, increasing, as
+    /// [`CableFrame::resample_into`](cable_frame::CableFrame::resample_into) makes them).
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use cable_graph::{RouteBuffers, RouteMap, RouteMapConfig};
+    /// use catenary::{CableParams, Envelope, SigmaLimits};
+    /// let envelope =
+    ///     Envelope::<2048>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
+    /// let prior: Vec<CablePoint> =
+    ///     (0..100).map(|i| CablePoint::new(1.2 * i as f64, 7.5)).collect();
+    /// let mut buffers = Box::new(RouteBuffers::<100, 64>::new());
+    /// let mut map =
+    ///     RouteMap::try_new(RouteMapConfig::paper_trial(), envelope, &prior, buffers.storage())?;
+    /// // Three consecutive observations on the true cable at y_c = 0 (7.5 m off the prior).
+    /// for (i, x) in [40.0, 40.9, 41.8].into_iter().enumerate() {
+    ///     map.add_observation(CablePoint::new(x, 0.0), 4.5 * i as f64)?;
+    /// }
+    /// assert!(map.lateral_m(41.0).unwrap().abs() < 1.0);
+    /// assert_eq!(map.sigma_m(41.0), 3.0); // sigma_min at the run
+    /// assert_eq!(map.accepted_count(), 3);
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`RouteError::TooFewNodes`], [`RouteError::NonFinitePrior`],
+    /// [`RouteError::PriorNotIncreasing`], [`RouteError::PriorNotEvenlySpaced`],
+    /// [`RouteError::StorageTooSmall`] when the storage holds fewer nodes than the prior,
+    /// [`RouteError::LimitsMismatch`] when the envelope was built for other limits than the
+    /// configuration's, [`RouteError::InvalidConfig`] for an iteration limit the solver
+    /// refuses.
+    pub fn try_new(
+        config: RouteMapConfig,
+        envelope: Envelope<E>,
+        prior: &[CablePoint],
+        storage: RouteStorage<'a>,
+    ) -> Result<Self, RouteError> {
+        let n = prior.len();
+        let grid = check_prior(prior)?;
+        if n > storage.node_capacity() {
+            return Err(RouteError::StorageTooSmall {
+                what: Capacity::Nodes,
+                required: n,
+                provided: storage.node_capacity(),
+            });
+        }
+        if envelope.limits() != config.limits() {
+            return Err(RouteError::LimitsMismatch);
+        }
+        let solver = Solver::try_new(SolverConfig {
+            max_iterations: config.max_iterations(),
+            ..SolverConfig::default()
+        })
+        .map_err(|_| RouteError::InvalidConfig(super::error::ConfigField::MaxIterations))?;
+        let interval = SurveyInterval::try_new(grid.first_m, grid.last_m)
+            .map_err(|_| RouteError::PriorNotIncreasing { index: n - 1 })?;
+        let group = match config.anchor_correlation() {
+            AnchorCorrelation::Independent => 1.0,
+            AnchorCorrelation::CatenaryLength => {
+                let length_m = envelope
+                    .distance_to_reach_m(config.limits().max_m())
+                    .unwrap_or_else(|| envelope.covered_m());
+                libm::round(length_m / grid.spacing_m).clamp(1.0, n as f64)
+            }
+        };
+        let anchor_sigma = config.anchor_sigma_m();
+        let anchor_information = 1.0 / (group * anchor_sigma * anchor_sigma);
+
+        for (slot, p) in storage.nodes.iter_mut().zip(prior) {
+            *slot = NodeSlot {
+                prior: *p,
+                ..NodeSlot::ZERO
+            };
+        }
+        for (x, p) in storage.estimate.iter_mut().zip(prior) {
+            *x = Vector2::new(p.along_m, p.normal_m);
+        }
+        let mut map = Self {
+            config,
+            solver,
+            envelope,
+            storage,
+            grid,
+            interval,
+            anchor_information,
+            committed: 0,
+            factors: 0,
+            run: None,
+            last_time_s: f64::NEG_INFINITY,
+        };
+        // All residuals are zero: this only computes the marginals.
+        map.solve()?;
+        Ok(map)
+    }
+
+    /// Feeds one observation (cable-frame position, time of its image) to the consecutive
+    /// filter. A run is a sequence of observations each within `d_obs` (Euclidean, in the
+    /// cable frame) of the previous one; when it reaches `N_obs` observations it is accepted:
+    /// its observations become envelope sources, it is associated with the nodes and the map
+    /// is re-solved. Each later observation of the same run is accepted as it comes, and
+    /// re-associates the run and re-solves (one O(n) solve per accepted observation: simple,
+    /// and the map is always current; batching would save solves at the price of a stale map
+    /// during the run).
+    ///
+    /// # Errors
+    /// [`RouteError::NonFiniteObservation`], [`RouteError::ObservationOffRoute`] (beyond the
+    /// route ends by more than one spacing), [`RouteError::TimeReversed`],
+    /// [`RouteError::CapacityExhausted`]. On error the map is exactly as it was.
+    pub fn add_observation(
+        &mut self,
+        observation: CablePoint,
+        time_s: f64,
+    ) -> Result<FilterOutcome, RouteError> {
+        if !(observation.is_finite() && time_s.is_finite()) {
+            return Err(RouteError::NonFiniteObservation);
+        }
+        let h = self.grid.spacing_m;
+        if observation.along_m < self.grid.first_m - h || observation.along_m > self.grid.last_m + h
+        {
+            return Err(RouteError::ObservationOffRoute);
+        }
+        if time_s < self.last_time_s {
+            return Err(RouteError::TimeReversed);
+        }
+        let slot = ObservationSlot {
+            point: observation,
+            time_s,
+        };
+        let outcome = match self.run {
+            Some(run) if distance_m(&run.last, &observation) <= self.config.d_obs_m() => {
+                self.extend_run(run, slot)?
+            }
+            _ => self.start_run(slot)?,
+        };
+        self.last_time_s = time_s;
+        Ok(outcome)
+    }
+
+    /// Breaks the current run (tracking was lost): the next observation starts a new run. A
+    /// run that had not reached `N_obs` is dropped. Nothing is re-solved: accepted
+    /// observations were solved for as they came.
+    pub fn end_run(&mut self) {
+        self.run = None;
+    }
+
+    /// Re-solves the map from its current estimate (robust Gauss-Newton / Levenberg-Marquardt,
+    /// O(n)), and recomputes the per-node marginal covariances (O(n)).
+    ///
+    /// # Errors
+    /// [`RouteError::Solver`] if the solver layer refuses the problem, which a validated map
+    /// does not produce; the estimate is then unchanged.
+    pub fn solve(&mut self) -> Result<SolveReport, RouteError> {
+        let n = self.grid.n;
+        let grid = self.grid;
+        let along_information = {
+            let a = self.config.along_sigma_m();
+            1.0 / (a * a)
+        };
+        let RouteStorage {
+            nodes,
+            estimate,
+            covariance,
+            between,
+            factors,
+            unary,
+            workspace,
+            observations,
+            ..
+        } = &mut self.storage;
+        let nodes = nodes.get_mut(..n).ok_or(too_small(n))?;
+        let sources = observations.get(..self.committed).unwrap_or(&[]);
+        nearest::rebuild(nodes, sources, &grid);
+        for (f, pair) in between.iter_mut().zip(nodes.windows(2)) {
+            if let [a, b] = pair {
+                let delta = Vector2::new(
+                    b.prior.along_m - a.prior.along_m,
+                    b.prior.normal_m - a.prior.normal_m,
+                );
+                // a_lat = y(d + h) - y(d): the lateral shift the catenary allows over one
+                // spacing at the segment's distance from the nearest observation, or a whole
+                // spacing with none (the catenary's own rule beyond its table).
+                let d = nearest::segment_distance_m(a, b).unwrap_or(f64::INFINITY);
+                let a_lat = self.envelope.segment_allowance_m(d, delta.x);
+                *f = Between::new(
+                    delta,
+                    Matrix2::new(along_information, 0.0, 0.0, 1.0 / (a_lat * a_lat)),
+                );
+            }
+        }
+        let between = between.get(..n - 1).ok_or(too_small(n))?;
+        let sources = factors.get(..self.factors).unwrap_or(&[]);
+        let used = scatter_unary(
+            nodes,
+            sources,
+            unary,
+            self.anchor_information,
+            self.config.observation_sigma_m(),
+            self.config.kernel(),
+        );
+        let unary = unary.get(..used).ok_or(too_small(n))?;
+        let problem = ChainProblem::try_new(n, between, unary)?;
+        let estimate = estimate.get_mut(..n).ok_or(too_small(n))?;
+        let workspace = workspace.get_mut(..n).ok_or(too_small(n))?;
+        let report = self
+            .solver
+            .solve(&problem, estimate, &mut Workspace::new(workspace))?;
+        let covariance = covariance.get_mut(..n).ok_or(too_small(n))?;
+        let marginals = marginal_covariances(
+            &problem,
+            estimate,
+            &mut Workspace::new(workspace),
+            covariance,
+        )
+        .is_ok();
+        if !marginals {
+            covariance.fill(Matrix2::new(f64::INFINITY, 0.0, 0.0, f64::INFINITY));
+        }
+        Ok(SolveReport {
+            solver: report,
+            observation_factors: self.factors,
+            accepted_observations: self.committed,
+            marginals,
+        })
+    }
+
+    /// The estimated route's lateral offset `y_c` at `x_c = along_m`: linear interpolation of
+    /// the node estimates between the two nodes around it (by their prior `x_c`, which the
+    /// along-track shape sigma keeps them at). `None` outside the route or for NaN. O(1).
+    #[must_use]
+    pub fn lateral_m(&self, along_m: f64) -> Option<f64> {
+        if !(along_m >= self.grid.first_m && along_m <= self.grid.last_m) {
+            return None;
+        }
+        let i = self.grid.cell(self.storage.nodes, along_m);
+        let (a, b) = (self.storage.nodes.get(i)?, self.storage.nodes.get(i + 1)?);
+        let (ya, yb) = (
+            self.storage.estimate.get(i)?.y,
+            self.storage.estimate.get(i + 1)?.y,
+        );
+        let dx = b.prior.along_m - a.prior.along_m;
+        let t = ((along_m - a.prior.along_m) / dx).clamp(0.0, 1.0);
+        Some(ya + t * (yb - ya))
+    }
+
+    /// The envelope at `x_c = along_m`: `sigma(d)` with `d` the along-route distance to the
+    /// nearest accepted observation, clamped to `[sigma_min, sigma_max]`; `sigma_max` without
+    /// observations or for NaN. O(1) (see [`nearest`](super) in the module docs for the one
+    /// case where `d` is overestimated by less than half a spacing).
+    #[must_use]
+    pub fn sigma_m(&self, along_m: f64) -> f64 {
+        match nearest::distance_m(self.nodes_slice(), &self.grid, along_m) {
+            Some(d) => self.envelope.sigma_m(d),
+            None => self.config.limits().max_m(),
+        }
+    }
+
+    /// The nodes, in order of increasing `x_c`.
+    pub fn nodes(&self) -> impl Iterator<Item = RouteNode> + '_ {
+        let n = self.grid.n;
+        self.nodes_slice()
+            .iter()
+            .zip(self.storage.estimate.iter().take(n))
+            .zip(self.storage.covariance.iter().take(n))
+            .map(|((slot, x), c)| RouteNode {
+                prior: slot.prior,
+                estimate: CablePoint::new(x.x, x.y),
+                sigma_m: match nearest::node_distance_m(slot) {
+                    Some(d) => self.envelope.sigma_m(d),
+                    None => self.config.limits().max_m(),
+                },
+                marginal_std_m: libm::sqrt(c.m22),
+            })
+    }
+
+    /// The accepted observations (envelope sources) as `(position, time_s)`, run by run, each
+    /// run sorted by `x_c`.
+    pub fn observations(&self) -> impl Iterator<Item = (CablePoint, f64)> + '_ {
+        self.storage
+            .observations
+            .iter()
+            .take(self.committed)
+            .map(|o| (o.point, o.time_s))
+    }
+
+    /// Makes the updated route and envelope the prior of a follow-up survey: every prior node
+    /// takes its estimate's `y_c` (keeping its `x_c`, so the nodes stay evenly spaced), the
+    /// accepted observations stay as envelope sources (so the envelope and the shape
+    /// allowances are kept) but their factors are dropped (their information is now in the
+    /// prior; keeping them would count it twice), and the filter starts afresh.
+    ///
+    /// # Errors
+    /// [`RouteError::Solver`] if the marginals cannot be recomputed (not expected).
+    pub fn start_follow_up(&mut self) -> Result<(), RouteError> {
+        let n = self.grid.n;
+        for (slot, x) in self
+            .storage
+            .nodes
+            .iter_mut()
+            .zip(self.storage.estimate.iter_mut())
+            .take(n)
+        {
+            slot.prior.normal_m = x.y;
+            *x = Vector2::new(slot.prior.along_m, slot.prior.normal_m);
+        }
+        self.factors = 0;
+        self.run = None;
+        self.solve().map(|_| ())
+    }
+
+    /// Number of accepted observations (including those kept from earlier surveys).
+    #[must_use]
+    pub fn accepted_count(&self) -> usize {
+        self.committed
+    }
+
+    /// Observations in the current run (0 after [`Self::end_run`]), and whether it is accepted.
+    #[must_use]
+    pub fn current_run(&self) -> (usize, bool) {
+        self.run.map_or((0, false), |r| (r.len, r.accepted))
+    }
+
+    /// Number of nodes `n`.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.grid.n
+    }
+
+    /// Always false: a route has at least two nodes.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Node spacing `h` along `x_c`, m.
+    #[must_use]
+    pub fn spacing_m(&self) -> f64 {
+        self.grid.spacing_m
+    }
+
+    /// The route's extent along `x_c`: first and last node.
+    #[must_use]
+    pub fn interval(&self) -> SurveyInterval {
+        self.interval
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &RouteMapConfig {
+        &self.config
+    }
+
+    /// The catenary envelope.
+    #[must_use]
+    pub fn envelope(&self) -> &Envelope<E> {
+        &self.envelope
+    }
+
+    /// The information `1 / (m sigma_anchor^2)` of each node's anchor (1/m^2).
+    #[must_use]
+    pub fn anchor_information(&self) -> f64 {
+        self.anchor_information
+    }
+
+    fn nodes_slice(&self) -> &[NodeSlot] {
+        self.storage.nodes.get(..self.grid.n).unwrap_or(&[])
+    }
+
+    fn start_run(&mut self, slot: ObservationSlot) -> Result<FilterOutcome, RouteError> {
+        let start = self.committed;
+        let capacity = self.storage.observations.len();
+        let target =
+            self.storage
+                .observations
+                .get_mut(start)
+                .ok_or(RouteError::CapacityExhausted {
+                    what: Capacity::Observations,
+                    capacity,
+                })?;
+        *target = slot;
+        self.run = Some(Run {
+            start,
+            len: 1,
+            accepted: false,
+            factor_start: self.factors,
+            last: slot.point,
+        });
+        Ok(FilterOutcome::NewRun)
+    }
+
+    fn extend_run(&mut self, run: Run, slot: ObservationSlot) -> Result<FilterOutcome, RouteError> {
+        let capacity = self.storage.observations.len();
+        let exhausted = RouteError::CapacityExhausted {
+            what: Capacity::Observations,
+            capacity,
+        };
+        let end = run.start + run.len;
+        let run_slots = self
+            .storage
+            .observations
+            .get_mut(run.start..=end)
+            .ok_or(exhausted)?;
+        let position = insert_sorted(run_slots, slot);
+        let len = run.len + 1;
+        let extended = Run {
+            len,
+            last: slot.point,
+            ..run
+        };
+        if !(run.accepted || len >= self.config.n_obs()) {
+            self.run = Some(extended);
+            return Ok(FilterOutcome::Pending { run_len: len });
+        }
+        let accepted = Run {
+            accepted: true,
+            ..extended
+        };
+        let count = self.associate_run(&accepted, false);
+        let n = self.grid.n;
+        let factor_capacity = self.storage.factor_capacity(n);
+        if run.factor_start + count > factor_capacity {
+            self.remove_slot(&accepted, position);
+            return Err(RouteError::CapacityExhausted {
+                what: Capacity::Factors,
+                capacity: factor_capacity,
+            });
+        }
+        let saved = (self.committed, self.factors, self.run);
+        self.associate_run(&accepted, true);
+        self.committed = accepted.start + len;
+        self.factors = run.factor_start + count;
+        self.run = Some(accepted);
+        match self.solve() {
+            Ok(report) => Ok(FilterOutcome::Accepted {
+                run_len: len,
+                report,
+            }),
+            Err(e) => {
+                // Put everything back as it was, derived bookkeeping included.
+                self.remove_slot(&accepted, position);
+                (self.committed, self.factors, self.run) = saved;
+                if run.accepted {
+                    self.associate_run(&run, true);
+                }
+                let committed = self.committed;
+                let RouteStorage {
+                    nodes,
+                    observations,
+                    ..
+                } = &mut self.storage;
+                nearest::rebuild(
+                    nodes.get_mut(..n).unwrap_or(&mut []),
+                    observations.get(..committed).unwrap_or(&[]),
+                    &self.grid,
+                );
+                Err(e)
+            }
+        }
+    }
+
+    /// Counts (and with `write`, writes) the observation factors of `run`.
+    fn associate_run(&mut self, run: &Run, write: bool) -> usize {
+        let n = self.grid.n;
+        let RouteStorage {
+            nodes,
+            factors,
+            observations,
+            ..
+        } = &mut self.storage;
+        let nodes = nodes.get(..n).unwrap_or(&[]);
+        let slots = observations
+            .get(run.start..run.start + run.len)
+            .unwrap_or(&[]);
+        let mut targets = factors.iter_mut().skip(run.factor_start);
+        associate(slots, nodes, &self.grid, |node, lateral_m| {
+            if write && let Some(f) = targets.next() {
+                *f = FactorSlot { node, lateral_m };
+            }
+        })
+    }
+
+    /// Removes the observation at `position` of the (extended) run's slots.
+    fn remove_slot(&mut self, run: &Run, position: usize) {
+        if let Some(tail) = self
+            .storage
+            .observations
+            .get_mut(run.start + position..run.start + run.len)
+        {
+            tail.rotate_left(1);
+        }
+    }
+}
+
+/// Writes the solver's unary factors sorted by node (a counting sort over the nodes): each
+/// node's anchor towards its prior, then its observation factors, `e = x_k - z_k` with
+/// `z_k = (x_c,k, y'_obs)`. Returns how many were written.
+fn scatter_unary(
+    nodes: &mut [NodeSlot],
+    sources: &[FactorSlot],
+    unary: &mut [Unary],
+    anchor_information: f64,
+    observation_sigma_m: f64,
+    kernel: Kernel,
+) -> usize {
+    for s in nodes.iter_mut() {
+        s.cursor = 1;
+    }
+    for f in sources {
+        if let Some(s) = nodes.get_mut(f.node) {
+            s.cursor += 1;
+        }
+    }
+    let mut offset = 0;
+    for s in nodes.iter_mut() {
+        let count = s.cursor;
+        s.cursor = offset;
+        offset += count;
+    }
+    let w = anchor_information;
+    for (k, s) in nodes.iter_mut().enumerate() {
+        if let Some(u) = unary.get_mut(s.cursor) {
+            let target = Vector2::new(s.prior.along_m, s.prior.normal_m);
+            *u = Unary::new(k, target, Matrix2::new(w, 0.0, 0.0, w));
+        }
+        s.cursor += 1;
+    }
+    let v = 1.0 / (observation_sigma_m * observation_sigma_m);
+    let information = Matrix2::new(v, 0.0, 0.0, v);
+    for f in sources {
+        if let Some(s) = nodes.get_mut(f.node) {
+            if let Some(u) = unary.get_mut(s.cursor) {
+                let target = Vector2::new(s.prior.along_m, f.lateral_m);
+                *u = Unary::new(f.node, target, information).with_kernel(kernel);
+            }
+            s.cursor += 1;
+        }
+    }
+    offset.min(unary.len())
+}
+
+/// Puts `slot` into the last entry of `run_slots` and moves it to keep the slots sorted by
+/// `x_c` (after equal ones); returns its position.
+fn insert_sorted(run_slots: &mut [ObservationSlot], slot: ObservationSlot) -> usize {
+    let len = run_slots.len().saturating_sub(1);
+    if let Some(last) = run_slots.last_mut() {
+        *last = slot;
+    }
+    let position = run_slots
+        .iter()
+        .take(len)
+        .position(|o| o.point.along_m > slot.point.along_m)
+        .unwrap_or(len);
+    if let Some(tail) = run_slots.get_mut(position..) {
+        tail.rotate_right(1);
+    }
+    position
+}
+
+fn distance_m(a: &CablePoint, b: &CablePoint) -> f64 {
+    libm::hypot(a.along_m - b.along_m, a.normal_m - b.normal_m)
+}
+
+fn too_small(n: usize) -> RouteError {
+    RouteError::StorageTooSmall {
+        what: Capacity::Nodes,
+        required: n,
+        provided: 0,
+    }
+}
+
+/// Validates the prior and returns its grid.
+fn check_prior(prior: &[CablePoint]) -> Result<Grid, RouteError> {
+    let n = prior.len();
+    let (Some(first), Some(last)) = (prior.first(), prior.last()) else {
+        return Err(RouteError::TooFewNodes);
+    };
+    if n < 2 {
+        return Err(RouteError::TooFewNodes);
+    }
+    if let Some(index) = prior.iter().position(|p| !p.is_finite()) {
+        return Err(RouteError::NonFinitePrior { index });
+    }
+    let spacing_m = (last.along_m - first.along_m) / (n - 1) as f64;
+    let scale = libm::fmax(libm::fabs(first.along_m), libm::fabs(last.along_m));
+    let tolerance = SPACING_TOLERANCE * spacing_m + 1e-12 * scale;
+    for (i, pair) in prior.windows(2).enumerate() {
+        if let [a, b] = pair {
+            let d = b.along_m - a.along_m;
+            // `!(d > 0)` also catches an overflowed difference.
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(RouteError::PriorNotIncreasing { index: i + 1 });
+            }
+        }
+    }
+    for (i, pair) in prior.windows(2).enumerate() {
+        if let [a, b] = pair
+            && libm::fabs(b.along_m - a.along_m - spacing_m) > tolerance
+        {
+            return Err(RouteError::PriorNotEvenlySpaced { index: i + 1 });
+        }
+    }
+    Ok(Grid {
+        first_m: first.along_m,
+        last_m: last.along_m,
+        spacing_m,
+        n,
+    })
+}

@@ -1,0 +1,93 @@
+//! Layer 2: the cable route map.
+//!
+//! The prior route, resampled into `n` nodes evenly spaced along the cable frame's `x_c`
+//! (`cable-frame`), is the graph's initial estimate; the unknowns are the nodes' 2-D positions
+//! `x_i = (x_c,i, y_c,i)`. Accepted observations are measurements on them, never unknowns.
+//!
+//! # The factors
+//!
+//! ```text
+//! shape        e_i = (x_{i+1} - x_i) - (x0_{i+1} - x0_i)      Omega_i = diag(1/a_along^2, 1/a_lat,i^2)
+//! observation  e_k = z_k - x_k                                 W = I / sigma_obs^2, Cauchy kernel
+//! anchor       e_k = x0_k - x_k                                W = I / (m sigma_anchor^2)
+//! ```
+//!
+//! * `a_lat,i = envelope.segment_allowance_m(d_i, h)`: the lateral shift the catenary allows
+//!   over one spacing `h` at the segment's along-distance `d_i` from the nearest accepted
+//!   observation (0 when one lies in the segment, else the nearer end node's distance), which is
+//!   a whole spacing when nothing was seen (the catenary's own rule beyond its table) and is
+//!   floored by `catenary::MIN_ALLOWANCE_FRACTION` so that it stays finite at `d = 0`. The
+//!   shape is therefore stiff next to what was seen and free far from it. Recomputed at every
+//!   solve, as `d_i` changes with every accepted run.
+//! * `a_along` (default 0.01 m): nodes keep their along-track spacing. The observations say
+//!   where the cable is across the route; nothing measures where a node is along it, and
+//!   `x_c,k` is the correspondence itself. A tight `a_along` keeps every node at its `x_c` so
+//!   that the map stays a function `y_c(x_c)` and the interpolating queries stay exact.
+//! * Observation factors: see [`association`](self) below.
+//! * Anchors: every node is anchored towards its prior, so the problem stays well posed with no
+//!   observation. With [`AnchorCorrelation::CatenaryLength`] (the default), the `m` nodes of one
+//!   catenary length share one `sigma_anchor = sigma_max` measurement.
+//!
+//! # Why the anchors are shared (numbers for the paper's trial)
+//!
+//! 100 nodes 1.2 m apart, prior 7.5 m off the true cable, a run of three observations
+//! (`sigma_obs = 3 m`, so 0.33 m^-2 of information in all). The catenary makes the shape stiff
+//! over the whole 120 m (the envelope reaches `sigma_max` only about 60 m from an observation),
+//! so the route moves as one piece by `u`, held by the anchors' total information `I_a`:
+//! `u = 7.5 * 0.33 / (0.33 + I_a)`. With independent anchors of `sigma_max` each,
+//! `I_a = 100 / 14.14^2 = 0.5` and `u = 3 m`: the route stays 4.5 m from a cable that was just
+//! seen three times, and with the Cauchy kernel it moves even less. That is the anchors
+//! claiming the prior's offset is known to `14.14 / sqrt(100) = 1.4 m`, which the prior does
+//! not know. Shared over a catenary length (`m` = 50 nodes here) `I_a = 0.01` and `u = 7.3 m`,
+//! as in the paper, where the whole map moved onto the observations.
+//!
+//! # The consecutive-observation filter
+//!
+//! A run is a sequence of observations each within `d_obs` (Euclidean distance in the cable
+//! frame) of the previous one. A run is accepted when it reaches `N_obs >= 2` observations;
+//! from then on each further observation of the run is accepted as it comes. An observation
+//! farther than `d_obs` from the previous one starts a new run and drops a run that never
+//! reached `N_obs`, so an isolated detection never reaches the map. Frames without a
+//! detection do not break a run (the vehicle may miss the cable in one image); the tracker
+//! breaks it explicitly with [`RouteMap::end_run`] when tracking is lost.
+//!
+//! # Association
+//!
+//! The accepted run's observations, sorted by `x_c`, are interpolated linearly to every node
+//! between its first and last (`y'_obs` at `x_c,k`); a run spanning less than one node spacing
+//! gives the node nearest its mean `x_c` its mean `y_c`. The factor's target keeps the node's
+//! own `x_c,k`. Alternatives (nearest node per observation, observation unknowns, information
+//! split over a run) are discussed in the `association` source module. Each accepted
+//! observation re-associates its run (only the newest run can grow, so earlier runs' factors
+//! stay as they are) and re-solves the map.
+//!
+//! # Solving
+//!
+//! Layer 1's robust Gauss-Newton / Levenberg-Marquardt ([`Solver`](crate::Solver)), starting
+//! from the current estimate, O(n) per iteration, then layer 1's O(n) marginal covariances.
+//!
+//! # The envelope
+//!
+//! `sigma(x_c) = clamp(y(d), sigma_min, sigma_max)` of the along-route distance `d` to the
+//! nearest accepted observation, and `sigma_max` with none. `d` comes from a distance transform
+//! over the node intervals rebuilt at every solve (module `nearest`), O(1) per query; it is
+//! exact except when the query point lies between two observations of the same node interval,
+//! where it is overestimated by less than half a spacing (a wider, safe envelope).
+
+mod association;
+mod config;
+mod error;
+mod grid;
+mod map;
+mod nearest;
+mod outcome;
+mod storage;
+
+pub use config::{AnchorCorrelation, RouteMapConfig};
+pub use error::{Capacity, ConfigField, RouteError};
+pub use map::RouteMap;
+pub use outcome::{FilterOutcome, RouteNode, SolveReport};
+pub use storage::{
+    BETWEEN_ZERO, FactorSlot, NodeSlot, ObservationSlot, RouteBuffers, RouteSlices, RouteStorage,
+    UNARY_ZERO,
+};

@@ -1,0 +1,311 @@
+//! Caller-provided storage of the route map.
+//!
+//! The map never allocates. Its working set lives in slices the caller owns, so that a
+//! 100,000-node route works on a host (each slice a `Vec`) without the library touching the
+//! heap or the stack, and a 100-node route fits a microcontroller ([`RouteBuffers`] in a
+//! `static`). The slices are separate because the solver layer needs contiguous arrays of
+//! each kind (estimates, factors, covariances, scratch); [`RouteSlices`] names them.
+//!
+//! | slice | length | per entry |
+//! |---|---|---|
+//! | `nodes` | `>= n` | 40 B: prior node and envelope bookkeeping |
+//! | `estimate` | `>= n` | 16 B |
+//! | `covariance` | `>= n` | 32 B |
+//! | `between` | `>= n - 1` | 48 B |
+//! | `factors` | `F` | 16 B: observation factor sources (node, lateral target) |
+//! | `unary` | `n + F` | 72 B: the solver's factors, `n` anchors and `F` observations |
+//! | `workspace` | `>= n` | 120 B |
+//! | `observations` | `O` | 24 B |
+//!
+//! About 500 B per node with one observation factor per node.
+//!
+//! The solver layer wants unary factors sorted by node; observation factors come run by run,
+//! so they are kept as sources and scattered into `unary` by node (a counting sort, O(n + F))
+//! at every solve, each node's anchor first.
+
+use cable_frame::CablePoint;
+use nalgebra::{Matrix2, Vector2};
+
+use super::error::{Capacity, RouteError};
+use crate::{Between, NodeScratch, Unary};
+
+/// Per-node state of the route map. Opaque: initialise arrays with [`NodeSlot::ZERO`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeSlot {
+    /// The prior node (updated by a follow-up survey).
+    pub(crate) prior: CablePoint,
+    /// Along of the nearest accepted observation (clamped onto the route), NaN if none.
+    pub(crate) nearest_m: f64,
+    /// Smallest along of an accepted observation in `[x_i, x_{i+1})`, +inf if none.
+    pub(crate) cell_lo_m: f64,
+    /// Largest along of an accepted observation in `[x_i, x_{i+1})`, -inf if none.
+    pub(crate) cell_hi_m: f64,
+    /// Scatter cursor of the node's block in the sorted unary slice (solve-time scratch).
+    pub(crate) cursor: usize,
+}
+
+impl NodeSlot {
+    /// An empty slot, for initialising arrays.
+    pub const ZERO: Self = Self {
+        prior: CablePoint::new(0.0, 0.0),
+        nearest_m: f64::NAN,
+        cell_lo_m: f64::INFINITY,
+        cell_hi_m: f64::NEG_INFINITY,
+        cursor: 0,
+    };
+}
+
+impl Default for NodeSlot {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+/// One stored observation. Opaque: initialise arrays with [`ObservationSlot::ZERO`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObservationSlot {
+    pub(crate) point: CablePoint,
+    pub(crate) time_s: f64,
+}
+
+impl ObservationSlot {
+    /// An empty slot, for initialising arrays.
+    pub const ZERO: Self = Self {
+        point: CablePoint::new(0.0, 0.0),
+        time_s: 0.0,
+    };
+}
+
+impl Default for ObservationSlot {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+/// One observation factor's source: the node and the interpolated lateral target. Opaque:
+/// initialise arrays with [`FactorSlot::ZERO`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FactorSlot {
+    pub(crate) node: usize,
+    pub(crate) lateral_m: f64,
+}
+
+impl FactorSlot {
+    /// An empty slot, for initialising arrays.
+    pub const ZERO: Self = Self {
+        node: 0,
+        lateral_m: 0.0,
+    };
+}
+
+impl Default for FactorSlot {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+/// A placeholder unary factor for initialising storage arrays (any valid factor would do:
+/// the map overwrites every entry it uses).
+pub const UNARY_ZERO: Unary =
+    Unary::new(0, Vector2::new(0.0, 0.0), Matrix2::new(1.0, 0.0, 0.0, 1.0));
+
+/// A placeholder between factor for initialising storage arrays.
+pub const BETWEEN_ZERO: Between =
+    Between::new(Vector2::new(0.0, 0.0), Matrix2::new(1.0, 0.0, 0.0, 1.0));
+
+/// The caller's slices, by name, for [`RouteStorage::try_new`].
+#[derive(Debug)]
+pub struct RouteSlices<'a> {
+    /// Per-node state, one per node.
+    pub nodes: &'a mut [NodeSlot],
+    /// Node estimates, one per node.
+    pub estimate: &'a mut [Vector2<f64>],
+    /// Marginal covariances, one per node.
+    pub covariance: &'a mut [Matrix2<f64>],
+    /// Shape factors, one per node (the last one is unused).
+    pub between: &'a mut [Between],
+    /// Observation factor sources, one per observation factor.
+    pub factors: &'a mut [FactorSlot],
+    /// The solver's unary factors, rebuilt sorted by node at every solve: one anchor per
+    /// node plus one per observation factor.
+    pub unary: &'a mut [Unary],
+    /// Solver scratch, one per node.
+    pub workspace: &'a mut [NodeScratch],
+    /// Accepted and pending observations.
+    pub observations: &'a mut [ObservationSlot],
+}
+
+/// Validated caller storage for a [`RouteMap`](super::RouteMap): capacity for
+/// [`Self::node_capacity`] nodes, [`Self::observation_capacity`] observations and
+/// `unary.len() - nodes` observation factors.
+#[derive(Debug)]
+pub struct RouteStorage<'a> {
+    pub(crate) nodes: &'a mut [NodeSlot],
+    pub(crate) estimate: &'a mut [Vector2<f64>],
+    pub(crate) covariance: &'a mut [Matrix2<f64>],
+    pub(crate) between: &'a mut [Between],
+    pub(crate) factors: &'a mut [FactorSlot],
+    pub(crate) unary: &'a mut [Unary],
+    pub(crate) workspace: &'a mut [NodeScratch],
+    pub(crate) observations: &'a mut [ObservationSlot],
+    node_capacity: usize,
+}
+
+impl<'a> RouteStorage<'a> {
+    /// Storage from caller slices. The node capacity is the shortest of the per-node
+    /// slices (`between` counts one more than it holds, as a chain of `n` nodes has `n - 1`
+    /// shape factors); `unary` must hold at least one anchor per node of that capacity.
+    ///
+    /// ```
+    /// use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
+    /// use cable_graph::{
+    ///     FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage,
+    /// };
+    /// use nalgebra::{Matrix2, Vector2};
+    /// let n = 100_000; // on a host: every slice on the heap, none on the stack
+    /// let mut nodes = vec![NodeSlot::ZERO; n];
+    /// let mut estimate = vec![Vector2::zeros(); n];
+    /// let mut covariance = vec![Matrix2::zeros(); n];
+    /// let mut between = vec![BETWEEN_ZERO; n];
+    /// let mut factors = vec![FactorSlot::ZERO; n];
+    /// let mut unary = vec![UNARY_ZERO; 2 * n];
+    /// let mut workspace = vec![NodeScratch::ZERO; n];
+    /// let mut observations = vec![ObservationSlot::ZERO; 10_000];
+    /// let storage = RouteStorage::try_new(RouteSlices {
+    ///     nodes: &mut nodes,
+    ///     estimate: &mut estimate,
+    ///     covariance: &mut covariance,
+    ///     between: &mut between,
+    ///     factors: &mut factors,
+    ///     unary: &mut unary,
+    ///     workspace: &mut workspace,
+    ///     observations: &mut observations,
+    /// })?;
+    /// assert_eq!(storage.node_capacity(), n);
+    /// assert_eq!(storage.factor_capacity(n), n);
+    /// # Ok::<(), cable_graph::RouteError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`RouteError::StorageTooSmall`] when the per-node slices hold fewer than two nodes or
+    /// `unary` holds fewer than one entry per node.
+    pub fn try_new(slices: RouteSlices<'a>) -> Result<Self, RouteError> {
+        let node_capacity = slices
+            .nodes
+            .len()
+            .min(slices.estimate.len())
+            .min(slices.covariance.len())
+            .min(slices.workspace.len())
+            .min(slices.between.len().saturating_add(1));
+        if node_capacity < 2 {
+            return Err(RouteError::StorageTooSmall {
+                what: Capacity::Nodes,
+                required: 2,
+                provided: node_capacity,
+            });
+        }
+        if slices.unary.len() < node_capacity {
+            return Err(RouteError::StorageTooSmall {
+                what: Capacity::Factors,
+                required: node_capacity,
+                provided: slices.unary.len(),
+            });
+        }
+        Ok(Self {
+            nodes: slices.nodes,
+            estimate: slices.estimate,
+            covariance: slices.covariance,
+            between: slices.between,
+            factors: slices.factors,
+            unary: slices.unary,
+            workspace: slices.workspace,
+            observations: slices.observations,
+            node_capacity,
+        })
+    }
+
+    /// The largest route (in nodes) this storage holds.
+    #[must_use]
+    pub fn node_capacity(&self) -> usize {
+        self.node_capacity
+    }
+
+    /// The number of observations (accepted plus one pending run) it holds.
+    #[must_use]
+    pub fn observation_capacity(&self) -> usize {
+        self.observations.len()
+    }
+
+    /// The number of observation factors it holds for a route of `nodes` nodes:
+    /// `min(factors.len(), unary.len() - nodes)`.
+    #[must_use]
+    pub fn factor_capacity(&self, nodes: usize) -> usize {
+        self.factors
+            .len()
+            .min(self.unary.len().saturating_sub(nodes))
+    }
+}
+
+/// Route storage that owns its arrays, for static memory on a microcontroller: `NODES` nodes,
+/// `OBS` observations and `2 NODES` observation factors (the route observed twice over).
+///
+/// About `610 NODES + 24 OBS` bytes: 100 nodes and 256 observations take about 67 kB. Too big to be a casual stack local for large `NODES`; put it
+/// in a `static` or a `Box`.
+///
+/// ```
+/// use cable_graph::RouteBuffers;
+/// let mut buffers = RouteBuffers::<100, 64>::new();
+/// let storage = buffers.storage();
+/// assert_eq!(storage.node_capacity(), 100);
+/// assert_eq!(storage.factor_capacity(100), 200);
+/// ```
+#[derive(Debug, Clone)]
+pub struct RouteBuffers<const NODES: usize, const OBS: usize> {
+    nodes: [NodeSlot; NODES],
+    estimate: [Vector2<f64>; NODES],
+    covariance: [Matrix2<f64>; NODES],
+    between: [Between; NODES],
+    factors: [[FactorSlot; 2]; NODES],
+    unary: [[Unary; 3]; NODES],
+    workspace: [NodeScratch; NODES],
+    observations: [ObservationSlot; OBS],
+}
+
+impl<const NODES: usize, const OBS: usize> RouteBuffers<NODES, OBS> {
+    /// Zeroed buffers. `NODES < 2` is rejected at compile time: no route fits.
+    #[must_use]
+    pub const fn new() -> Self {
+        const { assert!(NODES >= 2, "a route has at least two nodes") };
+        Self {
+            nodes: [NodeSlot::ZERO; NODES],
+            estimate: [Vector2::new(0.0, 0.0); NODES],
+            covariance: [Matrix2::new(0.0, 0.0, 0.0, 0.0); NODES],
+            between: [BETWEEN_ZERO; NODES],
+            factors: [[FactorSlot::ZERO; 2]; NODES],
+            unary: [[UNARY_ZERO; 3]; NODES],
+            workspace: [NodeScratch::ZERO; NODES],
+            observations: [ObservationSlot::ZERO; OBS],
+        }
+    }
+
+    /// A [`RouteStorage`] view of the buffers.
+    pub fn storage(&mut self) -> RouteStorage<'_> {
+        RouteStorage {
+            nodes: &mut self.nodes,
+            estimate: &mut self.estimate,
+            covariance: &mut self.covariance,
+            between: &mut self.between,
+            factors: self.factors.as_flattened_mut(),
+            unary: self.unary.as_flattened_mut(),
+            workspace: &mut self.workspace,
+            observations: &mut self.observations,
+            node_capacity: NODES,
+        }
+    }
+}
+
+impl<const NODES: usize, const OBS: usize> Default for RouteBuffers<NODES, OBS> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
