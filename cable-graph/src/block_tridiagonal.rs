@@ -64,47 +64,33 @@
 //! division is kept off the critical path by forming `adj(D) Ω` and `Ω adj(D) Ω` while
 //! `1 / det D` is computed, and scaling afterwards.
 //!
+//! The elimination is fused with the linearisation, and the back substitution with the
+//! evaluation of the trial point, in the [`sweep`](crate::sweep) module.
+//!
 //! Each pass is one sweep over the nodes with a constant amount of work and no storage beyond
-//! one [`NodeScratch`] per node: O(n) time and memory, no dense matrix, no recursion, no heap.
+//! one [`NodeScratch`](crate::NodeScratch) per node: O(n) time and memory, no dense matrix, no recursion, no heap.
 //! Pivoting is not needed: `H` is symmetric positive definite, and the 2×2 blocks are inverted
 //! in closed form.
 
 use nalgebra::{Matrix2, Vector2};
 
 use crate::error::{Error, Input};
-use crate::factors::Between;
 use crate::kernel::RobustHessian;
 use crate::problem::ChainProblem;
+use crate::sweep::{Elimination, eliminate_sweep, stored_inverse};
 use crate::sym2::Sym2;
-use crate::workspace::{NodeScratch, Workspace};
+use crate::workspace::Workspace;
 
 /// A pivot block `Dᵢ` was not positive definite.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct NotPositiveDefinite;
 
-/// What one elimination step hands to the next in its direction.
-#[derive(Clone, Copy)]
-struct Carry {
-    /// `Ω G` of the previous node (`Ω D⁻¹ Ω`, symmetric).
-    coupling: Sym2,
-    /// `Ω` between the previous node and this one.
-    omega: Sym2,
-    /// `u` of the previous node.
-    u: Vector2<f64>,
-}
-
-impl Carry {
-    const START: Carry = Carry {
-        coupling: Sym2::ZERO,
-        omega: Sym2::ZERO,
-        u: Vector2::new(0.0, 0.0),
-    };
-}
-
-/// `D = A + λ diag(A) − coupling`, its inverse, and the PD test, with the division's result
-/// returned separately so that callers can overlap it with work on the adjugate.
+/// `D = A + λ diag(A) − coupling` with the positive-definiteness test, returning `adj(D)` and
+/// `1 / det D` separately (`D⁻¹ = adj(D) / det D`), so that callers can form products with the
+/// adjugate while the division is still in flight. `None` if `D` is not positive definite or
+/// so close to singular that `1 / det` overflows.
 #[inline(always)]
-fn pivot(a: Sym2, lambda: f64, coupling: Sym2) -> Option<(Sym2, f64)> {
+pub(crate) fn pivot(a: Sym2, lambda: f64, coupling: Sym2) -> Option<(Sym2, f64)> {
     let d = Sym2 {
         a: a.a * (1.0 + lambda) - coupling.a,
         b: a.b - coupling.b,
@@ -119,7 +105,6 @@ fn pivot(a: Sym2, lambda: f64, coupling: Sym2) -> Option<(Sym2, f64)> {
     if !r.is_finite() {
         return None;
     }
-    // adj(D) = [[c, −b], [−b, a]]; D⁻¹ = adj(D) / det.
     Some((
         Sym2 {
             a: d.c,
@@ -130,220 +115,13 @@ fn pivot(a: Sym2, lambda: f64, coupling: Sym2) -> Option<(Sym2, f64)> {
     ))
 }
 
-/// One elimination step on `node` with the next coupling `omega_out` in the sweep direction:
-/// stores `G = D⁻¹ Ω_out` and `u = D⁻¹ y`, returns the carry for the next node.
-#[inline(always)]
-fn eliminate(
-    node: &mut NodeScratch,
-    lambda: f64,
-    carry: &Carry,
-    omega_out: Sym2,
-) -> Result<Carry, NotPositiveDefinite> {
-    let (adj, r) = pivot(node.a, lambda, carry.coupling).ok_or(NotPositiveDefinite)?;
-    // Independent of r: these overlap with the division.
-    let gain_unscaled = adj.mul_mat(&omega_out.to_matrix());
-    let coupling_unscaled = omega_out.mul_mat_sym(&gain_unscaled);
-    let y = carry.omega.mul_vec(&carry.u) - node.g;
-    let u = adj.mul_vec(&y) * r;
-    node.u = u;
-    node.gain = gain_unscaled * r;
-    Ok(Carry {
-        coupling: coupling_unscaled.scale(r),
-        omega: omega_out,
-        u,
-    })
-}
-
-/// As [`eliminate`] without a right-hand side, storing `D⁻¹` in place of `A`.
-#[inline(always)]
-fn eliminate_for_marginals(
-    node: &mut NodeScratch,
-    carry: &Carry,
-    omega_out: Sym2,
-) -> Result<Carry, NotPositiveDefinite> {
-    let (adj, r) = pivot(node.a, 0.0, carry.coupling).ok_or(NotPositiveDefinite)?;
-    let gain_unscaled = adj.mul_mat(&omega_out.to_matrix());
-    let coupling_unscaled = omega_out.mul_mat_sym(&gain_unscaled);
-    node.a = adj.scale(r);
-    node.gain = gain_unscaled * r;
-    Ok(Carry {
-        coupling: coupling_unscaled.scale(r),
-        omega: omega_out,
-        u: Vector2::zeros(),
-    })
-}
-
-/// The chain split for the twisted order: nodes `0..m` (eliminated upwards), the middle node
-/// `m`, nodes `m+1..n` (eliminated downwards), and the between factors of each side
-/// (`between[0..m]` couple the lower side upwards, `between[m..n−1]` the upper side
-/// downwards). `None` only if the slices are inconsistent, which validation excludes.
-struct Split<'w, 'b> {
-    lower: &'w mut [NodeScratch],
-    middle: &'w mut NodeScratch,
-    upper: &'w mut [NodeScratch],
-    lower_between: &'b [Between],
-    upper_between: &'b [Between],
-}
-
-fn split<'w, 'b>(ws: &'w mut [NodeScratch], between: &'b [Between]) -> Option<Split<'w, 'b>> {
-    let m = ws.len() / 2;
-    let (lower, rest) = ws.split_at_mut(m);
-    let (middle, upper) = rest.split_first_mut()?;
-    let lower_between = between.get(..m)?;
-    let upper_between = between.get(m..)?;
-    Some(Split {
-        lower,
-        middle,
-        upper,
-        lower_between,
-        upper_between,
-    })
-}
-
-fn omega(f: &Between) -> Sym2 {
-    Sym2::from_matrix(&f.information)
-}
-
-/// Factorise `H + λ diag(H)` in twisted order and solve for `−g`, storing `Gᵢ`, `uᵢ` and, at
-/// the middle node, the step `Δx_m` in `dx`. `Aᵢ` and `gᵢ` are left intact so that a failed or
-/// rejected step can be retried with more damping without linearising again.
-pub(crate) fn factor_forward(
-    ws: &mut [NodeScratch],
-    between: &[Between],
-    lambda: f64,
-) -> Result<(), NotPositiveDefinite> {
-    let sp = split(ws, between).ok_or(NotPositiveDefinite)?;
-    let mut lower = sp.lower.iter_mut().zip(sp.lower_between.iter().map(omega));
-    let mut upper = sp
-        .upper
-        .iter_mut()
-        .rev()
-        .zip(sp.upper_between.iter().rev().map(omega));
-    let mut lo = Carry::START;
-    let mut hi = Carry::START;
-    // The upper side is never longer than the lower one, and `zip` drops the first
-    // iterator's item when the second runs out: upper first, then the lower remainder.
-    for ((hn, ho), (ln, lo_out)) in upper.by_ref().zip(lower.by_ref()) {
-        let next_hi = eliminate(hn, lambda, &hi, ho)?;
-        let next_lo = eliminate(ln, lambda, &lo, lo_out)?;
-        hi = next_hi;
-        lo = next_lo;
-    }
-    for (ln, lo_out) in lower {
-        lo = eliminate(ln, lambda, &lo, lo_out)?;
-    }
-    let mid = sp.middle;
-    let coupling = lo.coupling.add(hi.coupling);
-    let (adj, r) = pivot(mid.a, lambda, coupling).ok_or(NotPositiveDefinite)?;
-    let y = lo.omega.mul_vec(&lo.u) + hi.omega.mul_vec(&hi.u) - mid.g;
-    mid.u = adj.mul_vec(&y) * r;
-    mid.gain = Matrix2::zeros();
-    Ok(())
-}
-
-/// One back-substitution step `Δx = u + G Δx_prev`, with the bookkeeping fused into the sweep
-/// (each touches every node once anyway): fold an accepted trial point into `x` first, zero the
-/// accumulators for the next linearisation, track the largest step.
-#[inline(always)]
-fn back_step(
-    node: &mut NodeScratch,
-    dx_prev: &Vector2<f64>,
-    commit: bool,
-    zero_hessian: bool,
-    max_step: &mut f64,
-) -> Vector2<f64> {
-    if commit {
-        node.x += node.dx;
-    }
-    let dx = node.u + node.gain * dx_prev;
-    node.dx = dx;
-    if zero_hessian {
-        node.a = Sym2::ZERO;
-    }
-    node.g = Vector2::zeros();
-    for c in [dx.x.abs(), dx.y.abs()] {
-        // NaN sticks: `c > NaN` is false, and a NaN `c` replaces the maximum.
-        if c > *max_step || c.is_nan() {
-            *max_step = c;
-        }
-    }
-    dx
-}
-
-/// Back substitution outwards from the middle node. Returns the largest step component in
-/// metres (NaN if any is NaN). If `commit`, the previous trial point is first accepted
-/// (`x += dx`); `g` (and `A` if `zero_hessian`) are zeroed ready for the next linearisation.
-pub(crate) fn back_substitute(
-    ws: &mut [NodeScratch],
-    between: &[Between],
-    commit: bool,
-    zero_hessian: bool,
-) -> f64 {
-    let mut max_step: f64 = 0.0;
-    let Some(sp) = split(ws, between) else {
-        return f64::NAN;
-    };
-    // G = 0 at the middle: Δx_m = u_m.
-    let dx_mid = back_step(
-        sp.middle,
-        &Vector2::zeros(),
-        commit,
-        zero_hessian,
-        &mut max_step,
-    );
-    let mut lower = sp.lower.iter_mut().rev();
-    let mut upper = sp.upper.iter_mut();
-    let mut dx_lo = dx_mid;
-    let mut dx_hi = dx_mid;
-    for (hn, ln) in upper.by_ref().zip(lower.by_ref()) {
-        dx_hi = back_step(hn, &dx_hi, commit, zero_hessian, &mut max_step);
-        dx_lo = back_step(ln, &dx_lo, commit, zero_hessian, &mut max_step);
-    }
-    for ln in lower {
-        dx_lo = back_step(ln, &dx_lo, commit, zero_hessian, &mut max_step);
-    }
-    max_step
-}
-
-/// Factorise `H` in twisted order without damping or right-hand side, storing `Dᵢ⁻¹` in
-/// place of `Aᵢ` and `Gᵢ` (the middle node gets its full `D_m⁻¹ = Σ_m`, `G_m = 0`).
-fn factor_for_marginals(
-    ws: &mut [NodeScratch],
-    between: &[Between],
-) -> Result<(), NotPositiveDefinite> {
-    let sp = split(ws, between).ok_or(NotPositiveDefinite)?;
-    let mut lower = sp.lower.iter_mut().zip(sp.lower_between.iter().map(omega));
-    let mut upper = sp
-        .upper
-        .iter_mut()
-        .rev()
-        .zip(sp.upper_between.iter().rev().map(omega));
-    let mut lo = Carry::START;
-    let mut hi = Carry::START;
-    for ((hn, ho), (ln, lo_out)) in upper.by_ref().zip(lower.by_ref()) {
-        let next_hi = eliminate_for_marginals(hn, &hi, ho)?;
-        let next_lo = eliminate_for_marginals(ln, &lo, lo_out)?;
-        hi = next_hi;
-        lo = next_lo;
-    }
-    for (ln, lo_out) in lower {
-        lo = eliminate_for_marginals(ln, &lo, lo_out)?;
-    }
-    let mid = sp.middle;
-    let (adj, r) = pivot(mid.a, 0.0, lo.coupling.add(hi.coupling)).ok_or(NotPositiveDefinite)?;
-    mid.a = adj.scale(r);
-    mid.gain = Matrix2::zeros();
-    Ok(())
-}
-
 /// Per-node marginal covariances `Σᵢ = (H⁻¹)ᵢᵢ` (m², 2×2) at the estimate `nodes`, in O(n).
 ///
 /// `H` is the Gauss-Newton Hessian at `nodes`, with the robust kernels' IRLS weights
 /// `ρ'(s)` evaluated there (the usual Laplace approximation of g2o and GTSAM): call it with the
 /// solution of a solve. `out` must have one entry per node; `workspace` is overwritten.
 ///
-/// On error `out` is left unchanged, except that a [`Error::SingularHessian`] may be detected
-/// only after part of the factorisation, which does not touch `out` either.
+/// On error `out` is left unchanged: it is written only after the factorisation succeeded.
 ///
 /// ```
 /// use cable_graph::{Between, ChainProblem, NodeScratch, Unary, Workspace, marginal_covariances};
@@ -376,30 +154,33 @@ pub fn marginal_covariances(
     }
     let ws = workspace.nodes_mut(n)?;
     for (s, x) in ws.iter_mut().zip(nodes) {
-        *s = NodeScratch {
-            x: *x,
-            ..NodeScratch::ZERO
-        };
+        s.x = *x;
     }
-    let lin = problem.linearise::<false, true>(ws, RobustHessian::Irls);
-    if !lin.cost.is_finite() {
+    let lin = eliminate_sweep::<true>(
+        problem,
+        ws,
+        &Elimination {
+            lambda: 0.0,
+            pending: false,
+            hessian: RobustHessian::Irls,
+        },
+    );
+    if !lin.cost.is_finite() || lin.factorised.is_err() {
         return Err(Error::SingularHessian);
     }
-    factor_for_marginals(ws, problem.between())
-        .map_err(|NotPositiveDefinite| Error::SingularHessian)?;
     let m = n / 2;
     let (ws_lower, ws_rest) = ws.split_at(m);
     let (out_lower, out_rest) = out.split_at_mut(m);
     // Σ_m = D_m⁻¹ (G_m = 0), then outwards: Σᵢ = Dᵢ⁻¹ + Gᵢ Σ_{i±1} Gᵢᵀ.
     let mut sigma_hi = Sym2::ZERO;
     for (s, o) in ws_rest.iter().zip(out_rest.iter_mut()) {
-        let sigma = s.a.add(sigma_hi.congruence(&s.gain));
+        let sigma = stored_inverse(s).add(sigma_hi.congruence(&s.gain));
         *o = sigma.to_matrix();
         sigma_hi = sigma;
     }
-    let mut sigma_lo = ws_rest.first().map_or(Sym2::ZERO, |s| s.a);
+    let mut sigma_lo = ws_rest.first().map_or(Sym2::ZERO, stored_inverse);
     for (s, o) in ws_lower.iter().zip(out_lower.iter_mut()).rev() {
-        let sigma = s.a.add(sigma_lo.congruence(&s.gain));
+        let sigma = stored_inverse(s).add(sigma_lo.congruence(&s.gain));
         *o = sigma.to_matrix();
         sigma_lo = sigma;
     }

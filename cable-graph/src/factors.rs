@@ -128,7 +128,7 @@ pub(crate) enum InformationFault {
     NotPositiveDefinite,
 }
 
-/// Validate an information matrix and return its symmetric part.
+/// Validate an information matrix and return its upper triangle.
 pub(crate) fn check_information(m: &Matrix2<f64>) -> Result<Sym2, InformationFault> {
     if !(m.m11.is_finite() && m.m12.is_finite() && m.m21.is_finite() && m.m22.is_finite()) {
         return Err(InformationFault::NonFinite);

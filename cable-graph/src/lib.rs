@@ -8,7 +8,9 @@
 //! * [`factors`]: the plain-data factor types and their residual conventions.
 //! * [`kernel`]: robust kernels on the whitened residual norm.
 //! * [`problem`]: the validated problem, its cost and its normal equations.
-//! * [`block_tridiagonal`]: the O(n) block LDLᵀ solve and the marginal covariances.
+//! * [`block_tridiagonal`]: the O(n) block LDLᵀ recursion and the marginal covariances.
+//! * [`sweep`]: the two fused passes of one iteration (linearise + eliminate, back-substitute +
+//!   evaluate).
 //! * [`solver`]: the Gauss-Newton / Levenberg-Marquardt loop and its settings.
 //! * [`report`]: what a solve did and why it stopped.
 //! * [`workspace`]: caller-provided storage.
@@ -25,6 +27,7 @@ pub mod problem;
 pub mod report;
 pub mod route;
 pub mod solver;
+pub mod sweep;
 mod sym2;
 pub mod workspace;
 
@@ -34,9 +37,9 @@ pub use factors::{Between, Unary};
 pub use kernel::{Kernel, RobustHessian};
 pub use problem::ChainProblem;
 pub use report::{Criterion, Report, Termination};
-pub use solver::{Method, Solver, SolverConfig};
 pub use route::{
     AnchorCorrelation, FactorSlot, FilterOutcome, NodeSlot, ObservationSlot, RouteBuffers,
     RouteError, RouteMap, RouteMapConfig, RouteNode, RouteSlices, RouteStorage, SolveReport,
 };
+pub use solver::{Method, Solver, SolverConfig};
 pub use workspace::{FixedWorkspace, NodeScratch, Workspace};

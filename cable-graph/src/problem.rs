@@ -26,15 +26,15 @@
 //!
 //! `H Δx = −g` is block tridiagonal with 2×2 blocks; see
 //! [`block_tridiagonal`](crate::block_tridiagonal) for its solution. The off-diagonal blocks
-//! are the between informations themselves, so only `A_j` and `g_j` are stored.
+//! are the between informations themselves, and `A_j`, `g_j` are formed on the fly by the
+//! [`sweep`](crate::sweep)s, so none of them is ever stored.
 
 use nalgebra::Vector2;
 
 use crate::error::{Error, Input};
 use crate::factors::{Between, InformationFault, Unary, check_information, is_finite_vec};
-use crate::kernel::{Kernel, RobustHessian};
+use crate::kernel::Kernel;
 use crate::sym2::Sym2;
-use crate::workspace::NodeScratch;
 
 /// A chain of `n` nodes with its factors, validated once.
 ///
@@ -48,14 +48,18 @@ pub struct ChainProblem<'a> {
     between: &'a [Between],
     unary: &'a [Unary],
     robust: bool,
+    sorted: bool,
 }
 
 impl<'a> ChainProblem<'a> {
     /// Validate a chain of `nodes` nodes.
     ///
     /// `between[i]` joins node `i` and `i + 1`, so `between.len()` must be `nodes − 1`.
-    /// `unary` may be empty (the Hessian is then singular, and a solve reports a numerical
-    /// failure), hold several factors on one node, and be in any order.
+    /// `unary` may be in any order, hold several factors on one node, or be empty (the
+    /// Hessian is then singular, and a solve reports a numerical failure). Sorted by node
+    /// (non-decreasing [`Unary::node`]) is fastest: the solver then meets each node's factors
+    /// in order while it sweeps the chain; otherwise it scatters them in extra passes (see
+    /// [`sweep`](crate::sweep)), about 1.5× slower.
     ///
     /// ```
     /// use cable_graph::{Between, ChainProblem, Error, Unary};
@@ -94,7 +98,11 @@ impl<'a> ChainProblem<'a> {
             check_information(&f.information)
                 .map_err(|fault| fault_error(fault, Input::Between, index))?;
         }
+        let mut previous_node = 0;
+        let mut sorted = true;
         for (index, f) in unary.iter().enumerate() {
+            sorted &= f.node >= previous_node;
+            previous_node = f.node;
             if f.node >= nodes {
                 return Err(Error::NodeOutOfRange {
                     factor: index,
@@ -119,6 +127,7 @@ impl<'a> ChainProblem<'a> {
             between,
             unary,
             robust: unary.iter().any(|f| f.kernel != Kernel::Quadratic),
+            sorted,
         })
     }
 
@@ -135,6 +144,12 @@ impl<'a> ChainProblem<'a> {
     /// Whether any unary factor has a robust kernel (otherwise the problem is linear).
     pub fn is_robust(&self) -> bool {
         self.robust
+    }
+
+    /// Whether the unary factors are sorted by node (the fast path; see
+    /// [`sweep`](crate::sweep)).
+    pub fn is_sorted(&self) -> bool {
+        self.sorted
     }
 
     /// The between factors.
@@ -193,104 +208,6 @@ impl<'a> ChainProblem<'a> {
             None => Ok(()),
         }
     }
-
-    /// Accumulate the cost, gradient and diagonal Hessian blocks into `ws` (whose `a` and `g`
-    /// must be zero on entry and whose length must be `n`), at `x` (`TRIAL = false`) or at the
-    /// trial point `x + dx` (`TRIAL = true`).
-    ///
-    /// Reading the trial point as `x + dx` saves storing it, and lets the trial pass also sum
-    /// the cost *change* factor by factor, `ΔF = ½ Σ (ρ(s + Δs) − ρ(s))` with
-    /// `Δs = Δeᵀ W (2e + Δe)`: near convergence `ΔF` is far below the rounding error of `F`
-    /// itself (F ≈ 10³ on the benchmark, its last bit ≈ 10⁻¹³), so comparing two totals would
-    /// reject good steps at random.
-    ///
-    /// Unary factors are scattered first (they may come in any order); the between pass then
-    /// streams through the chain once and finalises each node's gradient as it leaves it, so
-    /// the gradient's max-norm comes for free.
-    ///
-    /// With `HESSIAN = false` only the cost and gradient are formed and `A` is left alone:
-    /// without robust kernels the Hessian is the same at every point, so the solver forms it
-    /// once per solve. The factor-by-factor cost change is only summed for robust problems
-    /// (for a quadratic `F` the solver knows the sign of the change without it).
-    pub(crate) fn linearise<const TRIAL: bool, const HESSIAN: bool>(
-        &self,
-        ws: &mut [NodeScratch],
-        hessian: RobustHessian,
-    ) -> Linearisation {
-        let newton = hessian == RobustHessian::Newton;
-        let with_delta = TRIAL && self.robust;
-        let mut sum = 0.0;
-        let mut delta = 0.0;
-        for f in self.unary {
-            // Validated at construction: every index is in range.
-            if let Some(node) = ws.get_mut(f.node) {
-                let x = if TRIAL { node.x + node.dx } else { node.x };
-                let e = x - f.target;
-                let w = Sym2::from_matrix(&f.information);
-                let we = w.mul_vec(&e);
-                let s = e.dot(&we);
-                let (rho, weight, beta) = if newton {
-                    f.kernel.rho_weight_curvature(s)
-                } else {
-                    let (rho, weight) = f.kernel.rho_and_weight(s);
-                    (rho, weight, 0.0)
-                };
-                sum += rho;
-                if with_delta {
-                    let e_old = node.x - f.target;
-                    let ds = node.dx.dot(&w.mul_vec(&(2.0 * e_old + node.dx)));
-                    delta += f.kernel.rho_difference(w.quad(&e_old), ds, s);
-                }
-                node.g += we * weight;
-                if HESSIAN {
-                    let mut h = w.scale(weight);
-                    if beta != 0.0 {
-                        h = h.add(Sym2 {
-                            a: beta * we.x * we.x,
-                            b: beta * we.x * we.y,
-                            c: beta * we.y * we.y,
-                        });
-                    }
-                    node.a = node.a.add(h);
-                }
-            }
-        }
-
-        let mut max_gradient = 0.0;
-        let mut iter = ws.iter_mut();
-        if let Some(mut prev) = iter.next() {
-            for (cur, f) in iter.zip(self.between) {
-                let (x_prev, x_cur) = if TRIAL {
-                    (prev.x + prev.dx, cur.x + cur.dx)
-                } else {
-                    (prev.x, cur.x)
-                };
-                let e = x_cur - x_prev - f.delta;
-                let w = Sym2::from_matrix(&f.information);
-                let we = w.mul_vec(&e);
-                sum += e.dot(&we);
-                if with_delta {
-                    let e_old = cur.x - prev.x - f.delta;
-                    let de = cur.dx - prev.dx;
-                    delta += de.dot(&w.mul_vec(&(2.0 * e_old + de)));
-                }
-                prev.g -= we;
-                max_gradient = max_abs(max_gradient, &prev.g);
-                cur.g += we;
-                if HESSIAN {
-                    prev.a = prev.a.add(w);
-                    cur.a = cur.a.add(w);
-                }
-                prev = cur;
-            }
-            max_gradient = max_abs(max_gradient, &prev.g);
-        }
-        Linearisation {
-            cost: 0.5 * sum,
-            delta: 0.5 * delta,
-            max_gradient,
-        }
-    }
 }
 
 fn fault_error(fault: InformationFault, input: Input, index: usize) -> Error {
@@ -298,30 +215,4 @@ fn fault_error(fault: InformationFault, input: Input, index: usize) -> Error {
         InformationFault::NonFinite => Error::NonFinite { input, index },
         InformationFault::NotPositiveDefinite => Error::NotPositiveDefinite { input, index },
     }
-}
-
-/// `max(m, |v.x|, |v.y|)`, propagating NaN (so that a NaN gradient never passes a convergence
-/// test): `f64::max` would silently drop it.
-#[inline]
-fn max_abs(m: f64, v: &Vector2<f64>) -> f64 {
-    let mut out = m;
-    for c in [v.x.abs(), v.y.abs()] {
-        // Once `out` is NaN, `c > out` is false and NaN sticks.
-        if c > out || c.is_nan() {
-            out = c;
-        }
-    }
-    out
-}
-
-/// Result of one linearisation pass.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Linearisation {
-    /// `F` at the linearisation point.
-    pub cost: f64,
-    /// `F(x + dx) − F(x)` summed factor by factor (trial passes of robust problems only,
-    /// else 0).
-    pub delta: f64,
-    /// `max |g|` over all components.
-    pub max_gradient: f64,
 }

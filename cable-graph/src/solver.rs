@@ -2,20 +2,19 @@
 //!
 //! # One iteration
 //!
-//! At the accepted estimate `x` the cost `F`, the gradient `g` and the IRLS Hessian blocks are
-//! known (see [`problem`](crate::problem)). An iteration
+//! An iteration is two sweeps over the chain ([`sweep`](crate::sweep)):
 //!
-//! 1. factorises `H + λ diag(H)` and solves `(H + λ diag(H)) Δx = −g` in one forward and one
-//!    backward sweep ([`block_tridiagonal`](crate::block_tridiagonal));
-//! 2. linearises at the trial point `x + Δx`, which yields `F(x + Δx)`, the new gradient and the
-//!    new Hessian in one pass (the work is needed for the next iteration anyway if the step is
-//!    accepted, which is the common case);
-//! 3. accepts the step if `F` did not increase, judged by the change `ΔF` summed factor by
-//!    factor (accurate where `F(x + Δx) − F(x)` would be rounding noise). Then
-//!    Levenberg-Marquardt divides `λ` by `lambda_factor`, back to exactly 0 below
-//!    `lambda_floor`, so an undamped problem stays pure Gauss-Newton.
-//! 4. A rejected step with the Newton Hessian ([`RobustHessian`]) is retried as an
-//!    IRLS step from the same point, which cannot increase `F`; only a rejected IRLS step (or a
+//! 1. linearise at the accepted estimate `x` (cost `F`, gradient `g`, Hessian blocks, see
+//!    [`problem`](crate::problem)) and factorise `H + λ diag(H)` on the fly, solving
+//!    `(H + λ diag(H)) Δx = −g` ([`block_tridiagonal`](crate::block_tridiagonal));
+//! 2. back-substitute for `Δx` and evaluate the trial point `x + Δx` in the same sweep: its
+//!    cost, the cost change summed factor by factor (accurate where `F(x + Δx) − F(x)` would
+//!    be rounding noise), and its gradient.
+//! 3. Accept the step if `F` did not increase. Then Levenberg-Marquardt divides `λ` by
+//!    `lambda_factor`, back to exactly 0 below `lambda_floor`, so an undamped problem stays
+//!    pure Gauss-Newton.
+//! 4. A rejected step with the Newton Hessian ([`RobustHessian`]) is retried as an IRLS step
+//!    from the same point, which cannot increase `F`; only a rejected IRLS step (or a
 //!    factorisation that fails with the IRLS Hessian) raises `λ`, to `lambda_floor` from 0,
 //!    else times `lambda_factor`. [`Method::GaussNewton`] never damps: it stops with
 //!    [`Termination::NumericalFailure`] where Levenberg-Marquardt would damp.
@@ -24,8 +23,8 @@
 //! largest step component is below `step_tolerance_m`, after `max_iterations` linear solves,
 //! or when the damped Hessian cannot be factorised with `λ ≤ lambda_max`.
 //!
-//! A linear problem takes one iteration: the Gauss-Newton step is exact, and the gradient at
-//! the trial point (computed in step 2 at no extra cost) passes the test. With Huber or Cauchy
+//! A linear problem takes one iteration (two sweeps): the Gauss-Newton step is exact, and the
+//! gradient at the trial point, computed in sweep 2 at no extra cost, passes the test. With Huber or Cauchy
 //! kernels the Newton steps converge quadratically once the inliers are identified, and
 //! the IRLS fallback never increases `F` (see [`kernel`](crate::kernel)), so
 //! Levenberg-Marquardt's damping stays at 0 unless rounding or an ill-posed problem needs it.
@@ -39,11 +38,11 @@
 
 use nalgebra::Vector2;
 
-use crate::block_tridiagonal::{back_substitute, factor_forward};
 use crate::error::{Error, Input};
 use crate::kernel::RobustHessian;
 use crate::problem::ChainProblem;
 use crate::report::{Criterion, Report, Termination};
+use crate::sweep::{Elimination, back_sweep, eliminate_sweep};
 use crate::workspace::{NodeScratch, Workspace};
 
 /// The optimisation method.
@@ -185,19 +184,16 @@ impl Solver {
                     index,
                 });
             }
-            *s = NodeScratch {
-                x: *x,
-                ..NodeScratch::ZERO
-            };
+            s.x = *x;
         }
 
-        let (report, committed) = self.iterate(problem, ws);
+        let (report, pending) = self.iterate(problem, ws);
 
         if report.final_cost.is_finite() {
-            // `committed` false: the last accepted point is `x`; true: it is `x + dx` (the
-            // trial point that was accepted last and not yet folded into `x`).
+            // The best accepted estimate is `x + dx` if the last accepted step has not been
+            // folded into `x` yet, else `x`.
             for (dst, s) in nodes.iter_mut().zip(ws.iter()) {
-                *dst = if committed { s.x + s.dx } else { s.x };
+                *dst = if pending { s.x + s.dx } else { s.x };
             }
         }
         Ok(report)
@@ -208,7 +204,6 @@ impl Solver {
     fn iterate(&self, problem: &ChainProblem<'_>, ws: &mut [NodeScratch]) -> (Report, bool) {
         let cfg = &self.config;
         let damped = cfg.method == Method::LevenbergMarquardt;
-        let mut lambda = if damped { cfg.initial_lambda } else { 0.0 };
         let robust = problem.is_robust();
         // Without robust kernels both Hessians are the same exact one; skip the fallback.
         let preferred = if robust {
@@ -216,68 +211,70 @@ impl Solver {
         } else {
             RobustHessian::Irls
         };
-        // The Hessian type of the linearisation currently held at x.
-        let mut mode = preferred;
-
-        let lin = problem.linearise::<false, true>(ws, mode);
+        let mut elimination = Elimination {
+            lambda: if damped { cfg.initial_lambda } else { 0.0 },
+            pending: false,
+            hessian: preferred,
+        };
         let mut report = Report {
             iterations: 0,
-            initial_cost: lin.cost,
-            final_cost: lin.cost,
-            max_gradient: lin.max_gradient,
-            lambda,
+            initial_cost: f64::NAN,
+            final_cost: f64::NAN,
+            max_gradient: f64::NAN,
+            lambda: elimination.lambda,
             termination: Termination::NumericalFailure,
         };
-        if !(lin.cost.is_finite() && lin.max_gradient.is_finite()) {
-            return (report, false);
-        }
-        if lin.max_gradient < cfg.gradient_tolerance {
-            report.termination = Termination::Converged(Criterion::Gradient);
-            return (report, false);
-        }
 
-        // Whether the last trial point `x + dx` was accepted but not yet folded into `x`.
-        let mut pending = false;
         let termination = loop {
+            // Sweep 1 at the current estimate: cost, gradient, and the factorisation.
+            let lin = eliminate_sweep::<false>(problem, ws, &elimination);
+            if report.iterations == 0 && report.initial_cost.is_nan() {
+                report.initial_cost = lin.cost;
+                report.final_cost = lin.cost;
+                report.max_gradient = lin.max_gradient;
+                if !(lin.cost.is_finite() && lin.max_gradient.is_finite()) {
+                    break Termination::NumericalFailure;
+                }
+                if lin.max_gradient < cfg.gradient_tolerance {
+                    break Termination::Converged(Criterion::Gradient);
+                }
+            }
             if report.iterations >= cfg.max_iterations {
                 break Termination::IterationLimit;
             }
             report.iterations += 1;
 
-            if factor_forward(ws, problem.between(), lambda).is_err() {
-                if mode == RobustHessian::Newton {
+            if lin.factorised.is_err() {
+                if elimination.hessian == RobustHessian::Newton {
                     // Negative curvature of outliers can make the exact H indefinite; the IRLS
                     // Hessian is positive definite whenever the problem is well posed.
-                    mode = RobustHessian::Irls;
-                    problem.linearise::<false, true>(zero_accumulators(ws, true), mode);
+                    elimination.hessian = RobustHessian::Irls;
                     continue;
                 }
                 if !damped {
                     break Termination::NumericalFailure;
                 }
-                // A and g are intact: retry with more damping.
-                match self.raise(lambda) {
+                match self.raise(elimination.lambda) {
                     Some(l) => {
-                        lambda = l;
+                        elimination.lambda = l;
                         continue;
                     }
                     None => break Termination::NumericalFailure,
                 }
             }
-            // Also zeroes g (and A where it changes) for the next linearisation.
-            let max_step = back_substitute(ws, problem.between(), pending, robust);
-            pending = false;
-            if !max_step.is_finite() {
-                // The previous accepted estimate is now in x; drop the unusable step.
-                zero_steps(ws);
+
+            // Sweep 2: the step, folded-in previous step, and the trial point's cost/gradient.
+            let commit = elimination.pending;
+            let trial = if robust {
+                back_sweep::<true>(problem, ws, commit, preferred)
+            } else {
+                back_sweep::<false>(problem, ws, commit, preferred)
+            };
+            elimination.pending = false;
+            if !trial.max_step.is_finite() {
+                // The previous accepted estimate is now in x; the step is unusable.
                 break Termination::NumericalFailure;
             }
-
-            let trial = if robust {
-                problem.linearise::<true, true>(ws, preferred)
-            } else {
-                problem.linearise::<true, false>(ws, preferred)
-            };
             // `delta` is the cost change summed factor by factor, accurate where the
             // difference of the two totals would be rounding noise. Without robust kernels
             // F is quadratic with Hessian H, and the step solves (H + λ diag H) Δx = −g, so
@@ -286,51 +283,45 @@ impl Solver {
                 && trial.max_gradient.is_finite()
                 && (!robust || trial.delta <= 0.0);
             if accept {
-                pending = true;
-                mode = preferred;
+                elimination.pending = true;
+                elimination.hessian = preferred;
                 report.final_cost = trial.cost;
                 report.max_gradient = trial.max_gradient;
-                if lambda > 0.0 {
-                    lambda /= cfg.lambda_factor;
-                    if lambda < cfg.lambda_floor {
-                        lambda = 0.0;
+                if elimination.lambda > 0.0 {
+                    elimination.lambda /= cfg.lambda_factor;
+                    if elimination.lambda < cfg.lambda_floor {
+                        elimination.lambda = 0.0;
                     }
                 }
                 if trial.max_gradient < cfg.gradient_tolerance {
                     break Termination::Converged(Criterion::Gradient);
                 }
-                if max_step < cfg.step_tolerance_m {
+                if trial.max_step < cfg.step_tolerance_m {
                     break Termination::Converged(Criterion::Step);
                 }
             } else {
-                // Restore a linearisation at x (the trial pass overwrote A and g), with the
-                // IRLS Hessian: its full step cannot increase the cost (kernel docs).
-                let rejected = mode;
-                mode = RobustHessian::Irls;
-                if robust {
-                    problem.linearise::<false, true>(zero_accumulators(ws, true), mode);
-                } else {
-                    problem.linearise::<false, false>(zero_accumulators(ws, false), mode);
-                }
-                if max_step < cfg.step_tolerance_m {
+                // Back at x; the next sweep 1 re-linearises there, with the IRLS Hessian,
+                // whose full step cannot increase the cost (kernel docs).
+                let rejected = elimination.hessian;
+                elimination.hessian = RobustHessian::Irls;
+                if trial.max_step < cfg.step_tolerance_m {
                     break Termination::Converged(Criterion::Step);
                 }
                 if rejected == RobustHessian::Newton {
-                    // Retry as an IRLS step before damping anything.
                     continue;
                 }
                 if !damped {
                     break Termination::NumericalFailure;
                 }
-                match self.raise(lambda) {
-                    Some(l) => lambda = l,
+                match self.raise(elimination.lambda) {
+                    Some(l) => elimination.lambda = l,
                     None => break Termination::NumericalFailure,
                 }
             }
         };
-        report.lambda = lambda;
+        report.lambda = elimination.lambda;
         report.termination = termination;
-        (report, pending)
+        (report, elimination.pending)
     }
 
     /// The next, larger damping, or `None` past `lambda_max`.
@@ -342,23 +333,5 @@ impl Solver {
             lambda * cfg.lambda_factor
         };
         (next <= cfg.lambda_max).then_some(next)
-    }
-}
-
-/// Zero `g`, and `A` if `hessian` (before re-linearising at `x`).
-fn zero_accumulators(ws: &mut [NodeScratch], hessian: bool) -> &mut [NodeScratch] {
-    for s in ws.iter_mut() {
-        if hessian {
-            s.a = crate::sym2::Sym2::ZERO;
-        }
-        s.g = Vector2::zeros();
-    }
-    ws
-}
-
-/// Zero `dx`: the estimate is `x` alone.
-fn zero_steps(ws: &mut [NodeScratch]) {
-    for s in ws.iter_mut() {
-        s.dx = Vector2::zeros();
     }
 }

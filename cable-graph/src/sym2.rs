@@ -22,12 +22,14 @@ impl Sym2 {
         c: 0.0,
     };
 
-    /// The symmetric part of `m`, `(m + mᵀ) / 2`.
+    /// The upper triangle of `m`. Information matrices are validated to be symmetric to
+    /// 10⁻¹² relative before they get here, so `m21` adds nothing but two flops per factor
+    /// per sweep.
     #[inline]
     pub fn from_matrix(m: &Matrix2<f64>) -> Sym2 {
         Sym2 {
             a: m.m11,
-            b: 0.5 * (m.m12 + m.m21),
+            b: m.m12,
             c: m.m22,
         }
     }

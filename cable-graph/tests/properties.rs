@@ -47,14 +47,35 @@ proptest! {
         }
     }
 
-    /// The order of the unary factors does not matter.
+    /// The order of the unary factors does not matter: sorted (the fused fast path),
+    /// reversed within each node, and shuffled (the scattered path) agree, and so do their
+    /// marginals.
     #[test]
-    fn unary_order_is_irrelevant(chain in chain(12, true)) {
-        let (x, _) = chain.solve(SolverConfig::default());
-        let mut reversed: Chain = chain.clone();
-        reversed.unary.reverse();
-        let (y, _) = reversed.solve(SolverConfig::default());
+    fn unary_order_is_irrelevant(chain in chain(12, true), seed in any::<u64>()) {
+        let (x, rx) = chain.solve(SolverConfig::default());
+        let mut reordered: Chain = chain.clone();
+        reordered.unary.reverse();
+        reordered.unary.sort_by_key(|u| u.node); // stable: reversed within each node
+        let (y, _) = reordered.solve(SolverConfig::default());
         prop_assert!(max_diff(&x, &y) < 1e-7);
+        let mut shuffled: Chain = chain.clone();
+        // A deterministic Fisher-Yates shuffle from the seed.
+        let mut state = seed | 1;
+        for i in (1..shuffled.unary.len()).rev() {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            shuffled.unary.swap(i, (state % (i as u64 + 1)) as usize);
+        }
+        let (z, rz) = shuffled.solve(SolverConfig::default());
+        prop_assert!(max_diff(&x, &z) < 1e-7, "diff {}", max_diff(&x, &z));
+        prop_assert_eq!(rx.iterations, rz.iterations);
+        prop_assert!((rx.final_cost - rz.final_cost).abs() <= 1e-9 * rx.final_cost.max(1.0));
+        let m1 = common::marginals(&chain, &x);
+        let m2 = common::marginals(&shuffled, &x);
+        for (a, b) in m1.iter().zip(&m2) {
+            prop_assert!((a - b).abs().max() <= 1e-9 * b.abs().max());
+        }
     }
 
     /// Reversing the chain (node i ↔ n−1−i, deltas negated) reverses the solution.
@@ -71,6 +92,7 @@ proptest! {
         for u in &mut rev.unary {
             u.node = n - 1 - u.node;
         }
+        // Reversed node order makes the unary slice descending: the scattered path.
         let (mut y, _) = rev.solve(SolverConfig::default());
         y.reverse();
         prop_assert!(max_diff(&x, &y) < 1e-7);

@@ -67,7 +67,7 @@ pub fn kernel(robust: bool) -> impl Strategy<Value = Kernel> {
 }
 
 /// A random chain of 2..=max_n nodes with at least one quadratic anchor (so the problem is well
-/// posed) and some extra unary factors, optionally robust, in random order.
+/// posed) and some extra unary factors, optionally robust, sorted by node.
 pub fn chain(max_n: usize, robust: bool) -> impl Strategy<Value = Chain> {
     (2..=max_n).prop_flat_map(move |n| {
         (
@@ -87,6 +87,9 @@ pub fn chain(max_n: usize, robust: bool) -> impl Strategy<Value = Chain> {
                         .into_iter()
                         .map(|(k, z, w, kern)| Unary::new(k, z, w).with_kernel(kern)),
                 );
+                // The solver requires unary factors sorted by node (stable: the order within
+                // a node stays random).
+                unary.sort_by_key(|u| u.node);
                 Chain {
                     nodes,
                     between,
@@ -94,6 +97,20 @@ pub fn chain(max_n: usize, robust: bool) -> impl Strategy<Value = Chain> {
                 }
             })
     })
+}
+
+/// O(n) marginal covariances at `x`.
+pub fn marginals(chain: &Chain, x: &[Vector2<f64>]) -> Vec<Matrix2<f64>> {
+    let mut storage = vec![NodeScratch::ZERO; x.len()];
+    let mut out = vec![Matrix2::zeros(); x.len()];
+    cable_graph::marginal_covariances(
+        &chain.problem(),
+        x,
+        &mut Workspace::new(&mut storage),
+        &mut out,
+    )
+    .unwrap();
+    out
 }
 
 /// Independent dense evaluation: cost, gradient (2n) and IRLS Hessian (2n × 2n) at `x`.
