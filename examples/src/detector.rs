@@ -69,8 +69,9 @@ pub fn image_rate_from_tile(table: &[bool], p: f64) -> f64 {
         .sum()
 }
 
-/// The tile masks crossed by a deterministic sweep of lines over the footprint.
-pub fn crossing_masks(cam: &CameraModel) -> Vec<usize> {
+/// The tile masks crossed by a deterministic sweep of lines over the footprint, as
+/// (mask, number of lines) pairs.
+pub fn crossing_masks(cam: &CameraModel) -> Vec<(usize, usize)> {
     let r = cam.reach_m;
     let mut masks = Vec::new();
     for ia in 0..180 {
@@ -95,17 +96,28 @@ pub fn crossing_masks(cam: &CameraModel) -> Vec<usize> {
             }
         }
     }
-    masks
+    // A few dozen distinct masks: count them once instead of summing 36,000 lines at every
+    // bisection step.
+    masks.sort_unstable();
+    let mut counted: Vec<(usize, usize)> = Vec::new();
+    for m in masks {
+        match counted.last_mut() {
+            Some((last, n)) if *last == m => *n += 1,
+            _ => counted.push((m, 1)),
+        }
+    }
+    counted
 }
 
 /// Per-image recall when each crossed tile is marked with probability `q`.
-pub fn recall_from_tile(table: &[bool], masks: &[usize], q: f64) -> f64 {
-    if masks.is_empty() {
+pub fn recall_from_tile(table: &[bool], masks: &[(usize, usize)], q: f64) -> f64 {
+    let lines: usize = masks.iter().map(|(_, n)| n).sum();
+    if lines == 0 {
         return 0.0;
     }
     let total: f64 = masks
         .iter()
-        .map(|&m| {
+        .map(|&(m, count)| {
             let k = m.count_ones() as i32;
             // Sum over subsets of m.
             let mut sub = m;
@@ -120,15 +132,15 @@ pub fn recall_from_tile(table: &[bool], masks: &[usize], q: f64) -> f64 {
                 }
                 sub = (sub - 1) & m;
             }
-            acc
+            acc * count as f64
         })
         .sum();
-    total / masks.len() as f64
+    total / lines as f64
 }
 
 /// Solves an increasing `f(x) = target` on `[lo, hi]` by bisection.
 fn bisect(f: impl Fn(f64) -> f64, target: f64, mut lo: f64, mut hi: f64) -> f64 {
-    for _ in 0..100 {
+    for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
         if f(mid) < target {
             lo = mid;

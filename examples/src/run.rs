@@ -155,17 +155,19 @@ impl Streams {
     }
 }
 
-/// Flies one survey with `pilot` from the vehicle's current state, starting at `t0`.
+/// Flies one survey with `pilot` from the vehicle's current state, starting at `t0`, for
+/// at most `limit_s`.
 pub fn fly(
     setup: &Setup,
     vehicle: &mut Vehicle,
     pilot: &mut dyn Autopilot,
     streams: &mut Streams,
     t0_s: f64,
+    limit_s: f64,
 ) -> SurveyOutcome {
     let sc = &setup.scenario;
     let dt = sc.sim.dt_s;
-    let limit = setup.time_limit_s();
+    let limit = limit_s;
     let log_period = sc.output.trajectory_period_s;
     let d0 = vehicle.distance_m;
     let mut out = SurveyOutcome {

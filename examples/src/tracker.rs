@@ -1,14 +1,206 @@
-//! The tracker (`search::Tracker`) as an [`Autopilot`](crate::autopilot::Autopilot).
+//! The tracker (`search::Tracker`) as an [`Autopilot`]: the paper's method in the loop.
+//!
+//! The route map's storage is allocated here on the heap (Vec-backed slices, so a 100 km,
+//! 10,001-node route never touches the stack) and lent to the tracker for both surveys.
 
-use crate::run::{Setup, SurveyOutcome};
+use cable_frame::CablePoint;
+use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
+use cable_graph::{
+    FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteMapConfig, RouteSlices, RouteStorage,
+};
+use catenary::{CableParams, SigmaLimits};
+use nalgebra::{Matrix2, Vector2};
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+
+use crate::autopilot::{Autopilot, PilotInput, PilotOutput, RouteRow};
+use crate::camera::N;
+use crate::run::{Setup, Streams, SurveyOutcome, fly, start_vehicle};
+use crate::trial::direction;
+
+/// Envelope table capacity: 0.1 m steps; the trial catenary reaches `sigma_max` within
+/// about 60 m, so 2048 entries (205 m) hold it with room to spare.
+pub const ENVELOPE: usize = 2048;
+/// Envelope table step, metres.
+pub const ENVELOPE_STEP_M: f64 = 0.1;
+
+/// The tracker configuration of a scenario (the paper's, with the scenario's values).
+///
+/// # Errors
+/// A message naming what the libraries rejected.
+pub fn config(setup: &Setup) -> Result<TrackerConfig, String> {
+    let sc = &setup.scenario;
+    let t = &sc.tracker;
+    let c = &sc.cable;
+    let limits = SigmaLimits::try_new(t.sigma_min_m, t.sigma_max_m)
+        .map_err(|e| format!("tracker sigma limits: {e}"))?;
+    let route = RouteMapConfig::try_new(t.observation_sigma_m, t.d_obs_m, t.n_obs, limits)
+        .map_err(|e| format!("tracker route config: {e}"))?;
+    let cable = CableParams::try_new(
+        c.wet_weight_n_per_m,
+        c.mu_normal,
+        c.mu_axial,
+        c.lay_tension_n,
+        c.mbl_n,
+    )
+    .map_err(|e| format!("cable parameters: {e}"))?;
+    TrackerConfig::paper_trial(setup.camera.camera)
+        .with_route(route)
+        .and_then(|x| x.with_cable(cable, ENVELOPE_STEP_M))
+        .and_then(|x| x.with_look_ahead_m(t.look_ahead_m))
+        .and_then(|x| {
+            x.with_zigzag_angles(t.beta_min_deg.to_radians(), t.beta_max_deg.to_radians())
+        })
+        .and_then(|x| x.with_return_threshold_m(t.return_threshold_m))
+        .map_err(|e| format!("tracker config: {e}"))
+}
+
+/// Heap storage for a route map.
+struct Buffers {
+    nodes: Vec<NodeSlot>,
+    estimate: Vec<Vector2<f64>>,
+    covariance: Vec<Matrix2<f64>>,
+    between: Vec<cable_graph::Between>,
+    factors: Vec<FactorSlot>,
+    unary: Vec<cable_graph::Unary>,
+    workspace: Vec<NodeScratch>,
+    observations: Vec<ObservationSlot>,
+}
+
+impl Buffers {
+    fn new(n: usize, observations: usize) -> Self {
+        Self {
+            nodes: vec![NodeSlot::ZERO; n],
+            estimate: vec![Vector2::zeros(); n],
+            covariance: vec![Matrix2::zeros(); n],
+            between: vec![BETWEEN_ZERO; n],
+            factors: vec![FactorSlot::ZERO; n],
+            unary: vec![UNARY_ZERO; 2 * n],
+            workspace: vec![NodeScratch::ZERO; n],
+            observations: vec![ObservationSlot::ZERO; observations],
+        }
+    }
+
+    fn storage(&mut self) -> Result<RouteStorage<'_>, String> {
+        RouteStorage::try_new(RouteSlices {
+            nodes: &mut self.nodes,
+            estimate: &mut self.estimate,
+            covariance: &mut self.covariance,
+            between: &mut self.between,
+            factors: &mut self.factors,
+            unary: &mut self.unary,
+            workspace: &mut self.workspace,
+            observations: &mut self.observations,
+        })
+        .map_err(|e| format!("route storage: {e}"))
+    }
+}
+
+/// The tracker pilot.
+pub struct TrackerPilot<'a> {
+    tracker: Tracker<'a, N, ENVELOPE>,
+    frame: cable_frame::CableFrame,
+}
+
+fn mode_label(m: Mode) -> &'static str {
+    match m {
+        Mode::Search => "search",
+        Mode::Follow => "follow",
+        Mode::Return => "return",
+        Mode::Done => "done",
+    }
+}
+
+impl Autopilot for TrackerPilot<'_> {
+    fn step(&mut self, input: &PilotInput<'_>) -> Result<PilotOutput, String> {
+        let step = StepInput {
+            time_s: input.time_s,
+            pose: input.pose,
+            frame: input.frame.map(|f| FrameResult {
+                pose_at_image: f.pose_at_image,
+                tiles: f.tiles,
+            }),
+        };
+        let report = self
+            .tracker
+            .step(&step)
+            .map_err(|e| format!("tracker: {e}"))?;
+        Ok(PilotOutput {
+            heading_rad: report.command.heading_rad,
+            done: matches!(report.command.mode, Mode::Done),
+            mode: mode_label(report.command.mode),
+            observation: report
+                .observation
+                .map(|o| self.frame.cable_to_world(&o.position())),
+            route_updated: report.route_updated,
+        })
+    }
+
+    fn route(&self) -> Option<Vec<RouteRow>> {
+        Some(
+            self.tracker
+                .route()
+                .nodes()
+                .map(|n| RouteRow {
+                    along_m: n.prior.along_m,
+                    prior_m: n.prior.normal_m,
+                    estimate_m: n.estimate.normal_m,
+                    sigma_m: n.sigma_m,
+                })
+                .collect(),
+        )
+    }
+
+    fn start_follow_up(&mut self) -> Result<(), String> {
+        self.tracker
+            .start_follow_up()
+            .map_err(|e| format!("tracker follow-up: {e}"))
+    }
+}
 
 /// Flies the initial survey and, if the scenario asks, the follow-up.
 ///
 /// # Errors
 /// A message when the tracker cannot be built.
 pub fn fly_tracker(
-    _setup: &Setup,
-    _seed: u64,
+    setup: &Setup,
+    seed: u64,
 ) -> Result<(SurveyOutcome, Option<SurveyOutcome>), String> {
-    Err("search::Tracker is not available yet".into())
+    let sc = &setup.scenario;
+    let cfg = config(setup)?;
+    let n = sc.prior.nodes;
+    let mut prior_buf = vec![CablePoint::default(); n];
+    let prior = setup
+        .frame
+        .resample_into(&setup.world.prior, setup.interval, n, &mut prior_buf)
+        .map_err(|e| format!("prior resampling: {e}"))?;
+    // Observations: at most one per classifier result; bounded by the time limits of both
+    // surveys.
+    let limit_s = setup.time_limit_s();
+    let max_obs = (2.0 * limit_s / sc.camera.processing_period_s).ceil() as usize + 16;
+    let mut buffers = Buffers::new(n, max_obs.min(4_000_000));
+    let storage = buffers.storage()?;
+    let dir = direction(sc.survey.direction);
+    let tracker = Tracker::try_new(cfg, setup.frame, setup.interval, dir, prior, storage)
+        .map_err(|e| format!("tracker: {e}"))?;
+    let mut pilot = TrackerPilot {
+        tracker,
+        frame: setup.frame,
+    };
+    let mut streams = Streams::new(seed, 0);
+    let mut vehicle = start_vehicle(setup, sc.survey.direction, &mut streams);
+    let initial = fly(setup, &mut vehicle, &mut pilot, &mut streams, 0.0, limit_s);
+    let follow_up = if sc.survey.follow_up && initial.error.is_none() && !initial.timed_out {
+        pilot.start_follow_up()?;
+        Some(fly(
+            setup,
+            &mut vehicle,
+            &mut pilot,
+            &mut streams,
+            initial.duration_s,
+            limit_s,
+        ))
+    } else {
+        None
+    };
+    Ok((initial, follow_up))
 }

@@ -50,14 +50,16 @@ pub fn run_trial(setup: &Setup, seed: u64) -> Result<Trial, String> {
 pub fn fly_lawnmower(setup: &Setup, seed: u64) -> Result<crate::run::SurveyOutcome, String> {
     let sc = &setup.scenario;
     let mut streams = Streams::new(seed, 1);
-    let centre = crate::run::prior_normal_at(
-        setup,
-        0.5 * (setup.interval.start_m() + setup.interval.end_m()),
-    );
+    let prior = setup
+        .world
+        .prior
+        .iter()
+        .map(|p| setup.frame.world_to_cable(p))
+        .collect();
     let mut pilot = LawnmowerPilot::new(
         setup.frame,
         setup.interval,
-        centre,
+        prior,
         sc.tracker.sigma_max_m,
         setup.camera.width_m() * sc.lawnmower.swath_fraction,
         direction(sc.survey.direction),
@@ -68,5 +70,14 @@ pub fn fly_lawnmower(setup: &Setup, seed: u64) -> Result<crate::run::SurveyOutco
         let w = setup.frame.cable_to_world(&p);
         vehicle.place(w.x, w.y);
     }
-    Ok(fly(setup, &mut vehicle, &mut pilot, &mut streams, 0.0))
+    // The plan's own length sets the time limit (a current can slow the vehicle down).
+    let limit_s = 3.0 * pilot.path_length_m() / sc.vehicle.surge_m_s;
+    Ok(fly(
+        setup,
+        &mut vehicle,
+        &mut pilot,
+        &mut streams,
+        0.0,
+        limit_s,
+    ))
 }

@@ -1,0 +1,117 @@
+//! Scenario files: every shipped one parses, unknown fields and bad values are rejected with
+//! a message that names the field.
+
+use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
+
+const SHIPPED: [(&str, &str); 5] = [
+    ("field-trial", include_str!("../scenarios/field-trial.toml")),
+    (
+        "field-trial-lwp6",
+        include_str!("../scenarios/field-trial-lwp6.toml"),
+    ),
+    (
+        "field-trial-gpu",
+        include_str!("../scenarios/field-trial-gpu.toml"),
+    ),
+    (
+        "sim-2fp-25fn",
+        include_str!("../scenarios/sim-2fp-25fn.toml"),
+    ),
+    ("cable-100km", include_str!("../scenarios/cable-100km.toml")),
+];
+
+#[test]
+fn every_shipped_scenario_parses_and_builds() {
+    for (name, text) in SHIPPED {
+        let s = Scenario::from_toml(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(s.name, name);
+    }
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let count = std::fs::read_dir(dir)
+        .map(|d| {
+            d.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "toml"))
+            })
+            .count()
+        })
+        .unwrap_or(0);
+    assert_eq!(
+        count,
+        SHIPPED.len(),
+        "a scenario file is not covered by this test"
+    );
+}
+
+#[test]
+fn the_embedded_default_is_the_field_trial_file() {
+    assert_eq!(FIELD_TRIAL_TOML, SHIPPED[0].1);
+    let s = Scenario::field_trial().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.tracker.look_ahead_m, 12.0);
+    assert_eq!(s.prior.lateral_offset_m, 7.5);
+    assert_eq!(s.camera.processing_period_s, 4.5);
+    assert!(s.survey.follow_up);
+}
+
+fn parse_err(text: &str) -> String {
+    match Scenario::from_toml(text) {
+        Ok(_) => panic!("accepted a bad scenario"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn unknown_field_is_rejected_with_its_name() {
+    let bad = FIELD_TRIAL_TOML.replace(
+        "look_ahead_m = 12.0",
+        "look_ahead_m = 12.0\nlook_ahaed_m = 6.0",
+    );
+    let msg = parse_err(&bad);
+    assert!(msg.contains("look_ahaed_m"), "{msg}");
+    // At the top level too.
+    let bad = format!("colour = \"red\"\n{FIELD_TRIAL_TOML}");
+    let msg = parse_err(&bad);
+    assert!(msg.contains("colour"), "{msg}");
+    // In an array of tables.
+    let bad = FIELD_TRIAL_TOML.replace(
+        "fp_per_image = 0.0121",
+        "fp_per_image = 0.0121\nfp_per_imag = 0.1",
+    );
+    let msg = parse_err(&bad);
+    assert!(msg.contains("fp_per_imag"), "{msg}");
+}
+
+#[test]
+fn missing_and_mistyped_fields_are_named() {
+    let bad = FIELD_TRIAL_TOML.replace("surge_m_s = 0.2", "");
+    let msg = parse_err(&bad);
+    assert!(msg.contains("surge_m_s"), "{msg}");
+    let bad = FIELD_TRIAL_TOML.replace("n_obs = 3", "n_obs = \"three\"");
+    let msg = parse_err(&bad);
+    assert!(msg.contains("n_obs"), "{msg}");
+}
+
+#[test]
+fn out_of_range_values_are_named() {
+    for (from, to, field) in [
+        ("surge_m_s = 0.2", "surge_m_s = -0.2", "surge_m_s"),
+        ("dt_s = 0.2", "dt_s = 0.0", "dt_s"),
+        ("fp_per_image = 0.0078", "fp_per_image = 1.5", "sediment"),
+        ("nodes = 100", "nodes = 1", "prior.nodes"),
+        ("beta_max_deg = 50.0", "beta_max_deg = 20.0", "beta_min_deg"),
+        ("speed_m_s = 0.03", "speed_m_s = 0.5", "current"),
+    ] {
+        let bad = FIELD_TRIAL_TOML.replace(from, to);
+        assert_ne!(bad, FIELD_TRIAL_TOML, "{from} not in the file");
+        let err = Scenario::from_toml(&bad).err();
+        assert!(matches!(err, Some(ScenarioError::Invalid(_))), "{from}");
+        let msg = err.map(|e| e.to_string()).unwrap_or_default();
+        assert!(msg.contains(field), "{msg}");
+    }
+}
+
+#[test]
+fn syntax_error_is_reported_not_panicked() {
+    let msg = parse_err("name = \n");
+    assert!(msg.contains("parse"), "{msg}");
+}
