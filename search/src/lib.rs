@@ -7,6 +7,7 @@ mod error;
 pub mod lawnmower;
 pub mod los;
 pub mod recovery;
+pub mod tracker;
 pub mod zigzag;
 
 pub use corridor::{Corridor, SampledCorridor, UniformCorridor};
@@ -14,4 +15,8 @@ pub use error::Error;
 pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};
 pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
+pub use tracker::{
+    Command, FrameResult, Mode, RouteCorridor, StepInput, StepReport, Tracker, TrackerConfig,
+    TrackerError,
+};
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

@@ -1,0 +1,260 @@
+//! The tracker's validated configuration.
+
+use cable_graph::RouteMapConfig;
+use catenary::{CableParams, SigmaLimits};
+use detect_tiles::{Camera, DetectorConfig};
+
+use super::error::TrackerError;
+use crate::{IlosConfig, ReturnConfig, ZigZagConfig};
+
+/// Everything the tracker needs, validated once.
+///
+/// Start from [`TrackerConfig::paper_trial`] and refine with the `with_*` methods, each of
+/// which validates its argument. The envelope limits are the route map's
+/// ([`RouteMapConfig::limits`]); the zig-zag angle scales over the same limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackerConfig {
+    look_ahead_m: f64,
+    zigzag: ZigZagConfig,
+    ret: ReturnConfig,
+    los_lookahead_m: f64,
+    ilos_gain_mps: f64,
+    route: RouteMapConfig,
+    cable: CableParams,
+    envelope_step_m: f64,
+    detector: DetectorConfig,
+    camera: Camera,
+}
+
+impl TrackerConfig {
+    /// LOS lookahead distance `Delta` of the paper-trial configuration, m: about one and a
+    /// half footprint lengths, so that a vehicle a footprint off the segment turns back at
+    /// about 35 degrees.
+    pub const PAPER_LOS_LOOKAHEAD_M: f64 = 3.0;
+
+    /// The paper's field trial: `L_wp = 12 m`, zig-zag 30 to 50 degrees, return threshold
+    /// 10 m, LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`] with no integral action (the paper
+    /// used plain LOS), [`RouteMapConfig::paper_trial`], the trial cable, a 0.1 m envelope
+    /// step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
+    /// 3 x 3 tiles (use [`Self::with_detector`] for other grids).
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerConfig;
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let config = TrackerConfig::paper_trial(camera);
+    /// assert_eq!(config.look_ahead_m(), 12.0);
+    /// assert_eq!(config.return_threshold_m(), 10.0);
+    /// # Ok::<(), detect_tiles::Error>(())
+    /// ```
+    #[must_use]
+    pub fn paper_trial(camera: Camera) -> Self {
+        Self {
+            look_ahead_m: 12.0,
+            zigzag: ZigZagConfig::paper_trial(),
+            ret: ReturnConfig::paper_trial(),
+            los_lookahead_m: Self::PAPER_LOS_LOOKAHEAD_M,
+            ilos_gain_mps: 0.0,
+            route: RouteMapConfig::paper_trial(),
+            cable: CableParams::PAPER_TRIAL,
+            envelope_step_m: 0.1,
+            detector: DetectorConfig::for_camera::<3>(&camera),
+            camera,
+        }
+    }
+
+    /// The same with another cable-following look-ahead `L_wp`.
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerConfig;
+    /// let camera = Camera::try_new(1.0, 0.8, 2.0)?;
+    /// let config = TrackerConfig::paper_trial(camera).with_look_ahead_m(6.0)?;
+    /// assert_eq!(config.look_ahead_m(), 6.0);
+    /// assert!(TrackerConfig::paper_trial(camera).with_look_ahead_m(0.0).is_err());
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`TrackerError::InvalidLookAhead`] unless finite and positive.
+    pub fn with_look_ahead_m(self, look_ahead_m: f64) -> Result<Self, TrackerError> {
+        if !(look_ahead_m.is_finite() && look_ahead_m > 0.0) {
+            return Err(TrackerError::InvalidLookAhead);
+        }
+        Ok(Self {
+            look_ahead_m,
+            ..self
+        })
+    }
+
+    /// The same with other zig-zag angles `beta_min`, `beta_max`.
+    ///
+    /// # Errors
+    /// [`TrackerError::Guidance`] with the zig-zag's error.
+    pub fn with_zigzag_angles(
+        self,
+        beta_min_rad: f64,
+        beta_max_rad: f64,
+    ) -> Result<Self, TrackerError> {
+        let zigzag = ZigZagConfig::try_new(beta_min_rad, beta_max_rad, self.route.limits())?;
+        Ok(Self { zigzag, ..self })
+    }
+
+    /// The same with another return-to-route threshold (beyond the envelope), m.
+    ///
+    /// # Errors
+    /// [`TrackerError::Guidance`] with the return logic's error.
+    pub fn with_return_threshold_m(self, threshold_m: f64) -> Result<Self, TrackerError> {
+        let ret = ReturnConfig::try_new(threshold_m)?
+            .with_tangent_baseline_m(self.ret.tangent_baseline_m())?;
+        Ok(Self { ret, ..self })
+    }
+
+    /// The same with another LOS lookahead `Delta` and ILOS integral gain `kappa` (0 for
+    /// plain LOS used as a heading law).
+    ///
+    /// # Errors
+    /// [`TrackerError::Guidance`] with the ILOS configuration's error.
+    pub fn with_los(self, lookahead_m: f64, kappa_mps: f64) -> Result<Self, TrackerError> {
+        IlosConfig::try_new(lookahead_m, kappa_mps)?;
+        Ok(Self {
+            los_lookahead_m: lookahead_m,
+            ilos_gain_mps: kappa_mps,
+            ..self
+        })
+    }
+
+    /// The same with another route map configuration (its limits become the envelope's and
+    /// the zig-zag's).
+    ///
+    /// # Errors
+    /// [`TrackerError::Guidance`] if the zig-zag angles cannot be kept (not expected).
+    pub fn with_route(self, route: RouteMapConfig) -> Result<Self, TrackerError> {
+        let zigzag = ZigZagConfig::try_new(
+            self.zigzag.beta_min_rad(),
+            self.zigzag.beta_max_rad(),
+            route.limits(),
+        )?;
+        Ok(Self {
+            route,
+            zigzag,
+            ..self
+        })
+    }
+
+    /// The same with another cable, and envelope step (the table's `h`), m.
+    ///
+    /// # Errors
+    /// [`TrackerError::InvalidEnvelopeStep`] unless the step is finite and positive.
+    pub fn with_cable(
+        self,
+        cable: CableParams,
+        envelope_step_m: f64,
+    ) -> Result<Self, TrackerError> {
+        if !(envelope_step_m.is_finite() && envelope_step_m > 0.0) {
+            return Err(TrackerError::InvalidEnvelopeStep);
+        }
+        Ok(Self {
+            cable,
+            envelope_step_m,
+            ..self
+        })
+    }
+
+    /// The same with another detector configuration (e.g. [`DetectorConfig::for_camera`]
+    /// for the grid size in use).
+    #[must_use]
+    pub fn with_detector(self, detector: DetectorConfig) -> Self {
+        Self { detector, ..self }
+    }
+
+    /// The same with another camera (the detector thresholds are kept).
+    #[must_use]
+    pub fn with_camera(self, camera: Camera) -> Self {
+        Self { camera, ..self }
+    }
+
+    /// `L_wp`, m.
+    #[must_use]
+    pub fn look_ahead_m(&self) -> f64 {
+        self.look_ahead_m
+    }
+
+    /// `beta_min`, rad.
+    #[must_use]
+    pub fn beta_min_rad(&self) -> f64 {
+        self.zigzag.beta_min_rad()
+    }
+
+    /// `beta_max`, rad.
+    #[must_use]
+    pub fn beta_max_rad(&self) -> f64 {
+        self.zigzag.beta_max_rad()
+    }
+
+    /// The return-to-route threshold beyond the envelope, m.
+    #[must_use]
+    pub fn return_threshold_m(&self) -> f64 {
+        self.ret.threshold_m()
+    }
+
+    /// LOS lookahead distance `Delta`, m.
+    #[must_use]
+    pub fn los_lookahead_m(&self) -> f64 {
+        self.los_lookahead_m
+    }
+
+    /// ILOS integral gain `kappa`, m/s.
+    #[must_use]
+    pub fn ilos_gain_mps(&self) -> f64 {
+        self.ilos_gain_mps
+    }
+
+    /// The route map configuration.
+    #[must_use]
+    pub fn route(&self) -> RouteMapConfig {
+        self.route
+    }
+
+    /// The cable parameters.
+    #[must_use]
+    pub fn cable(&self) -> CableParams {
+        self.cable
+    }
+
+    /// The envelope limits (the route map's).
+    #[must_use]
+    pub fn limits(&self) -> SigmaLimits {
+        self.route.limits()
+    }
+
+    /// The envelope table step, m.
+    #[must_use]
+    pub fn envelope_step_m(&self) -> f64 {
+        self.envelope_step_m
+    }
+
+    /// The detector configuration.
+    #[must_use]
+    pub fn detector(&self) -> DetectorConfig {
+        self.detector
+    }
+
+    /// The camera.
+    #[must_use]
+    pub fn camera(&self) -> Camera {
+        self.camera
+    }
+
+    pub(crate) fn zigzag(&self) -> ZigZagConfig {
+        self.zigzag
+    }
+
+    pub(crate) fn ret(&self) -> ReturnConfig {
+        self.ret
+    }
+
+    pub(crate) fn ilos(&self) -> Result<IlosConfig, crate::Error> {
+        IlosConfig::try_new(self.los_lookahead_m, self.ilos_gain_mps)
+    }
+}

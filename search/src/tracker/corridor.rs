@@ -1,0 +1,65 @@
+//! The route map as a [`Corridor`]: the estimated route and its catenary envelope, over the
+//! planned survey interval.
+
+use cable_graph::RouteMap;
+
+use crate::Corridor;
+
+/// The estimated route `centre(x_c) = route.lateral_m(x_c)` and the envelope
+/// `half_width(x_c) = route.sigma_m(x_c)`, restricted to `[first, last]` (the survey
+/// interval, which lies within the route).
+#[derive(Clone, Copy, Debug)]
+pub struct RouteCorridor<'m, 'a, const E: usize> {
+    route: &'m RouteMap<'a, E>,
+    first_m: f64,
+    last_m: f64,
+}
+
+impl<'m, 'a, const E: usize> RouteCorridor<'m, 'a, E> {
+    /// The corridor of `route` over `[first_m, last_m]` (clipped to the route's nodes).
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use cable_graph::{RouteBuffers, RouteMap, RouteMapConfig};
+    /// use catenary::{CableParams, Envelope, SigmaLimits};
+    /// use search::{Corridor, RouteCorridor};
+    /// let envelope =
+    ///     Envelope::<2048>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
+    /// let prior: Vec<CablePoint> = (0..11).map(|i| CablePoint::new(i as f64, 2.0)).collect();
+    /// let mut buffers = Box::new(RouteBuffers::<11, 8>::new());
+    /// let map = RouteMap::try_new(RouteMapConfig::paper_trial(), envelope, &prior, buffers.storage())?;
+    /// let corridor = RouteCorridor::new(&map, 2.0, 20.0);
+    /// assert_eq!(corridor.along_range(), (2.0, 10.0));
+    /// assert_eq!(corridor.centre_m(5.0), Some(2.0));
+    /// assert_eq!(corridor.centre_m(1.0), None);
+    /// assert_eq!(corridor.half_width_m(5.0), 14.14);
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn new(route: &'m RouteMap<'a, E>, first_m: f64, last_m: f64) -> Self {
+        let interval = route.interval();
+        Self {
+            route,
+            first_m: first_m.max(interval.start_m()),
+            last_m: last_m.min(interval.end_m()),
+        }
+    }
+}
+
+impl<const E: usize> Corridor for RouteCorridor<'_, '_, E> {
+    fn centre_m(&self, along_m: f64) -> Option<f64> {
+        if along_m >= self.first_m && along_m <= self.last_m {
+            self.route.lateral_m(along_m)
+        } else {
+            None
+        }
+    }
+
+    fn half_width_m(&self, along_m: f64) -> f64 {
+        self.route.sigma_m(along_m)
+    }
+
+    fn along_range(&self) -> (f64, f64) {
+        (self.first_m, self.last_m)
+    }
+}

@@ -1,0 +1,75 @@
+//! What goes into and comes out of a tracker step.
+
+use cable_frame::{CablePoint, Pose2};
+use cable_graph::{FilterOutcome, RouteError};
+use detect_tiles::{CableObservation, TileGrid};
+
+/// The tracker's mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// Zig-zag inside the envelope about the estimated route.
+    Search,
+    /// Follow the look-ahead segment from the last observation.
+    Follow,
+    /// Head back normal to the route: the vehicle is beyond the envelope by more than the
+    /// return threshold.
+    Return,
+    /// The survey passed the end of its interval: hold until a follow-up is requested.
+    Done,
+}
+
+/// One image's classifier result, which arrives one processing period after the image was
+/// taken: the tiles and the vehicle pose at which the image was taken.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameResult<const N: usize> {
+    /// The vehicle pose when the image was taken (world, NED).
+    pub pose_at_image: Pose2,
+    /// The tiles the classifier marked as cable.
+    pub tiles: TileGrid<N>,
+}
+
+/// One control step's input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInput<const N: usize> {
+    /// The time now, s (non-decreasing from step to step).
+    pub time_s: f64,
+    /// The vehicle pose now (world, NED).
+    pub pose: Pose2,
+    /// A classifier result that arrived since the last step, if any.
+    pub frame: Option<FrameResult<N>>,
+}
+
+/// The guidance command.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Command {
+    /// The mode that produced it.
+    pub mode: Mode,
+    /// Desired heading, world frame, from north towards east, rad, in `[-pi, pi]`.
+    pub heading_rad: f64,
+    /// Start of the active segment, cable frame (the vehicle itself while returning or
+    /// holding).
+    pub segment_start: CablePoint,
+    /// The active waypoint, cable frame: the look-ahead waypoint (Follow), the zig-zag leg's
+    /// end (Search), the foot of the normal on the route (Return), the vehicle (Done).
+    pub target: CablePoint,
+    /// Cross-track error, m: from the active segment, positive to starboard of it (Follow,
+    /// Search); the lateral offset `y_v - centre(x_v)` from the estimated route (Return);
+    /// 0 (Done).
+    pub cross_track_m: f64,
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport {
+    /// The command.
+    pub command: Command,
+    /// The cable-frame observation made from this step's frame result, if it was a line.
+    pub observation: Option<CableObservation>,
+    /// Whether the route map was re-solved in this step (an accepted run, or the final solve).
+    pub route_updated: bool,
+    /// What the consecutive filter did with the observation.
+    pub filter: Option<FilterOutcome>,
+    /// A route map refusal that the tracker absorbed (an observation beyond the route ends,
+    /// full storage): guidance went on without it.
+    pub route_error: Option<RouteError>,
+}
