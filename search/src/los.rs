@@ -283,6 +283,8 @@ pub struct IlosConfig {
     lookahead_m: f64,
     kappa_mps: f64,
     max_crab_rad: f64,
+    /// `Delta tan(crab_max)`, kept so that the step needs no `tan`.
+    max_integral_offset_m: f64,
 }
 
 impl IlosConfig {
@@ -316,6 +318,7 @@ impl IlosConfig {
             lookahead_m,
             kappa_mps,
             max_crab_rad: Self::DEFAULT_MAX_CRAB_RAD,
+            max_integral_offset_m: lookahead_m * libm::tan(Self::DEFAULT_MAX_CRAB_RAD),
         })
     }
 
@@ -332,6 +335,7 @@ impl IlosConfig {
         }
         Ok(Self {
             max_crab_rad,
+            max_integral_offset_m: self.lookahead_m * libm::tan(max_crab_rad),
             ..self
         })
     }
@@ -357,7 +361,7 @@ impl IlosConfig {
     /// The clamp on the integral's offset, `Delta tan(crab_max)`, m.
     #[must_use]
     pub fn max_integral_offset_m(&self) -> f64 {
-        self.lookahead_m * libm::tan(self.max_crab_rad)
+        self.max_integral_offset_m
     }
 }
 

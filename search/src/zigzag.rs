@@ -67,7 +67,11 @@
 //! route to take over) heads back towards the inside first: its leg targets the far side,
 //! enters the envelope and ends at the far edge. If the ray does not re-enter before the
 //! march limit or the end of the range, the leg ends at the last marched point moved
-//! laterally into the envelope ([`LegEnd::Clamped`]).
+//! laterally into the envelope ([`LegEnd::Clamped`]). On a route that veers towards the
+//! leg's side faster than the leg climbs (a route slope above `tan(beta)` relative to
+//! `x_c`, far beyond what the cable frame is fitted for), a leg can leave through the
+//! opposite edge; it still ends inside, and a next leg that would start on its own
+//! target edge takes the other side instead of stalling.
 //!
 //! Planning is O(number of corridor samples), at most `MAX_MARCH_STEPS + MAX_BISECTIONS`
 //! samples, with no allocation.

@@ -303,3 +303,22 @@ proptest! {
         prop_assert!(e.abs() < 0.05, "e = {}", e);
     }
 }
+
+/// f64 precision contract: 100 km down the cable frame, centimetre cross-track errors are
+/// resolved to better than a micrometre.
+#[test]
+fn centimetres_are_resolved_at_100_km() {
+    let start = CablePoint::new(99_990.0, -3.0);
+    let end = CablePoint::new(100_010.0, 7.0);
+    let seg = PathSegment::try_new(start, end).unwrap();
+    let (sin, cos) = seg.path_angle_rad().sin_cos();
+    for e in [-0.01, 0.003, 0.01] {
+        let p = CablePoint::new(100_000.0 - e * sin, 2.0 + e * cos);
+        let te = seg.track_errors(p);
+        assert!(
+            (te.cross_track_m - e).abs() < 1e-6,
+            "e {e}: {}",
+            te.cross_track_m
+        );
+    }
+}

@@ -490,7 +490,7 @@ proptest! {
             let x = leg.end.along_m;
             let c = corridor.centre_m(x).unwrap();
             let s = corridor.half_width_m(x);
-            prop_assert!((leg.end.normal_m - c).abs() <= s + 1e-9, "outside: {:?}", leg);
+            prop_assert!((leg.end.normal_m - c).abs() <= s, "outside: {:?}", leg);
             prop_assert!(direction.sign() * (x - leg.start.along_m) > 0.0);
             if let Some(p) = previous_side {
                 prop_assert_eq!(leg.side, p.opposite());
@@ -503,5 +503,29 @@ proptest! {
             vehicle = leg.end;
         }
         prop_assert!(reached_end);
+    }
+}
+
+/// f64 precision contract for the planner: the same corridor shifted 100 km along x_c
+/// gives the same legs to well below a millimetre.
+#[test]
+fn legs_are_translation_invariant_at_100_km() {
+    let plan = |x0: f64| {
+        let corridor = UniformCorridor::try_new(x0, x0 + 200.0, 1.0, 6.0).unwrap();
+        let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
+        let mut v = CablePoint::new(x0 + 3.0, 0.0);
+        let mut ends = Vec::new();
+        while let Ok(leg) = zz.next_leg(&corridor, v, SurveyDirection::Increasing) {
+            ends.push(CablePoint::new(leg.end.along_m - x0, leg.end.normal_m));
+            v = leg.end;
+        }
+        ends
+    };
+    let near = plan(0.0);
+    let far = plan(100_000.0);
+    assert_eq!(near.len(), far.len());
+    for (a, b) in near.iter().zip(&far) {
+        assert!((a.along_m - b.along_m).abs() < 1e-6);
+        assert!((a.normal_m - b.normal_m).abs() < 1e-6);
     }
 }
