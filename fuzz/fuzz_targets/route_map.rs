@@ -1,0 +1,377 @@
+//! cable-graph's route map from outside data: arbitrary configurations, priors and envelope
+//! limits, then arbitrary sequences of observations (any position, any time), run breaks,
+//! re-solves, follow-up surveys and queries.
+//!
+//! Asserts: no panic; a refused operation leaves the map bit for bit as it was (nodes,
+//! estimates, envelope, marginals, accepted observations, the current run, query answers);
+//! after every operation the estimates are finite, every envelope value is within
+//! `[sigma_min, sigma_max]`, the marginal standard deviations are positive (infinite only
+//! when the solve reports no marginals), `lateral_m` answers exactly inside the route.
+#![no_main]
+
+use arbitrary::Arbitrary;
+use cable_frame::CablePoint;
+use cable_graph::{
+    AnchorCorrelation, FilterOutcome, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig,
+};
+use catenary::{CableParams, Envelope, SigmaLimits};
+use fuzz_inputs::Real;
+use libfuzzer_sys::fuzz_target;
+
+/// Largest route fed in.
+const NODES: usize = 48;
+/// Observation storage: small, so that running out of it is exercised.
+const OBS: usize = 24;
+/// Envelope table capacity (the paper's cable at 0.5 m needs about 260).
+const E: usize = 320;
+/// Operations per input.
+const MAX_OPS: usize = 48;
+
+#[derive(Arbitrary, Debug)]
+enum ConfigChoice {
+    Paper,
+    Any {
+        observation_sigma: Real,
+        d_obs: Real,
+        n_obs: u8,
+        sigma_min: Real,
+        sigma_max: Real,
+        kernel: KernelChoice,
+        max_iterations: u8,
+        anchor: Option<(Real, bool)>,
+        along_sigma: Option<Real>,
+    },
+}
+
+#[derive(Arbitrary, Debug)]
+enum KernelChoice {
+    Default,
+    Quadratic,
+    Huber(Real),
+    Cauchy(Real),
+}
+
+#[derive(Arbitrary, Debug)]
+enum PriorChoice {
+    /// Evenly spaced: `n` nodes from `start`, `spacing` apart, at the given normals (cycled).
+    Even {
+        n: u8,
+        start: Real,
+        spacing: Real,
+        normals: Vec<Real>,
+    },
+    /// Anything (mostly refused).
+    Any(Vec<(Real, Real)>),
+}
+
+#[derive(Arbitrary, Debug)]
+enum Along {
+    /// A fraction `k / 255` of the way along the route, stretched by 10 % beyond each end.
+    OnRoute(u8),
+    /// Any value.
+    Any(Real),
+}
+
+#[derive(Arbitrary, Debug)]
+enum Op {
+    Observe {
+        along: Along,
+        normal: Real,
+        dt: Real,
+    },
+    EndRun,
+    Solve,
+    FollowUp,
+    Query(Real),
+}
+
+#[derive(Arbitrary, Debug)]
+struct Input {
+    config: ConfigChoice,
+    /// Build the envelope for other limits than the configuration's (refused).
+    mismatched_limits: bool,
+    prior: PriorChoice,
+    ops: Vec<Op>,
+}
+
+fuzz_target!(|input: Input| {
+    let Some(config) = config(&input.config) else {
+        return;
+    };
+    let limits = if input.mismatched_limits {
+        SigmaLimits::try_new(config.limits().min_m(), config.limits().max_m() + 1.0)
+            .unwrap_or(SigmaLimits::PAPER_TRIAL)
+    } else {
+        config.limits()
+    };
+    let Ok(envelope) = Envelope::<E>::try_new(CableParams::PAPER_TRIAL, limits, 0.5) else {
+        return;
+    };
+    let prior = prior(&input.prior);
+    let mut buffers = Box::new(RouteBuffers::<NODES, OBS>::new());
+    let mut map = match RouteMap::try_new(config, envelope, &prior, buffers.storage()) {
+        Ok(map) => map,
+        Err(e) => {
+            if input.mismatched_limits && limits != config.limits() && prior_ok(&prior) {
+                assert_eq!(e, RouteError::LimitsMismatch);
+            }
+            if prior.len() < 2 {
+                assert_eq!(e, RouteError::TooFewNodes);
+            }
+            return;
+        }
+    };
+    assert!(prior.len() >= 2 && prior.len() <= NODES);
+    assert_eq!(map.len(), prior.len());
+    check(&map, None);
+
+    let mut time_s = 0.0_f64;
+    for op in input.ops.iter().take(MAX_OPS) {
+        let before = fingerprint(&map);
+        let result: Result<Option<bool>, RouteError> = match op {
+            Op::Observe { along, normal, dt } => {
+                let interval = map.interval();
+                let x = match along {
+                    Along::OnRoute(k) => {
+                        let margin = 0.1 * interval.length_m();
+                        interval.start_m() - margin
+                            + (interval.length_m() + 2.0 * margin) * f64::from(*k) / 255.0
+                    }
+                    Along::Any(x) => x.get(),
+                };
+                let t = time_s + dt.get();
+                let accepted_before = map.accepted_count();
+                let result = map.add_observation(CablePoint::new(x, normal.get()), t);
+                if result.is_ok() {
+                    time_s = t;
+                }
+                if let Ok(outcome) = result {
+                    match outcome {
+                        FilterOutcome::Accepted { run_len, report } => {
+                            assert!(run_len >= map.config().n_obs());
+                            assert!(map.accepted_count() > accepted_before);
+                            assert_eq!(report.accepted_observations, map.accepted_count());
+                        }
+                        FilterOutcome::Pending { run_len } => {
+                            assert!(run_len >= 2 && run_len < map.config().n_obs());
+                            assert_eq!(map.accepted_count(), accepted_before);
+                        }
+                        FilterOutcome::NewRun => {
+                            assert_eq!(map.current_run().0, 1);
+                        }
+                    }
+                }
+                result.map(|o| match o {
+                    FilterOutcome::Accepted { report, .. } => Some(report.marginals),
+                    _ => None,
+                })
+            }
+            Op::EndRun => {
+                map.end_run();
+                assert_eq!(map.current_run(), (0, false));
+                Ok(None)
+            }
+            Op::Solve => map.solve().map(|r| Some(r.marginals)),
+            Op::FollowUp => map.start_follow_up().map(|()| None),
+            Op::Query(x) => {
+                let x = x.get();
+                let sigma = map.sigma_m(x);
+                let limits = map.config().limits();
+                assert!(
+                    sigma >= limits.min_m() && sigma <= limits.max_m(),
+                    "sigma({x}) = {sigma}"
+                );
+                let interval = map.interval();
+                let inside = x >= interval.start_m() && x <= interval.end_m();
+                let lateral = map.lateral_m(x);
+                assert_eq!(lateral.is_some(), inside, "lateral_m({x}) = {lateral:?}");
+                assert!(lateral.is_none_or(f64::is_finite));
+                Ok(None)
+            }
+        };
+        match result {
+            Ok(marginals) => check(&map, marginals),
+            Err(e) => {
+                assert_eq!(
+                    fingerprint(&map),
+                    before,
+                    "{op:?} was refused ({e}) but changed the map"
+                );
+            }
+        }
+    }
+});
+
+fn config(choice: &ConfigChoice) -> Option<RouteMapConfig> {
+    let ConfigChoice::Any {
+        observation_sigma,
+        d_obs,
+        n_obs,
+        sigma_min,
+        sigma_max,
+        kernel,
+        max_iterations,
+        anchor,
+        along_sigma,
+    } = choice
+    else {
+        return Some(RouteMapConfig::paper_trial());
+    };
+    let limits = SigmaLimits::try_new(sigma_min.get(), sigma_max.get()).ok()?;
+    let (sigma, d) = (observation_sigma.get(), d_obs.get());
+    let result = RouteMapConfig::try_new(sigma, d, usize::from(*n_obs), limits);
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    let valid = positive(sigma) && positive(d) && *n_obs >= 2 && positive(limits.max_m());
+    assert_eq!(result.is_ok(), valid, "RouteMapConfig::try_new: {result:?}");
+    let mut config = result.ok()?;
+    let kernel = match kernel {
+        KernelChoice::Default => None,
+        KernelChoice::Quadratic => Some(Kernel::Quadratic),
+        KernelChoice::Huber(c) => Some(Kernel::Huber { c: c.get() }),
+        KernelChoice::Cauchy(c) => Some(Kernel::Cauchy { c: c.get() }),
+    };
+    if let Some(kernel) = kernel {
+        let result = config.with_kernel(kernel);
+        assert_eq!(result.is_ok(), kernel.is_valid());
+        config = result.ok()?;
+    }
+    if *max_iterations != 50 {
+        let result = config.with_max_iterations(u32::from(*max_iterations));
+        assert_eq!(result.is_ok(), *max_iterations > 0);
+        config = result.ok()?;
+    }
+    if let Some((a, independent)) = anchor {
+        let correlation = if *independent {
+            AnchorCorrelation::Independent
+        } else {
+            AnchorCorrelation::CatenaryLength
+        };
+        let result = config.with_anchor(a.get(), correlation);
+        assert_eq!(result.is_ok(), positive(a.get()));
+        config = result.ok()?;
+    }
+    if let Some(a) = along_sigma {
+        let result = config.with_along_sigma_m(a.get());
+        assert_eq!(result.is_ok(), positive(a.get()));
+        config = result.ok()?;
+    }
+    Some(config)
+}
+
+fn prior(choice: &PriorChoice) -> Vec<CablePoint> {
+    match choice {
+        PriorChoice::Even {
+            n,
+            start,
+            spacing,
+            normals,
+        } => {
+            let n = usize::from(*n) % (NODES + 4);
+            let (start, spacing) = (start.get(), spacing.get());
+            (0..n)
+                .map(|i| {
+                    let y = if normals.is_empty() {
+                        0.0
+                    } else {
+                        normals[i % normals.len()].get()
+                    };
+                    CablePoint::new(start + spacing * i as f64, y)
+                })
+                .collect()
+        }
+        PriorChoice::Any(points) => points
+            .iter()
+            .take(NODES + 4)
+            .map(|(x, y)| CablePoint::new(x.get(), y.get()))
+            .collect(),
+    }
+}
+
+/// Whether the prior passes the checks that come before the limits check.
+fn prior_ok(prior: &[CablePoint]) -> bool {
+    prior.len() >= 2 && prior.len() <= NODES && prior.iter().all(CablePoint::is_finite) && {
+        let h = prior[1].along_m - prior[0].along_m;
+        h > 0.0
+            && prior
+                .windows(2)
+                .all(|w| ((w[1].along_m - w[0].along_m) - h).abs() <= 1e-9 * h)
+    }
+}
+
+/// The invariants after a successful operation. `marginals`: what the last solve reported.
+fn check<const N: usize>(map: &RouteMap<'_, N>, marginals: Option<bool>) {
+    let limits = map.config().limits();
+    let mut count = 0;
+    for node in map.nodes() {
+        count += 1;
+        assert!(
+            node.prior.is_finite() && node.estimate.is_finite(),
+            "node {node:?}"
+        );
+        assert!(
+            node.sigma_m >= limits.min_m() && node.sigma_m <= limits.max_m(),
+            "node envelope {node:?} outside [{}, {}]",
+            limits.min_m(),
+            limits.max_m()
+        );
+        assert!(node.marginal_std_m > 0.0, "marginal std {node:?}");
+        if marginals == Some(true) {
+            assert!(node.marginal_std_m.is_finite(), "marginal std {node:?}");
+        }
+    }
+    assert_eq!(count, map.len());
+    let interval = map.interval();
+    for x in [
+        interval.start_m(),
+        interval.end_m(),
+        0.5 * (interval.start_m() + interval.end_m()),
+    ] {
+        let y = map.lateral_m(x);
+        assert!(y.is_some_and(f64::is_finite), "lateral_m({x}) = {y:?}");
+        let sigma = map.sigma_m(x);
+        assert!(sigma >= limits.min_m() && sigma <= limits.max_m());
+    }
+    assert_eq!(map.lateral_m(f64::NAN), None);
+    assert_eq!(map.sigma_m(f64::NAN).to_bits(), limits.max_m().to_bits());
+    assert!(map.observations().count() == map.accepted_count());
+    assert!(
+        map.observations()
+            .all(|(p, t)| p.is_finite() && t.is_finite())
+    );
+}
+
+/// Everything observable about the map, as bits, so that NaN and -0.0 compare exactly.
+fn fingerprint<const N: usize>(map: &RouteMap<'_, N>) -> Vec<u64> {
+    let mut bits = Vec::new();
+    for node in map.nodes() {
+        bits.extend(
+            [
+                node.prior.along_m,
+                node.prior.normal_m,
+                node.estimate.along_m,
+                node.estimate.normal_m,
+                node.sigma_m,
+                node.marginal_std_m,
+            ]
+            .map(f64::to_bits),
+        );
+    }
+    for (p, t) in map.observations() {
+        bits.extend([p.along_m, p.normal_m, t].map(f64::to_bits));
+    }
+    let (run_len, accepted) = map.current_run();
+    bits.extend([
+        map.accepted_count() as u64,
+        run_len as u64,
+        u64::from(accepted),
+    ]);
+    let interval = map.interval();
+    bits.extend([interval.start_m(), interval.end_m(), map.spacing_m()].map(f64::to_bits));
+    let probes = 16;
+    for k in 0..=probes {
+        let x = interval.start_m() + interval.length_m() * f64::from(k) / f64::from(probes);
+        bits.push(map.sigma_m(x).to_bits());
+        bits.push(map.lateral_m(x).map_or(u64::MAX, f64::to_bits));
+    }
+    bits
+}
