@@ -99,7 +99,7 @@ impl Autopilot for LinePilot {
     fn step(&mut self, input: &PilotInput<'_>) -> Result<PilotOutput, String> {
         let d = self.b - self.a;
         let len = d.norm();
-        if !(len > 0.0) {
+        if len.is_nan() || len <= 0.0 {
             return Err("LinePilot: a and b coincide".into());
         }
         let u = d / len;

@@ -69,7 +69,7 @@ impl LawnmowerPilot {
             (None, None) => return (0.0, 0.0),
         };
         let dx = b.along_m - a.along_m;
-        if !(dx > 0.0) {
+        if dx.is_nan() || dx <= 0.0 {
             return (a.normal_m, 0.0);
         }
         let slope = (b.normal_m - a.normal_m) / dx;

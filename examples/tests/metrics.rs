@@ -80,7 +80,7 @@ fn buried_points_are_excluded() {
     let out = fly_line(&setup, 0.0, 0.0, 9.0);
     let first = (0..100)
         .map(|i| len * i as f64 / 99.0)
-        .filter(|s| *s < 10.0 && *s <= 9.0 + 0.85)
+        .filter(|s| *s <= 9.0 + 0.85)
         .count();
     let expect = first as f64 / (100 - buried) as f64;
     assert!(

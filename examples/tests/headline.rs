@@ -1,0 +1,77 @@
+//! The seeded headline test: the default scenario (the paper's field trial), mean over a
+//! few seeds, must land in bands set by the paper's own figures and by the lawnmower's
+//! geometry, so that a regression in any crate (detector, frame, route map, guidance,
+//! tracker) shows up here.
+
+use cable_survey::run::Setup;
+use cable_survey::scenario::Scenario;
+use cable_survey::trial::run_trial;
+
+const SEEDS: std::ops::Range<u64> = 1..5;
+
+#[test]
+fn field_trial_headline_metrics() {
+    let s = Scenario::field_trial().unwrap_or_else(|e| panic!("{e}"));
+    let setup = Setup::new(s).unwrap_or_else(|e| panic!("{e}"));
+    let n = SEEDS.count() as f64;
+    let mut sum = [0.0; 7];
+    for seed in SEEDS {
+        let t = run_trial(&setup, seed).unwrap_or_else(|e| panic!("{e}"));
+        for s in [&t.initial, &t.follow_up, &t.lawnmower]
+            .into_iter()
+            .flatten()
+        {
+            assert!(s.error.is_none(), "seed {seed}: {:?}", s.error);
+            assert!(!s.timed_out, "seed {seed}: a survey timed out");
+        }
+        let m = t.metrics(&setup);
+        for (acc, v) in sum.iter_mut().zip([
+            m.inspection_initial,
+            m.inspection_followup,
+            m.inspection_combined,
+            m.distance_efficiency,
+            m.survey_efficiency,
+            m.lawnmower_inspection,
+            m.lawnmower_distance_efficiency,
+        ]) {
+            assert!(v.is_finite(), "seed {seed}");
+            *acc += 100.0 * v / n;
+        }
+    }
+    let [
+        initial,
+        follow,
+        combined,
+        distance,
+        survey,
+        mower_insp,
+        mower_dist,
+    ] = sum;
+    eprintln!(
+        "initial {initial:.1} follow-up {follow:.1} combined {combined:.1} distance {distance:.1} \
+         survey {survey:.1} lawnmower {mower_insp:.1} / {mower_dist:.2}"
+    );
+    // Lawnmower: the nominal plan is n = ceil(2 * 14.14 / 2.309) = 13 tracks of 120 m joined
+    // by 12 turns of one swath: 120 / (13 * 120 + 12 * 2.309) = 7.56 %; turning at a finite
+    // rate and the current add a little distance. The paper: 100 % at 8 %.
+    let nominal = 100.0 * 120.0 / (13.0 * 120.0 + 12.0 * 2.309);
+    assert!(
+        (mower_dist - nominal).abs() < 0.4,
+        "lawnmower distance {mower_dist}"
+    );
+    assert!(mower_insp > 95.0, "lawnmower inspection {mower_insp}");
+    // Tracker: the paper's dives span 10-30 % initial, 36-55 % follow-up, 52-59 % combined,
+    // 21-35 % distance and 12-21 % survey efficiency. The bands are wide (4 seeds of a noisy
+    // process) but exclude a tracker that stops finding the cable or one that wanders.
+    assert!((8.0..=60.0).contains(&initial), "initial {initial}");
+    assert!((15.0..=75.0).contains(&follow), "follow-up {follow}");
+    assert!((30.0..=85.0).contains(&combined), "combined {combined}");
+    assert!(combined >= initial.max(follow), "combined below a part");
+    assert!((18.0..=50.0).contains(&distance), "distance {distance}");
+    assert!((8.0..=35.0).contains(&survey), "survey {survey}");
+    // And the point of the method: well above the lawnmower's survey efficiency.
+    assert!(
+        survey > 1.5 * mower_insp * mower_dist / 100.0,
+        "survey {survey}"
+    );
+}
