@@ -241,7 +241,7 @@ proptest! {
     /// nodes never narrower than that and at most half a spacing wider.
     #[test]
     fn envelope_bounds_and_brute_force(
-        runs in proptest::collection::vec((0.0f64..100.0, -5.0f64..5.0, 3usize..6), 0..5),
+        runs in proptest::collection::vec((-1.0f64..98.0, -5.0f64..5.0, 3usize..6), 0..5),
         queries in proptest::collection::vec(-5.0f64..110.0, 20),
     ) {
         let prior = straight(85, 1.2, 0.0, 0.0);
