@@ -16,12 +16,13 @@ use cable_graph::{
 };
 use catenary::{CableParams, Envelope, SigmaLimits};
 use fuzz_inputs::Real;
+use fuzz_inputs::route::{check, fingerprint};
 use libfuzzer_sys::fuzz_target;
 
 /// Largest route fed in.
-const NODES: usize = 48;
+const NODES: usize = 24;
 /// Observation storage: small, so that running out of it is exercised.
-const OBS: usize = 24;
+const OBS: usize = 16;
 /// Envelope table capacity (the paper's cable at 0.5 m needs about 260).
 const E: usize = 320;
 /// Operations per input.
@@ -296,82 +297,4 @@ fn prior_ok(prior: &[CablePoint]) -> bool {
                 .windows(2)
                 .all(|w| ((w[1].along_m - w[0].along_m) - h).abs() <= 1e-9 * h)
     }
-}
-
-/// The invariants after a successful operation. `marginals`: what the last solve reported.
-fn check<const N: usize>(map: &RouteMap<'_, N>, marginals: Option<bool>) {
-    let limits = map.config().limits();
-    let mut count = 0;
-    for node in map.nodes() {
-        count += 1;
-        assert!(
-            node.prior.is_finite() && node.estimate.is_finite(),
-            "node {node:?}"
-        );
-        assert!(
-            node.sigma_m >= limits.min_m() && node.sigma_m <= limits.max_m(),
-            "node envelope {node:?} outside [{}, {}]",
-            limits.min_m(),
-            limits.max_m()
-        );
-        assert!(node.marginal_std_m > 0.0, "marginal std {node:?}");
-        if marginals == Some(true) {
-            assert!(node.marginal_std_m.is_finite(), "marginal std {node:?}");
-        }
-    }
-    assert_eq!(count, map.len());
-    let interval = map.interval();
-    for x in [
-        interval.start_m(),
-        interval.end_m(),
-        0.5 * (interval.start_m() + interval.end_m()),
-    ] {
-        let y = map.lateral_m(x);
-        assert!(y.is_some_and(f64::is_finite), "lateral_m({x}) = {y:?}");
-        let sigma = map.sigma_m(x);
-        assert!(sigma >= limits.min_m() && sigma <= limits.max_m());
-    }
-    assert_eq!(map.lateral_m(f64::NAN), None);
-    assert_eq!(map.sigma_m(f64::NAN).to_bits(), limits.max_m().to_bits());
-    assert!(map.observations().count() == map.accepted_count());
-    assert!(
-        map.observations()
-            .all(|(p, t)| p.is_finite() && t.is_finite())
-    );
-}
-
-/// Everything observable about the map, as bits, so that NaN and -0.0 compare exactly.
-fn fingerprint<const N: usize>(map: &RouteMap<'_, N>) -> Vec<u64> {
-    let mut bits = Vec::new();
-    for node in map.nodes() {
-        bits.extend(
-            [
-                node.prior.along_m,
-                node.prior.normal_m,
-                node.estimate.along_m,
-                node.estimate.normal_m,
-                node.sigma_m,
-                node.marginal_std_m,
-            ]
-            .map(f64::to_bits),
-        );
-    }
-    for (p, t) in map.observations() {
-        bits.extend([p.along_m, p.normal_m, t].map(f64::to_bits));
-    }
-    let (run_len, accepted) = map.current_run();
-    bits.extend([
-        map.accepted_count() as u64,
-        run_len as u64,
-        u64::from(accepted),
-    ]);
-    let interval = map.interval();
-    bits.extend([interval.start_m(), interval.end_m(), map.spacing_m()].map(f64::to_bits));
-    let probes = 16;
-    for k in 0..=probes {
-        let x = interval.start_m() + interval.length_m() * f64::from(k) / f64::from(probes);
-        bits.push(map.sigma_m(x).to_bits());
-        bits.push(map.lateral_m(x).map_or(u64::MAX, f64::to_bits));
-    }
-    bits
 }

@@ -1,0 +1,291 @@
+//! search's tracker from outside data: arbitrary camera, guidance settings, frame, prior and
+//! survey interval, then arbitrary sequences of steps (any time, any pose, any 3 x 3 tile
+//! grid seen from any pose) and follow-up requests.
+//!
+//! Asserts: no panic; a refused step or follow-up leaves the tracker exactly as it was (its
+//! whole state as `Debug` shows it, the route map's storage included); a step with finite,
+//! physical input and a time that does not go back never errors; every command is finite
+//! and reports the tracker's mode; `Done` holds until a follow-up; the route map keeps its
+//! invariants (finite estimates, envelope within `[sigma_min, sigma_max]`).
+#![no_main]
+
+use arbitrary::Arbitrary;
+use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
+use cable_graph::RouteBuffers;
+use detect_tiles::{Camera, SurveyDirection, TileGrid};
+use fuzz_inputs::route::check;
+use fuzz_inputs::{Real, physical};
+use libfuzzer_sys::fuzz_target;
+use nalgebra::Point2;
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerError};
+
+/// Largest route fed in.
+const NODES: usize = 48;
+/// Observation storage.
+const OBS: usize = 64;
+/// Envelope table capacity: at the paper's 0.1 m step it covers 51 m of the profile.
+const E: usize = 512;
+/// Steps per input.
+const MAX_STEPS: usize = 96;
+
+#[derive(Arbitrary, Debug)]
+struct Settings {
+    camera: Option<(Real, Real, Real)>,
+    look_ahead: Option<Real>,
+    zigzag: Option<(Real, Real)>,
+    return_threshold: Option<Real>,
+    los: Option<(Real, Real)>,
+}
+
+#[derive(Arbitrary, Debug)]
+enum PoseChoice {
+    /// Relative to the route: a fraction `k / 255` of the interval (stretched 20 % beyond each
+    /// end), a lateral offset and a heading relative to `x_c`.
+    Cable(u8, Real, Real),
+    /// Any world pose.
+    World(Real, Real, Real),
+}
+
+#[derive(Arbitrary, Debug)]
+enum Op {
+    Step {
+        dt: Real,
+        pose: PoseChoice,
+        /// Tile bits (row-major, 9 used) and the pose the image was taken at (`None`: the
+        /// current pose).
+        frame: Option<(u16, Option<PoseChoice>)>,
+    },
+    FollowUp,
+}
+
+#[derive(Arbitrary, Debug)]
+struct Input {
+    settings: Settings,
+    origin: (Real, Real, Real),
+    nodes: u8,
+    spacing: Real,
+    normals: Vec<Real>,
+    interval: (u8, u8),
+    decreasing: bool,
+    ops: Vec<Op>,
+}
+
+fuzz_target!(|input: Input| {
+    let Some(config) = config(&input.settings) else {
+        return;
+    };
+    let (ox, oy, oh) = (
+        input.origin.0.get(),
+        input.origin.1.get(),
+        input.origin.2.get(),
+    );
+    let Ok(frame) = CableFrame::try_from_origin_heading(Point2::new(ox, oy), oh) else {
+        return;
+    };
+    let n = usize::from(input.nodes) % (NODES + 1);
+    let spacing = input.spacing.get();
+    let prior: Vec<CablePoint> = (0..n)
+        .map(|i| {
+            let y = input
+                .normals
+                .get(i % input.normals.len().max(1))
+                .map_or(0.0, |r| r.get());
+            CablePoint::new(spacing * i as f64, y)
+        })
+        .collect();
+    let length = spacing * n.saturating_sub(1) as f64;
+    let (a, b) = (
+        input.interval.0.min(input.interval.1),
+        input.interval.0.max(input.interval.1),
+    );
+    let Ok(interval) = SurveyInterval::try_new(
+        length * f64::from(a) / 255.0,
+        if b == 255 {
+            length
+        } else {
+            length * f64::from(b) / 255.0
+        },
+    ) else {
+        return;
+    };
+    let direction = if input.decreasing {
+        SurveyDirection::Decreasing
+    } else {
+        SurveyDirection::Increasing
+    };
+    let mut buffers = Box::new(RouteBuffers::<NODES, OBS>::new());
+    let Ok(mut tracker) = Tracker::<3, E>::try_new(
+        config,
+        frame,
+        interval,
+        direction,
+        &prior,
+        buffers.storage(),
+    ) else {
+        return;
+    };
+    assert_eq!(tracker.mode(), Mode::Search);
+    check(tracker.route(), None);
+    let physical_frame = physical(ox) && physical(oy);
+
+    let mut time_s = 0.0_f64;
+    let mut last_time_s = f64::NEG_INFINITY;
+    for op in input.ops.iter().take(MAX_STEPS) {
+        let before = format!("{tracker:?}");
+        let mode_before = tracker.mode();
+        match op {
+            Op::FollowUp => match tracker.start_follow_up() {
+                Ok(()) => {
+                    assert_eq!(mode_before, Mode::Done);
+                    assert_eq!(tracker.mode(), Mode::Search);
+                    check(tracker.route(), None);
+                }
+                Err(e) => {
+                    if mode_before != Mode::Done {
+                        assert_eq!(e, TrackerError::NotDone);
+                    }
+                    assert_eq!(
+                        format!("{tracker:?}"),
+                        before,
+                        "refused follow-up changed state"
+                    );
+                }
+            },
+            Op::Step {
+                dt,
+                pose,
+                frame: seen,
+            } => {
+                let t = time_s + dt.get();
+                let Some((pose, pose_physical)) = pose_of(&tracker, pose) else {
+                    continue;
+                };
+                let (frame_result, image_physical) = match seen {
+                    None => (None, true),
+                    Some((bits, at)) => {
+                        let at = match at {
+                            None => Some((pose, pose_physical)),
+                            Some(choice) => pose_of(&tracker, choice),
+                        };
+                        let Some((pose_at_image, physical_image)) = at else {
+                            continue;
+                        };
+                        let mut detected = [[false; 3]; 3];
+                        for (k, cell) in detected.iter_mut().flatten().enumerate() {
+                            *cell = bits >> k & 1 == 1;
+                        }
+                        let tiles = TileGrid::from_bools(detected);
+                        (
+                            Some(FrameResult {
+                                pose_at_image,
+                                tiles,
+                            }),
+                            physical_image,
+                        )
+                    }
+                };
+                let step = StepInput {
+                    time_s: t,
+                    pose,
+                    frame: frame_result,
+                };
+                match tracker.step(&step) {
+                    Ok(report) => {
+                        time_s = t;
+                        last_time_s = t;
+                        let c = report.command;
+                        assert_eq!(c.mode, tracker.mode());
+                        // Known: far outside any physical range (|pose| ~ 1e130 m) the
+                        // return-to-route command can be NaN (found by this target; reported
+                        // to search). Finite commands are demanded for physical input.
+                        if physical_frame && pose_physical && image_physical {
+                            assert!(c.heading_rad.is_finite(), "command {c:?}");
+                            assert!(c.segment_start.is_finite() && c.target.is_finite(), "{c:?}");
+                            assert!(c.cross_track_m.is_finite(), "command {c:?}");
+                        }
+                        if mode_before == Mode::Done {
+                            assert_eq!(tracker.mode(), Mode::Done, "left Done without a follow-up");
+                        }
+                        if let Some(o) = report.observation {
+                            assert!(o.position().is_finite() && o.bearing_rad().is_finite());
+                        }
+                        check(tracker.route(), None);
+                    }
+                    Err(e) => {
+                        assert_eq!(
+                            format!("{tracker:?}"),
+                            before,
+                            "refused step ({e}) changed state"
+                        );
+                        let input_ok = t.is_finite()
+                            && t >= last_time_s
+                            && physical_frame
+                            && pose_physical
+                            && image_physical;
+                        assert!(
+                            !input_ok,
+                            "a step with finite, physical input was refused: {e}"
+                        );
+                        match e {
+                            TrackerError::NonFinite | TrackerError::TimeReversed => {}
+                            other => panic!("step: unexpected {other:?}"),
+                        }
+                    }
+                }
+            }
+        }
+    }
+});
+
+fn config(settings: &Settings) -> Option<TrackerConfig> {
+    let camera = match settings.camera {
+        None => Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).ok()?,
+        Some((h, v, alt)) => Camera::try_new(h.get_f32(), v.get_f32(), alt.get_f32()).ok()?,
+    };
+    let mut config = TrackerConfig::paper_trial(camera);
+    if let Some(l) = settings.look_ahead {
+        let l = l.get();
+        let result = config.with_look_ahead_m(l);
+        assert_eq!(result.is_ok(), l.is_finite() && l > 0.0);
+        config = result.ok()?;
+    }
+    if let Some((lo, hi)) = settings.zigzag {
+        config = config.with_zigzag_angles(lo.get(), hi.get()).ok()?;
+    }
+    if let Some(r) = settings.return_threshold {
+        config = config.with_return_threshold_m(r.get()).ok()?;
+    }
+    if let Some((delta, kappa)) = settings.los {
+        config = config.with_los(delta.get(), kappa.get()).ok()?;
+    }
+    Some(config)
+}
+
+/// A world pose from the choice, and whether all its values are of physical size.
+fn pose_of<const N: usize, const E2: usize>(
+    tracker: &Tracker<'_, N, E2>,
+    choice: &PoseChoice,
+) -> Option<(Pose2, bool)> {
+    match choice {
+        PoseChoice::Cable(k, normal, heading) => {
+            let interval = tracker.interval();
+            let margin = 0.2 * interval.length_m();
+            let along = interval.start_m() - margin
+                + (interval.length_m() + 2.0 * margin) * f64::from(*k) / 255.0;
+            let (normal, heading) = (normal.get(), heading.get());
+            let frame = tracker.frame();
+            let world = frame.cable_to_world(&CablePoint::new(along, normal));
+            let pose =
+                Pose2::try_new(world.x, world.y, frame.heading_to_world_rad(heading)).ok()?;
+            Some((
+                pose,
+                physical(along) && physical(normal) && physical(world.x) && physical(world.y),
+            ))
+        }
+        PoseChoice::World(x, y, h) => {
+            let (x, y, h) = (x.get(), y.get(), h.get());
+            let pose = Pose2::try_new(x, y, h).ok()?;
+            Some((pose, physical(x) && physical(y)))
+        }
+    }
+}
