@@ -1,0 +1,84 @@
+//! A tracker step allocates nothing, in every mode and with re-solves, with a counting global
+//! allocator (per thread) and a positive control.
+
+use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
+use cable_graph::RouteBuffers;
+use cable_graph_alloc_counter::{Counting, allocations_during};
+use detect_tiles::{Camera, SurveyDirection, TileGrid};
+use nalgebra::Point2;
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn positive_control_counts_allocations() {
+    let n = allocations_during(|| {
+        std::hint::black_box(vec![1u8; 16]);
+    });
+    assert!(n >= 1);
+}
+
+#[test]
+fn steps_never_allocate() {
+    let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
+    let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();
+    let prior: Vec<CablePoint> = (0..100)
+        .map(|i| CablePoint::new(1.2 * i as f64, 7.5))
+        .collect();
+    let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
+    let mut tracker = Tracker::<3, 2048>::try_new(
+        TrackerConfig::paper_trial(camera),
+        frame,
+        SurveyInterval::try_new(0.0, 118.8).unwrap(),
+        SurveyDirection::Increasing,
+        &prior,
+        buffers.storage(),
+    )
+    .unwrap();
+    let line = TileGrid::<3>::from_tiles(&[(0, 1), (1, 1), (2, 1)]).unwrap();
+    // Search, four detections (an accepted run, re-solves), follow, search again, return,
+    // the end of the survey, Done, follow-up.
+    let script: Vec<(f64, f64, bool)> = vec![
+        (10.0, 7.5, false),
+        (20.0, 0.0, true),
+        (20.9, 0.0, true),
+        (21.8, 0.0, true),
+        (22.7, 0.0, true),
+        (25.0, 0.0, false),
+        (40.0, 0.0, false),
+        (45.0, 0.0, false),
+        (50.0, 40.0, false),
+        (50.0, 1.0, false),
+        (119.0, 0.0, false),
+        (119.0, 0.0, true),
+    ];
+    let mut modes = Vec::with_capacity(script.len() + 1);
+    let count = allocations_during(|| {
+        for (i, (x, y, seen)) in script.iter().enumerate() {
+            let pose = Pose2::try_new(*x, *y, 0.0).unwrap();
+            let input = StepInput {
+                time_s: i as f64,
+                pose,
+                frame: seen.then_some(FrameResult {
+                    pose_at_image: pose,
+                    tiles: line,
+                }),
+            };
+            modes.push(tracker.step(&input).unwrap().command.mode);
+        }
+        tracker.start_follow_up().unwrap();
+        let pose = Pose2::try_new(119.0, 0.0, 0.0).unwrap();
+        let input = StepInput {
+            time_s: 100.0,
+            pose,
+            frame: None,
+        };
+        modes.push(tracker.step(&input).unwrap().command.mode);
+    });
+    assert_eq!(count, 0);
+    for mode in [Mode::Search, Mode::Follow, Mode::Return, Mode::Done] {
+        assert!(modes.contains(&mode), "{mode:?} not reached: {modes:?}");
+    }
+    assert!(tracker.route().accepted_count() >= 3);
+}
