@@ -163,6 +163,7 @@ pub fn marginal_covariances(
             lambda: 0.0,
             pending: false,
             hessian: RobustHessian::Irls,
+            reuse: false,
         },
     );
     if !lin.cost.is_finite() || lin.factorised.is_err() {

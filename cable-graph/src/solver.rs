@@ -215,6 +215,7 @@ impl Solver {
             lambda: if damped { cfg.initial_lambda } else { 0.0 },
             pending: false,
             hessian: preferred,
+            reuse: false,
         };
         let mut report = Report {
             iterations: 0,
@@ -228,6 +229,8 @@ impl Solver {
         let termination = loop {
             // Sweep 1 at the current estimate: cost, gradient, and the factorisation.
             let lin = eliminate_sweep::<false>(problem, ws, &elimination);
+            // Whatever happens next, the parked terms are consumed (or overwritten).
+            elimination.reuse = false;
             if report.iterations == 0 && report.initial_cost.is_nan() {
                 report.initial_cost = lin.cost;
                 report.final_cost = lin.cost;
@@ -285,6 +288,8 @@ impl Solver {
             if accept {
                 elimination.pending = true;
                 elimination.hessian = preferred;
+                // Sweep 2 parked the unary terms at the accepted point, with this Hessian.
+                elimination.reuse = problem.is_sorted();
                 report.final_cost = trial.cost;
                 report.max_gradient = trial.max_gradient;
                 if elimination.lambda > 0.0 {

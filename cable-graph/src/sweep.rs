@@ -172,6 +172,10 @@ pub(crate) struct Elimination {
     pub pending: bool,
     /// Hessian of robust factors.
     pub hessian: RobustHessian,
+    /// The unary terms at the linearisation point were parked in the nodes' `u`/`gain` slots
+    /// by the previous [`back_sweep`] (which evaluated them at its trial point, with the same
+    /// Hessian type): read them instead of evaluating the factors a second time.
+    pub reuse: bool,
 }
 
 /// What an elimination sweep found at the linearisation point.
@@ -235,6 +239,14 @@ fn scattered_terms(node: &NodeScratch) -> UnaryTerms {
         rho: 0.0,
         delta: 0.0,
     }
+}
+
+/// Park a node's unary terms for the next elimination sweep (the inverse of
+/// [`scattered_terms`]); `u` and `gain` have been consumed by then.
+#[inline(always)]
+fn park_terms(node: &mut NodeScratch, t: &UnaryTerms) {
+    node.u = t.g;
+    node.gain = Matrix2::new(t.a.a, t.a.b, 0.0, t.a.c);
 }
 
 /// For unsorted unary factors: accumulate each node's unary gradient and Hessian into its `u`
@@ -336,7 +348,7 @@ fn e_step<const MARGINALS: bool>(
 ) -> ECarry {
     let p = position(node, cfg.pending);
     let newton = cfg.hessian == RobustHessian::Newton;
-    let t = if totals.scattered {
+    let t = if totals.scattered || cfg.reuse {
         scattered_terms(node)
     } else {
         unary_terms::<true, false>(unary, &p, &p, &Vector2::zeros(), newton)
@@ -472,7 +484,7 @@ pub(crate) fn eliminate_sweep<const MARGINALS: bool>(
     // D_m = A_m + λ diag(A_m) − Ω_{m−1} G_{m−1} − Ω_m G_{m+1}.
     let mid = h.middle;
     let newton = cfg.hessian == RobustHessian::Newton;
-    let t = if scattered {
+    let t = if scattered || cfg.reuse {
         scattered_terms(mid)
     } else {
         unary_terms::<true, false>(h.middle_unary, &p_mid, &p_mid, &Vector2::zeros(), newton)
@@ -553,7 +565,7 @@ fn b_step<const DELTA: bool>(
     max_abs(max_step, &dx);
     let x = node.x;
     let p = x + dx;
-    let t = unary_terms::<false, DELTA>(unary, &p, &x, &dx, newton);
+    let t = unary_terms::<true, DELTA>(unary, &p, &x, &dx, newton);
     let omega = Sym2::from_matrix(&f.information);
     let d = f.delta * sign;
     let r = inner.p - p - d;
@@ -562,6 +574,8 @@ fn b_step<const DELTA: bool>(
     if totals.scattered {
         node.u = wr;
         node.gain = Matrix2::zeros();
+    } else {
+        park_terms(node, &t);
     }
     if DELTA {
         let r_old = inner.x - x - d;
@@ -619,7 +633,10 @@ pub(crate) fn back_sweep<const DELTA: bool>(
     }
     max_abs(&mut max_step, &mid.dx);
     let p_mid = mid.x + mid.dx;
-    let t = unary_terms::<false, DELTA>(h.middle_unary, &p_mid, &mid.x, &mid.dx, newton);
+    let t = unary_terms::<true, DELTA>(h.middle_unary, &p_mid, &mid.x, &mid.dx, newton);
+    if !scattered {
+        park_terms(mid, &t);
+    }
     totals.sum += t.rho;
     totals.delta += t.delta;
     let start = BCarry {
