@@ -286,6 +286,55 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Any clean run pulls every node towards it (none overshoots), the nodes at the run
+    /// end up closer to it than anything else, and the displacement stays smooth.
+    #[test]
+    fn a_run_pulls_the_route_smoothly(
+        x0 in 2.0f64..110.0,
+        offset in prop_oneof![-12.0f64..-1.0, 1.0f64..12.0],
+        wiggle in proptest::collection::vec(-1.0f64..1.0, 100),
+        count in 3usize..8,
+    ) {
+        let prior: Vec<CablePoint> = wiggle
+            .iter()
+            .enumerate()
+            .map(|(i, w)| CablePoint::new(1.2 * i as f64, 0.5 * w))
+            .collect();
+        let mut host = Host::new(100, 100, 32);
+        let mut map = RouteMap::try_new(
+            RouteMapConfig::paper_trial(), envelope(), &prior, host.storage(),
+        ).unwrap();
+        // The run follows the prior's shape, `offset` to one side.
+        let step = 0.9;
+        for i in 0..count {
+            let x = (x0 + step * i as f64).min(118.8);
+            // The prior's own lateral at x (linear between nodes), not the moving estimate.
+            let k = ((x / 1.2) as usize).min(98);
+            let t = (x - 1.2 * k as f64) / 1.2;
+            let y = prior[k].normal_m + t * (prior[k + 1].normal_m - prior[k].normal_m) + offset;
+            map.add_observation(CablePoint::new(x, y), i as f64).unwrap();
+        }
+        let shift: Vec<f64> = map
+            .nodes()
+            .map(|n| (n.estimate.normal_m - n.prior.normal_m) / offset)
+            .collect();
+        for s in &shift {
+            prop_assert!(*s > 0.0 && *s < 1.0 + 1e-9, "{}", s);
+        }
+        for w in shift.windows(3) {
+            prop_assert!((w[0] - 2.0 * w[1] + w[2]).abs() < 0.01, "{:?}", w);
+        }
+        // Largest at the run: the node nearest its middle moved (nearly) the most.
+        let middle = (x0 + step * (count - 1) as f64 / 2.0).min(118.8);
+        let k = ((middle / 1.2).round() as usize).min(99);
+        let most = shift.iter().copied().fold(0.0, f64::max);
+        prop_assert!(shift[k] > most - 1e-3, "{} vs {}", shift[k], most);
+    }
+}
+
 #[test]
 fn one_run_pulls_the_route_smoothly() {
     let n = 100;
