@@ -408,6 +408,7 @@ fn errors_display() {
 /// 100,000 nodes of a Vec. In the frame the route was built in, the nodes coincide with
 /// the prior points, so they must reproduce the prior's along positions and offsets.
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn long_route_into_vec_storage() {
     const M: usize = 100_000;
     let heading = 0.3_f64;

@@ -225,6 +225,7 @@ proptest! {
     /// A = sum s_i^2, B = sum s_i n_i, C = sum n_i^2; the principal axis is off by
     /// delta with tan(2 delta) = 2B / (A - C), and |B| <= sqrt(A C) (Cauchy-Schwarz).
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn fit_heading_with_noise(route in route(0.5)) {
         let prior = route.world();
         let frame = CableFrame::fit(&prior).unwrap();

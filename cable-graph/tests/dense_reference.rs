@@ -45,6 +45,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn linear_solution_equals_dense_solution(chain in chain(12, false)) {
         let (x, report) = chain.solve(SolverConfig::default());
         let reference = dense_linear_solution(&chain);
@@ -57,6 +58,7 @@ proptest! {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn gauss_newton_equals_dense_solution(chain in chain(12, false)) {
         let config = SolverConfig { method: Method::GaussNewton, ..SolverConfig::default() };
         let (x, _) = chain.solve(config);
@@ -65,6 +67,7 @@ proptest! {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn marginals_equal_dense_inverse(chain in chain(12, true)) {
         let (x, _) = chain.solve(SolverConfig::default());
         let reference = dense_marginals(&chain, &x);
@@ -77,6 +80,7 @@ proptest! {
     }
 
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn robust_solution_has_zero_gradient(chain in chain(10, true)) {
         for hessian in [RobustHessian::Newton, RobustHessian::Irls] {
             let config = SolverConfig {
@@ -111,6 +115,7 @@ proptest! {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn bench_linear_matches_dense_at_n_100() {
     let chain = bench_chain(100, Variant::Linear);
     let (x, report) = chain.solve(SolverConfig::default());
@@ -132,6 +137,7 @@ fn bench_linear_matches_dense_at_n_100() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn bench_robust_converges_fast_and_rejects_outliers() {
     for n in [100, 1000] {
         let chain = bench_chain(n, Variant::Robust);

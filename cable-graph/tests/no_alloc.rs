@@ -22,6 +22,7 @@ fn positive_control_counts_allocations() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn solve_and_marginals_do_not_allocate_for_10_000_nodes() {
     let n = 10_000;
     for variant in [Variant::Linear, Variant::Robust] {

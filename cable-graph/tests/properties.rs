@@ -12,6 +12,7 @@ proptest! {
     /// Moving every target and the initial estimate by t moves the solution by t (relative
     /// factors are translation invariant). Holds for robust kernels too, started from x0 + t.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn translating_targets_translates_solution(chain in chain(12, true), t in vec2(1000.0)) {
         let (x, _) = chain.solve(SolverConfig::default());
         let mut moved = chain.clone();
@@ -29,6 +30,7 @@ proptest! {
     /// Levenberg-Marquardt never increases the cost: after k iterations the cost is at most
     /// that after k − 1 (up to the rounding of the cost's own summation).
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn cost_never_increases(chain in chain(12, true)) {
         let mut previous = f64::INFINITY;
         for k in 1..=12 {
@@ -51,6 +53,7 @@ proptest! {
     /// reversed within each node, and shuffled (the scattered path) agree, and so do their
     /// marginals.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn unary_order_is_irrelevant(chain in chain(12, true), seed in any::<u64>()) {
         let (x, rx) = chain.solve(SolverConfig::default());
         let mut reordered: Chain = chain.clone();
@@ -80,6 +83,7 @@ proptest! {
 
     /// Reversing the chain (node i ↔ n−1−i, deltas negated) reverses the solution.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn reversing_the_chain_reverses_the_solution(chain in chain(12, true)) {
         let n = chain.nodes.len();
         let (x, _) = chain.solve(SolverConfig::default());

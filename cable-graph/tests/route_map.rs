@@ -76,6 +76,7 @@ fn feed_run(map: &mut RouteMap<'_, E>, x0: f64, step: f64, y: f64, count: usize,
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn outcomes_of_a_clean_run() {
     let prior = straight(50, 1.0, 0.0, 0.0);
     let mut host = Host::new(50, 50, 32);
@@ -146,6 +147,7 @@ proptest! {
     /// However many detections arrive, none is accepted if each is more than d_obs from the
     /// previous one.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn isolated_detections_are_never_accepted(
         steps in proptest::collection::vec((2.01f64..6.0, -3.0f64..3.0), 1..40),
         y0 in -10.0f64..10.0,
@@ -173,6 +175,7 @@ proptest! {
     /// A run whose consecutive observations are within d_obs is always accepted at its N_obs-th
     /// observation, and every later one is accepted too.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn clean_runs_are_always_accepted(
         x0 in 0.0f64..60.0,
         y0 in -12.0f64..12.0,
@@ -202,6 +205,7 @@ proptest! {
 
     /// Translating the prior and the observations (along and across) translates the solution.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn translation_equivariance(
         shape in proptest::collection::vec(-2.0f64..2.0, 40),
         obs_y in -10.0f64..10.0,
@@ -240,6 +244,7 @@ proptest! {
     /// observed; at nodes it is exactly sigma of the brute-force nearest distance, and between
     /// nodes never narrower than that and at most half a spacing wider.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn envelope_bounds_and_brute_force(
         runs in proptest::collection::vec((-1.0f64..98.0, -5.0f64..5.0, 3usize..6), 0..5),
         queries in proptest::collection::vec(-5.0f64..110.0, 20),
@@ -292,6 +297,7 @@ proptest! {
     /// Any clean run pulls every node towards it (none overshoots), the nodes at the run
     /// end up closer to it than anything else, and the displacement stays smooth.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn a_run_pulls_the_route_smoothly(
         x0 in 2.0f64..110.0,
         offset in prop_oneof![-12.0f64..-1.0, 1.0f64..12.0],
@@ -336,6 +342,7 @@ proptest! {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn one_run_pulls_the_route_smoothly() {
     let n = 100;
     let prior = straight(n, 1.2, 0.0, 7.5);
@@ -368,6 +375,7 @@ fn one_run_pulls_the_route_smoothly() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn strong_straight_run_is_interpolated_onto_the_nodes() {
     // A run along a sloped straight line with a tiny sigma and no kernel: the nodes in its
     // span go onto the line (checked against the line itself, not the implementation).
@@ -397,6 +405,7 @@ fn strong_straight_run_is_interpolated_onto_the_nodes() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn bad_input_leaves_the_map_exactly_as_it_was() {
     let prior = straight(30, 1.0, 0.0, 2.0);
     // Room for 6 observations and 3 factors.
@@ -490,6 +499,7 @@ fn bad_input_leaves_the_map_exactly_as_it_was() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn construction_errors() {
     let config = RouteMapConfig::paper_trial();
     let ok = straight(10, 1.0, 0.0, 0.0);
@@ -585,6 +595,7 @@ fn construction_errors() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn static_buffers_give_the_same_map_as_vectors() {
     let prior = straight(100, 1.2, 0.0, 7.5);
     let mut host = Host::new(100, 200, 64);
@@ -609,6 +620,7 @@ fn static_buffers_give_the_same_map_as_vectors() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn follow_up_keeps_route_and_envelope_and_resets_the_filter() {
     let prior = straight(100, 1.2, 0.0, 7.5);
     let mut host = Host::new(100, 100, 64);
@@ -672,6 +684,7 @@ fn queries_outside_the_route_and_nan() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn a_hundred_thousand_nodes() {
     let n = 100_000;
     let prior = straight(n, 1.0, 0.0, 0.0);

@@ -18,6 +18,7 @@ fn positive_control_counts_allocations() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn the_route_map_never_allocates() {
     let prior: Vec<CablePoint> = (0..100)
         .map(|i| CablePoint::new(1.2 * i as f64, 7.5))

@@ -19,6 +19,7 @@ fn prior() -> Vec<CablePoint> {
 const RUN: [f64; 4] = [40.0, 40.9, 41.8, 42.7];
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn one_run_moves_the_route_onto_the_cable_and_shapes_the_envelope() {
     let mut buffers = Box::new(RouteBuffers::<100, 64>::new());
     let mut map = RouteMap::try_new(
@@ -92,6 +93,7 @@ fn one_run_moves_the_route_onto_the_cable_and_shapes_the_envelope() {
 /// The literal reading (independent anchors of sigma_max on every node) holds the route far
 /// from the run: the reason the default shares the anchors (see the route module docs).
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn independent_anchors_hold_the_route_near_the_prior() {
     let config = RouteMapConfig::paper_trial()
         .with_anchor(14.14, AnchorCorrelation::Independent)

@@ -4,6 +4,7 @@ use catenary::{CableParams, Envelope, ProfileEnd, ProfileIter, SigmaLimits, clos
 
 /// The contract: at most 1e-6 m apart for the paper's cable over the first 120 m.
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn integrator_matches_closed_form_for_paper_cable() {
     let params = CableParams::PAPER_TRIAL;
     let mut worst: f64 = 0.0;

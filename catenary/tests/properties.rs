@@ -29,6 +29,7 @@ proptest! {
 
     /// sigma(d) never decreases with d, and always lies within its limits.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn envelope_is_monotone_and_clamped(params in cable(), limits in limits(), step in 0.05..2.0_f64) {
         let envelope = Envelope::<1024>::try_new(params, limits, step).unwrap();
         let reach = 1.5 * envelope.covered_m() + 10.0;
@@ -47,6 +48,7 @@ proptest! {
     /// error (at most 1e-6 m here, see tests/closed_form.rs; 1e-5 m allowed for the coarser
     /// random steps).
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn table_accuracy_within_stated_bound(params in cable(), step in 0.05..1.0_f64, min in 0.0..5.0_f64) {
         let limits = SigmaLimits::try_new(min, min + 12.0).unwrap();
         let envelope = Envelope::<4096>::try_new(params, limits, step).unwrap();

@@ -136,6 +136,7 @@ fn fly(plan: Lawnmower, vehicle: &mut Vehicle, dt: f64) -> (bool, Vec<f64>, Lawn
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn follower_visits_every_waypoint_and_path_length_matches() {
     let plan =
         Lawnmower::try_new(interval(0.0, 60.0), 6.0, 2.3, SurveyDirection::Increasing).unwrap();
@@ -169,6 +170,7 @@ fn follower_visits_every_waypoint_and_path_length_matches() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn follower_in_a_cross_current_still_covers_the_band() {
     let plan =
         Lawnmower::try_new(interval(0.0, 40.0), 3.0, 2.0, SurveyDirection::Decreasing).unwrap();

@@ -18,6 +18,7 @@ fn los_offset_m(delta_m: f64, speed_mps: f64, current_mps: f64) -> f64 {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn los_heading_control_keeps_the_analytic_offset() {
     let (u, vc, delta) = (1.0, 0.3, 5.0);
     let los = Los::try_new(delta).unwrap();
@@ -40,6 +41,7 @@ fn los_heading_control_keeps_the_analytic_offset() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn ilos_removes_the_offset_with_a_heading_lag() {
     let (u, vc, delta, kappa) = (1.0, 0.3, 5.0, 0.25);
     let mut ilos = Ilos::new(IlosConfig::try_new(delta, kappa).unwrap());
@@ -67,6 +69,7 @@ fn ilos_removes_the_offset_with_a_heading_lag() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn ilos_settles_at_the_paper_speed() {
     // Smarty200: 0.2 m/s surge, a 0.05 m/s cross current, lookahead 4 m, kappa = U / 4.
     let (u, vc, delta) = (0.2, -0.05, 4.0);
@@ -92,6 +95,7 @@ fn ilos_settles_at_the_paper_speed() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn los_as_course_command_converges_in_current() {
     let los = Los::try_new(3.0).unwrap();
     let path =
@@ -105,6 +109,7 @@ fn los_as_course_command_converges_in_current() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn anti_windup_bounds_the_integral() {
     let config = IlosConfig::try_new(2.0, 5.0)
         .unwrap()
@@ -284,6 +289,7 @@ proptest! {
 
     /// ILOS converges for any current below the crab limit (critically damped gain).
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn ilos_converges_in_any_moderate_current(
         u in 0.2f64..2.0,
         ratio in -0.7f64..0.7,

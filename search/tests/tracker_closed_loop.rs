@@ -39,6 +39,7 @@ fn perfect_tiles(pose: &Pose2, cable_y: f64, x0: f64, x1: f64) -> TileGrid<N> {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn finds_follows_and_maps_the_cable_then_finishes() {
     // Cable frame = world (north along x_c); prior at y = 7.5, true cable at y = 0.
     let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();

@@ -20,6 +20,7 @@ fn positive_control_counts_allocations() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn steps_never_allocate() {
     let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
     let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();

@@ -112,6 +112,7 @@ proptest! {
     /// Finite input never errors and never gives a non-finite command; Search targets lie
     /// inside the envelope about the estimated route.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn finite_input_gives_finite_commands_and_targets_inside_the_envelope(
         steps in proptest::collection::vec(step_strategy(), 1..80),
     ) {
@@ -138,6 +139,7 @@ proptest! {
     /// Done is absorbing: whatever comes after it, the tracker holds, until a follow-up is
     /// requested; a follow-up outside Done is refused.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn done_is_absorbing_until_a_follow_up(
         before in proptest::collection::vec(step_strategy(), 0..20),
         after in proptest::collection::vec(step_strategy(), 1..30),
@@ -173,6 +175,7 @@ proptest! {
     /// Bad input (NaN or infinite time, time going backwards) is an error and changes
     /// nothing: a tracker that saw it behaves exactly like one that did not.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn bad_input_changes_nothing(
         steps in proptest::collection::vec(step_strategy(), 2..40),
         bad_at in 0usize..40,
@@ -205,6 +208,7 @@ proptest! {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn construction_errors() {
     let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();
     let prior: Vec<CablePoint> = (0..100)
@@ -255,6 +259,7 @@ fn construction_errors() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn a_line_detection_switches_to_follow_along_the_observed_cable() {
     let mut buffers = Box::new(Buffers::new());
     let mut tracker = setup(&mut buffers);

@@ -464,6 +464,7 @@ proptest! {
     /// survey direction, edge legs end on their side's edge, and the chain reaches the
     /// end of the corridor.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn leg_chains_keep_the_invariants(
         (nodes, sigma) in corridor_data(),
         frac in -1.0f64..1.0,
