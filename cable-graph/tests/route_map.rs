@@ -142,7 +142,7 @@ fn a_detection_exactly_d_obs_away_continues_the_run() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 64 }))]
 
     /// However many detections arrive, none is accepted if each is more than d_obs from the
     /// previous one.
@@ -292,7 +292,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 32 }))]
 
     /// Any clean run pulls every node towards it (none overshoots), the nodes at the run
     /// end up closer to it than anything else, and the displacement stays smooth.
