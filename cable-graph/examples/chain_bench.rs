@@ -8,8 +8,8 @@
 //! Prints one line `n=N variant=V iterations=K cost=F median_s=T`: `T` is the median wall time
 //! of one solve over `R` repeats (default 20). Building the graph, validating it
 //! (`ChainProblem::try_new`) and re-initialising `x = x0` before each solve are outside the
-//! timed region; the solve itself validates the node estimates and copies them in and out,
-//! and that is timed. `F` is the final cost `½ Σ eᵀ W e` (with `½ ρ(s)` for the robust
+//! timed region; the solve itself checks the node estimates (in its first sweep) and solves
+//! them in place, and that is timed. `F` is the final cost `½ Σ eᵀ W e` (with `½ ρ(s)` for the robust
 //! observation factors). With `--solution FILE` the solution is written as CSV `i,x,y`.
 
 use std::io::Write;

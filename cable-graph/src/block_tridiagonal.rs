@@ -98,13 +98,10 @@ pub(crate) fn pivot(a: Sym2, lambda: f64, coupling: Sym2) -> Option<(Sym2, f64)>
     };
     let det = d.a * d.c - d.b * d.b;
     // `!(x > 0)` rather than `x <= 0` so that NaN also fails.
-    if !(d.a > 0.0 && det > 0.0) {
+    if !(d.a > 0.0 && det >= f64::MIN_POSITIVE) {
         return None;
     }
     let r = 1.0 / det;
-    if !r.is_finite() {
-        return None;
-    }
     Some((
         Sym2 {
             a: d.c,
@@ -153,19 +150,16 @@ pub fn marginal_covariances(
         });
     }
     let ws = workspace.nodes_mut(n)?;
-    for (s, x) in ws.iter_mut().zip(nodes) {
-        s.x = *x;
-    }
-    let lin = eliminate_sweep::<true>(
-        problem,
-        ws,
-        &Elimination {
-            lambda: 0.0,
-            pending: false,
-            hessian: RobustHessian::Irls,
-            reuse: false,
-        },
-    );
+    let cfg = Elimination {
+        lambda: 0.0,
+        hessian: RobustHessian::Irls,
+        reuse: false,
+    };
+    let lin = if problem.is_robust() {
+        eliminate_sweep::<true, true>(problem, nodes, ws, &cfg)
+    } else {
+        eliminate_sweep::<true, false>(problem, nodes, ws, &cfg)
+    };
     if !lin.cost.is_finite() || lin.factorised.is_err() {
         return Err(Error::SingularHessian);
     }

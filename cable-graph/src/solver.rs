@@ -39,10 +39,11 @@
 use nalgebra::Vector2;
 
 use crate::error::{Error, Input};
+use crate::factors::is_finite_vec;
 use crate::kernel::RobustHessian;
 use crate::problem::ChainProblem;
 use crate::report::{Criterion, Report, Termination};
-use crate::sweep::{Elimination, back_sweep, eliminate_sweep};
+use crate::sweep::{Elimination, back_sweep, eliminate_sweep, fold_step};
 use crate::workspace::{NodeScratch, Workspace};
 
 /// The optimisation method.
@@ -141,7 +142,10 @@ impl Solver {
     /// All inputs are checked before anything the caller owns is written: on `Err`, `nodes`
     /// is exactly as it was. On `Ok`, `nodes` holds the best accepted estimate, whatever the
     /// [`Termination`]. The solve works in `workspace` (at least one entry per node), never
-    /// allocates, and uses O(1) stack.
+    /// allocates, and uses O(1) stack. It works in place: `nodes` is the estimate itself, and
+    /// the workspace holds only the step and the factorisation. The node estimates are checked
+    /// by the first sweep, which only reads them (a NaN or infinite node makes its cost
+    /// non-finite); no separate validation pass is made.
     ///
     /// ```
     /// use cable_graph::{Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unary, Workspace};
@@ -176,35 +180,37 @@ impl Solver {
             });
         }
         let ws = workspace.nodes_mut(n)?;
-        // Validate while copying into the workspace, which is ours to scribble on: one pass.
-        for (index, (s, x)) in ws.iter_mut().zip(nodes.iter()).enumerate() {
-            if !(x.x.is_finite() && x.y.is_finite()) {
-                return Err(Error::NonFinite {
-                    input: Input::Node,
-                    index,
-                });
-            }
-            s.x = *x;
-        }
-
-        let (report, pending) = self.iterate(problem, ws);
-
-        if report.final_cost.is_finite() {
-            // The best accepted estimate is `x + dx` if the last accepted step has not been
-            // folded into `x` yet, else `x`.
-            for (dst, s) in nodes.iter_mut().zip(ws.iter()) {
-                *dst = if pending { s.x + s.dx } else { s.x };
-            }
+        let (report, pending) = if problem.is_robust() {
+            self.iterate::<true>(problem, nodes, ws)?
+        } else {
+            self.iterate::<false>(problem, nodes, ws)?
+        };
+        if pending {
+            // The best accepted estimate is `x + dx`: the last accepted step has not been
+            // folded into `x` yet.
+            fold_step(nodes, ws);
         }
         Ok(report)
     }
 
-    /// The iteration proper, on validated workspace content. Returns the report and whether the
-    /// final estimate is `x + dx` (true) or `x` (false).
-    fn iterate(&self, problem: &ChainProblem<'_>, ws: &mut [NodeScratch]) -> (Report, bool) {
+    /// The iteration proper, in place on `nodes` (the estimate `x`), with `ws.len() == n`.
+    /// Returns the report and whether the final estimate is `x + dx` (true) or `x` (false).
+    /// `ROBUST` must be `problem.is_robust()`.
+    ///
+    /// The nodes are validated by the first elimination sweep, which only reads them: every
+    /// node is in at least one between factor (`n ≥ 2`), whose `rᵀΩr` enters the cost through
+    /// `+`, `−` and `×` only, so a NaN or infinite coordinate always makes the cost non-finite
+    /// (`∞ · 0` and `∞ − ∞` are NaN). Only then is a search for the offending node needed; a
+    /// finite cost proves all nodes finite, so no separate validation pass is made.
+    fn iterate<const ROBUST: bool>(
+        &self,
+        problem: &ChainProblem<'_>,
+        nodes: &mut [Vector2<f64>],
+        ws: &mut [NodeScratch],
+    ) -> Result<(Report, bool), Error> {
         let cfg = &self.config;
         let damped = cfg.method == Method::LevenbergMarquardt;
-        let robust = problem.is_robust();
+        let robust = ROBUST;
         // Without robust kernels both Hessians are the same exact one; skip the fallback.
         let preferred = if robust {
             cfg.robust_hessian
@@ -213,10 +219,11 @@ impl Solver {
         };
         let mut elimination = Elimination {
             lambda: if damped { cfg.initial_lambda } else { 0.0 },
-            pending: false,
             hessian: preferred,
             reuse: false,
         };
+        // The accepted estimate is `x + Δx` rather than `x`.
+        let mut pending = false;
         let mut report = Report {
             iterations: 0,
             initial_cost: f64::NAN,
@@ -228,10 +235,24 @@ impl Solver {
 
         let termination = loop {
             // Sweep 1 at the current estimate: cost, gradient, and the factorisation.
-            let lin = eliminate_sweep::<false>(problem, ws, &elimination);
+            if pending {
+                // Move to the accepted trial point.
+                fold_step(nodes, ws);
+                pending = false;
+            }
+            let lin = eliminate_sweep::<false, ROBUST>(problem, nodes, ws, &elimination);
             // Whatever happens next, the parked terms are consumed (or overwritten).
             elimination.reuse = false;
             if report.iterations == 0 && report.initial_cost.is_nan() {
+                if !lin.cost.is_finite()
+                    && let Some(index) = nodes.iter().position(|x| !is_finite_vec(x))
+                {
+                    // Nothing has been written to `nodes` yet.
+                    return Err(Error::NonFinite {
+                        input: Input::Node,
+                        index,
+                    });
+                }
                 report.initial_cost = lin.cost;
                 report.final_cost = lin.cost;
                 report.max_gradient = lin.max_gradient;
@@ -267,13 +288,7 @@ impl Solver {
             }
 
             // Sweep 2: the step, folded-in previous step, and the trial point's cost/gradient.
-            let commit = elimination.pending;
-            let trial = if robust {
-                back_sweep::<true>(problem, ws, commit, preferred)
-            } else {
-                back_sweep::<false>(problem, ws, commit, preferred)
-            };
-            elimination.pending = false;
+            let trial = back_sweep::<ROBUST>(problem, nodes, ws, preferred);
             if !trial.max_step.is_finite() {
                 // The previous accepted estimate is now in x; the step is unusable.
                 break Termination::NumericalFailure;
@@ -286,10 +301,11 @@ impl Solver {
                 && trial.max_gradient.is_finite()
                 && (!robust || trial.delta <= 0.0);
             if accept {
-                elimination.pending = true;
+                pending = true;
                 elimination.hessian = preferred;
-                // Sweep 2 parked the unary terms at the accepted point, with this Hessian.
-                elimination.reuse = problem.is_sorted();
+                // With robust kernels, sweep 2 parked the unary terms at the accepted point,
+                // with this Hessian.
+                elimination.reuse = ROBUST && problem.is_sorted();
                 report.final_cost = trial.cost;
                 report.max_gradient = trial.max_gradient;
                 if elimination.lambda > 0.0 {
@@ -326,7 +342,7 @@ impl Solver {
         };
         report.lambda = elimination.lambda;
         report.termination = termination;
-        (report, elimination.pending)
+        Ok((report, pending))
     }
 
     /// The next, larger damping, or `None` past `lambda_max`.

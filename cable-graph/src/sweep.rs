@@ -12,6 +12,12 @@
 //!    point `x + Δx` on the fly: its cost, the cost change factor by factor, and the gradient,
 //!    each node's gradient being complete one step after its step is known.
 //!
+//! The estimate `x` is the caller's node slice itself; the workspace holds only `Δx`, `G`
+//! and `u` per node. Both sweeps only read `x` (so the first sweep can double as the check
+//! that the caller's nodes are finite, see [`Solver::solve`](crate::Solver::solve)); an
+//! accepted step is folded into `x` by `fold_step`, a streaming pass, just before the next
+//! elimination or at the end of the solve.
+//!
 //! Fusing linearisation with elimination needs each node's unary factors at hand when the
 //! sweep reaches it, which is why [`ChainProblem`] prefers unary factors
 //! sorted by node: the sweeps then walk the unary slice with a cursor from each end.
@@ -20,6 +26,10 @@
 //! overwrites them; one after the back substitution, followed by a gradient assembly pass).
 //! That was the first design for all inputs: it touches each node's memory four times per
 //! iteration instead of two, and is about 1.5–2× slower on the benchmark chain.
+//!
+//! Both sweeps are generic over `ROBUST`: without robust kernels (`!problem.is_robust()`)
+//! every unary factor is quadratic, so the kernel dispatch, the factor-by-factor cost change
+//! and the parking of unary terms for the next sweep are compiled out.
 
 use nalgebra::{Matrix2, Vector2};
 
@@ -29,6 +39,24 @@ use crate::kernel::RobustHessian;
 use crate::problem::ChainProblem;
 use crate::sym2::Sym2;
 use crate::workspace::NodeScratch;
+
+/// Remove the front (`front`) or back element of a slice cursor and return it.
+#[inline(always)]
+fn pop<'a, T>(s: &mut &'a [T], front: bool) -> Option<&'a T> {
+    let (item, rest) = if front {
+        s.split_first()?
+    } else {
+        s.split_last()?
+    };
+    *s = rest;
+    Some(item)
+}
+
+/// The front (`front`) or back element of a slice.
+#[inline(always)]
+fn peek<T>(s: &[T], front: bool) -> Option<&T> {
+    if front { s.first() } else { s.last() }
+}
 
 /// The chain split for the twisted order: lower nodes `0..m` (swept upwards towards `m`),
 /// the middle node `m`, upper nodes `m+1..n` (swept downwards), with their between factors
@@ -74,34 +102,44 @@ fn halves<'w, 'p>(ws: &'w mut [NodeScratch], problem: &ChainProblem<'p>) -> Opti
     })
 }
 
-/// The factors of `node` at the front of a sorted slice; advances the slice past them.
-#[inline(always)]
-fn take_front<'p>(slice: &mut &'p [Unary], node: usize) -> &'p [Unary] {
-    let k = slice.iter().take_while(|f| f.node == node).count();
-    let (mine, rest) = slice.split_at_checked(k).unwrap_or((&[], slice));
-    *slice = rest;
-    mine
+/// Running `max(|vₖ|)` over the components of many vectors, NaN-sticky (so that a NaN never
+/// passes a convergence test), in straight-line code: `f64::max` would silently drop a NaN,
+/// and a branch per component costs more than the probe `Σ 0·vₖ`, which stays exactly 0
+/// for finite components and turns NaN for any NaN or infinity.
+#[derive(Clone, Copy)]
+struct AbsMax {
+    max: Vector2<f64>,
+    probe: Vector2<f64>,
 }
 
-/// The factors of `node` at the back of a sorted slice; shortens the slice before them.
-#[inline(always)]
-fn take_back<'p>(slice: &mut &'p [Unary], node: usize) -> &'p [Unary] {
-    let k = slice.iter().rev().take_while(|f| f.node == node).count();
-    let (rest, mine) = slice
-        .split_at_checked(slice.len().saturating_sub(k))
-        .unwrap_or((slice, &[]));
-    *slice = rest;
-    mine
-}
+impl AbsMax {
+    const ZERO: AbsMax = AbsMax {
+        max: Vector2::new(0.0, 0.0),
+        probe: Vector2::new(0.0, 0.0),
+    };
 
-/// `max(m, |v.x|, |v.y|)`, propagating NaN (so that a NaN never passes a convergence test):
-/// `f64::max` would silently drop it.
-#[inline(always)]
-fn max_abs(m: &mut f64, v: &Vector2<f64>) {
-    for c in [v.x.abs(), v.y.abs()] {
-        // Once `m` is NaN, `c > m` is false and NaN sticks.
-        if c > *m || c.is_nan() {
-            *m = c;
+    #[inline(always)]
+    fn push(&mut self, v: &Vector2<f64>) {
+        let (ax, ay) = (v.x.abs(), v.y.abs());
+        // One `maxsd` each (a NaN here is caught by the probe).
+        self.max.x = if ax > self.max.x { ax } else { self.max.x };
+        self.max.y = if ay > self.max.y { ay } else { self.max.y };
+        self.probe += v * 0.0;
+    }
+
+    /// The maximum, NaN if any component was NaN or infinite (infinity if that was the
+    /// largest).
+    #[inline]
+    fn get(&self) -> f64 {
+        let m = if self.max.x > self.max.y {
+            self.max.x
+        } else {
+            self.max.y
+        };
+        if (self.probe.x + self.probe.y).is_nan() && m.is_finite() {
+            f64::NAN
+        } else {
+            m
         }
     }
 }
@@ -115,50 +153,83 @@ struct UnaryTerms {
     delta: f64,
 }
 
-/// Gradient, Hessian (if `HESSIAN`), `Σ ρ` and (if `DELTA`) `Σ (ρ(s') − ρ(s))` of the unary
-/// factors of one node at `p`; `x_old`, `dx` are the point and step the change refers to.
+impl UnaryTerms {
+    const ZERO: UnaryTerms = UnaryTerms {
+        g: Vector2::new(0.0, 0.0),
+        a: Sym2::ZERO,
+        rho: 0.0,
+        delta: 0.0,
+    };
+}
+
+/// Add one unary factor at `p` to `t`: gradient `ρ' W e`, Hessian `K` (if `HESSIAN`, module
+/// [`problem`](crate::problem)), `ρ(s)` and (if `DELTA`) `ρ(s') − ρ(s)` for the step `dx`
+/// from `x_old`. Without `ROBUST` the kernel is known to be quadratic: `ρ(s) = s`, `ρ' = 1`.
 #[inline(always)]
-fn unary_terms<const HESSIAN: bool, const DELTA: bool>(
-    factors: &[Unary],
+fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
+    t: &mut UnaryTerms,
+    f: &Unary,
+    p: &Vector2<f64>,
+    x_old: &Vector2<f64>,
+    dx: &Vector2<f64>,
+    newton: bool,
+) {
+    let e = p - f.target;
+    let w = Sym2::from_matrix(&f.information);
+    let we = w.mul_vec(&e);
+    let s = e.dot(&we);
+    if !ROBUST {
+        t.rho += s;
+        t.g += we;
+        if HESSIAN {
+            t.a = t.a.add(w);
+        }
+        return;
+    }
+    let (rho, weight, beta) = if newton {
+        f.kernel.rho_weight_curvature(s)
+    } else {
+        let (rho, weight) = f.kernel.rho_and_weight(s);
+        (rho, weight, 0.0)
+    };
+    t.rho += rho;
+    t.g += we * weight;
+    if HESSIAN {
+        t.a = t.a.add(w.scale(weight));
+        if beta != 0.0 {
+            t.a = t.a.add(Sym2 {
+                a: beta * we.x * we.x,
+                b: beta * we.x * we.y,
+                c: beta * we.y * we.y,
+            });
+        }
+    }
+    if DELTA {
+        let e_old = x_old - f.target;
+        let ds = dx.dot(&w.mul_vec(&(2.0 * e_old + dx)));
+        t.delta += f.kernel.rho_difference(w.quad(&e_old), ds, s);
+    }
+}
+
+/// The unary terms of `node`, whose factors are next at the front (`front`) or back of the
+/// sorted cursor; advances the cursor past them.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // an inlined part of one loop, not an API
+fn node_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
+    cursor: &mut &[Unary],
+    front: bool,
+    node: usize,
     p: &Vector2<f64>,
     x_old: &Vector2<f64>,
     dx: &Vector2<f64>,
     newton: bool,
 ) -> UnaryTerms {
-    let mut t = UnaryTerms {
-        g: Vector2::zeros(),
-        a: Sym2::ZERO,
-        rho: 0.0,
-        delta: 0.0,
-    };
-    for f in factors {
-        let e = p - f.target;
-        let w = Sym2::from_matrix(&f.information);
-        let we = w.mul_vec(&e);
-        let s = e.dot(&we);
-        let (rho, weight, beta) = if newton {
-            f.kernel.rho_weight_curvature(s)
-        } else {
-            let (rho, weight) = f.kernel.rho_and_weight(s);
-            (rho, weight, 0.0)
-        };
-        t.rho += rho;
-        t.g += we * weight;
-        if HESSIAN {
-            t.a = t.a.add(w.scale(weight));
-            if beta != 0.0 {
-                t.a = t.a.add(Sym2 {
-                    a: beta * we.x * we.x,
-                    b: beta * we.x * we.y,
-                    c: beta * we.y * we.y,
-                });
-            }
-        }
-        if DELTA {
-            let e_old = x_old - f.target;
-            let ds = dx.dot(&w.mul_vec(&(2.0 * e_old + dx)));
-            t.delta += f.kernel.rho_difference(w.quad(&e_old), ds, s);
-        }
+    let mut t = UnaryTerms::ZERO;
+    while let Some(f) = peek(cursor, front)
+        && f.node == node
+    {
+        add_unary::<ROBUST, HESSIAN, DELTA>(&mut t, f, p, x_old, dx, newton);
+        let _ = pop(cursor, front);
     }
     t
 }
@@ -168,8 +239,6 @@ fn unary_terms<const HESSIAN: bool, const DELTA: bool>(
 pub(crate) struct Elimination {
     /// Levenberg-Marquardt damping `λ`.
     pub lambda: f64,
-    /// Linearise at `x + dx` (an accepted step not yet folded into `x`) instead of `x`.
-    pub pending: bool,
     /// Hessian of robust factors.
     pub hessian: RobustHessian,
     /// The unary terms at the linearisation point were parked in the nodes' `u`/`gain` slots
@@ -181,6 +250,8 @@ pub(crate) struct Elimination {
 /// What an elimination sweep found at the linearisation point.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Linearised {
+    /// `F` at the linearisation point; complete only without `reuse` (parked terms carry no
+    /// `ρ`), which the solver needs only for the first sweep.
     pub cost: f64,
     pub max_gradient: f64,
     /// `Err` if a pivot was not positive definite (then `G`, `u` are incomplete, but `cost`
@@ -208,27 +279,29 @@ const E_START: ECarry = ECarry {
     u: Vector2::new(0.0, 0.0),
 };
 
-#[inline(always)]
-fn position(node: &NodeScratch, pending: bool) -> Vector2<f64> {
-    if pending { node.x + node.dx } else { node.x }
-}
-
 /// Running totals of a sweep.
 #[derive(Clone, Copy)]
 struct Totals {
+    /// `Σ eᵀWe` (twice the cost).
     sum: f64,
+    /// Twice the cost change (back substitution with `ROBUST` only).
     delta: f64,
-    max_gradient: f64,
+    gradient: AbsMax,
     failed: bool,
-    /// Unary terms were scattered into the nodes' `u` / `gain` slots beforehand.
-    scattered: bool,
 }
 
-/// The unary terms that [`scatter_for_elimination`] parked in a node's `u` (gradient) and
-/// `gain` (Hessian, upper triangle) slots, which the elimination step overwrites only after
-/// reading them.
+const TOTALS_START: Totals = Totals {
+    sum: 0.0,
+    delta: 0.0,
+    gradient: AbsMax::ZERO,
+    failed: false,
+};
+
+/// The unary terms that [`scatter_for_elimination`] or [`park_terms`] left in a node's `u`
+/// (gradient) and `gain` (Hessian, upper triangle) slots, which the elimination step
+/// overwrites only after reading them.
 #[inline(always)]
-fn scattered_terms(node: &NodeScratch) -> UnaryTerms {
+fn parked_terms(node: &NodeScratch) -> UnaryTerms {
     UnaryTerms {
         g: node.u,
         a: Sym2 {
@@ -242,7 +315,7 @@ fn scattered_terms(node: &NodeScratch) -> UnaryTerms {
 }
 
 /// Park a node's unary terms for the next elimination sweep (the inverse of
-/// [`scattered_terms`]); `u` and `gain` have been consumed by then.
+/// [`parked_terms`]); `u` and `gain` have been consumed by then.
 #[inline(always)]
 fn park_terms(node: &mut NodeScratch, t: &UnaryTerms) {
     node.u = t.g;
@@ -250,9 +323,10 @@ fn park_terms(node: &mut NodeScratch, t: &UnaryTerms) {
 }
 
 /// For unsorted unary factors: accumulate each node's unary gradient and Hessian into its `u`
-/// and `gain` slots (see [`scattered_terms`]). Returns `Σ ρ`.
-fn scatter_for_elimination(
+/// and `gain` slots (see [`parked_terms`]). Returns `Σ ρ`.
+fn scatter_for_elimination<const ROBUST: bool>(
     problem: &ChainProblem<'_>,
+    x: &[Vector2<f64>],
     ws: &mut [NodeScratch],
     cfg: &Elimination,
 ) -> f64 {
@@ -264,15 +338,10 @@ fn scatter_for_elimination(
     let mut sum = 0.0;
     for f in problem.unary() {
         // Validated at construction: every index is in range.
-        if let Some(node) = ws.get_mut(f.node) {
-            let p = position(node, cfg.pending);
-            let t = unary_terms::<true, false>(
-                core::slice::from_ref(f),
-                &p,
-                &p,
-                &Vector2::zeros(),
-                newton,
-            );
+        if let (Some(node), Some(xk)) = (ws.get_mut(f.node), x.get(f.node)) {
+            let p = *xk;
+            let mut t = UnaryTerms::ZERO;
+            add_unary::<ROBUST, true, false>(&mut t, f, &p, &p, &Vector2::zeros(), newton);
             sum += t.rho;
             node.u += t.g;
             node.gain.m11 += t.a.a;
@@ -287,33 +356,27 @@ fn scatter_for_elimination(
 /// `Ω r` in `u` and zeroed `gain`: scatter the unary terms at the trial point (gradient into
 /// `gain`'s first column), then assemble each node's gradient and return
 /// `(Σ ρ, Σ Δρ, max |g|)`.
-fn scatter_after_back_sweep<const DELTA: bool>(
+fn scatter_after_back_sweep<const ROBUST: bool>(
     problem: &ChainProblem<'_>,
+    x: &[Vector2<f64>],
     ws: &mut [NodeScratch],
     newton: bool,
 ) -> (f64, f64, f64) {
-    let mut sum = 0.0;
-    let mut delta = 0.0;
+    let mut t = UnaryTerms::ZERO;
     for f in problem.unary() {
-        if let Some(node) = ws.get_mut(f.node) {
-            let p = node.x + node.dx;
-            let t = unary_terms::<false, DELTA>(
-                core::slice::from_ref(f),
-                &p,
-                &node.x,
-                &node.dx,
-                newton,
-            );
-            sum += t.rho;
-            delta += t.delta;
-            node.gain.m11 += t.g.x;
-            node.gain.m21 += t.g.y;
+        if let (Some(node), Some(xk)) = (ws.get_mut(f.node), x.get(f.node)) {
+            let p = xk + node.dx;
+            let g_before = t.g;
+            add_unary::<ROBUST, false, ROBUST>(&mut t, f, &p, xk, &node.dx, newton);
+            let g = t.g - g_before;
+            node.gain.m11 += g.x;
+            node.gain.m21 += g.y;
         }
     }
     // gᵢ = unaryᵢ − Ω rᵢ (own factor, towards the middle) + the factors of the outer
     // neighbours pointing at i: node i−1 if it is on the lower side, i+1 if on the upper.
     let m = ws.len() / 2;
-    let mut max_gradient = 0.0;
+    let mut max_gradient = AbsMax::ZERO;
     for (i, node) in ws.iter().enumerate() {
         let mut g = Vector2::new(node.gain.m11, node.gain.m21) - node.u;
         if i <= m
@@ -326,68 +389,98 @@ fn scatter_after_back_sweep<const DELTA: bool>(
         {
             g += next.u;
         }
-        max_abs(&mut max_gradient, &g);
+        max_gradient.push(&g);
     }
-    (sum, delta, max_gradient)
+    (t.rho, t.delta, max_gradient.get())
 }
 
-/// One elimination step at `node` (position `p`) towards its inner neighbour at `p_inner`,
-/// joined by `f` with residual `r = p_inner − p − sign·δ` (`sign` = +1 on the lower side,
-/// where the inner neighbour is `i+1`, and −1 on the upper side, where it is `i−1`).
+/// The state of one side of an elimination sweep.
+struct ESide<'p> {
+    /// Its remaining sorted unary factors, outermost node's at the front (lower side) or back.
+    unary: &'p [Unary],
+    /// Index of the outermost remaining node.
+    index: usize,
+    /// Its linearisation point (read once, as the previous step's inner neighbour).
+    p: Vector2<f64>,
+    carry: ECarry,
+}
+
+/// Per-sweep constants of an elimination.
+#[derive(Clone, Copy)]
+struct ESettings {
+    lambda: f64,
+    newton: bool,
+    /// Unary terms come from the `u`/`gain` slots (scattered or parked).
+    parked: bool,
+}
+
+/// Eliminate the outermost node of one side (`LOWER`: node `i` with inner neighbour `i+1`,
+/// else `i` with `i−1`), joined to its inner neighbour at `p_inner` by `f` with residual
+/// `r = p_inner − p ∓ δ` (− on the lower side, where `r = e_i`; + on the upper, `r = −e_{i−1}`).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)] // an inlined step of one loop, not an API
-fn e_step<const MARGINALS: bool>(
+fn e_step<const LOWER: bool, const MARGINALS: bool, const ROBUST: bool>(
+    side: &mut ESide<'_>,
     node: &mut NodeScratch,
-    p_inner: &Vector2<f64>,
     f: &Between,
-    sign: f64,
-    unary: &[Unary],
-    carry: &ECarry,
-    cfg: &Elimination,
+    p_inner: &Vector2<f64>,
+    cfg: &ESettings,
     totals: &mut Totals,
-) -> ECarry {
-    let p = position(node, cfg.pending);
-    let newton = cfg.hessian == RobustHessian::Newton;
-    let t = if totals.scattered || cfg.reuse {
-        scattered_terms(node)
+) {
+    let p = side.p;
+    side.p = *p_inner;
+    let t = if cfg.parked {
+        parked_terms(node)
     } else {
-        unary_terms::<true, false>(unary, &p, &p, &Vector2::zeros(), newton)
+        node_unary::<ROBUST, true, false>(
+            &mut side.unary,
+            LOWER,
+            side.index,
+            &p,
+            &p,
+            &Vector2::zeros(),
+            cfg.newton,
+        )
+    };
+    side.index = if LOWER {
+        side.index.wrapping_add(1)
+    } else {
+        side.index.wrapping_sub(1)
     };
     let omega = Sym2::from_matrix(&f.information);
-    let r = p_inner - p - f.delta * sign;
+    let r = if LOWER {
+        p_inner - p - f.delta
+    } else {
+        p_inner - p + f.delta
+    };
     let wr = omega.mul_vec(&r);
     totals.sum += r.dot(&wr) + t.rho;
     // ∂/∂p of the inner factor is −Ω r; the outer factor's +Ω r arrives in the carry.
-    let g = t.g + carry.wr - wr;
-    max_abs(&mut totals.max_gradient, &g);
-    let a = t.a.add(carry.omega).add(omega);
-    let mut next = ECarry {
-        wr,
-        omega,
-        coupling: Sym2::ZERO,
-        u: Vector2::zeros(),
-    };
+    let outer = side.carry;
+    let g = t.g + outer.wr - wr;
+    totals.gradient.push(&g);
+    let a = t.a.add(outer.omega).add(omega);
+    side.carry.wr = wr;
+    side.carry.omega = omega;
     if totals.failed {
-        return next;
+        return;
     }
-    let Some((adj, rdet)) = pivot(a, cfg.lambda, carry.coupling) else {
+    let Some((adj, rdet)) = pivot(a, cfg.lambda, outer.coupling) else {
         totals.failed = true;
-        return next;
+        return;
     };
     // Independent of the division: these overlap with it.
-    let gain_unscaled = adj.mul_mat(&omega.to_matrix());
+    let gain_unscaled = adj.mul_sym(omega);
     let coupling_unscaled = omega.mul_mat_sym(&gain_unscaled);
     node.gain = gain_unscaled * rdet;
-    next.coupling = coupling_unscaled.scale(rdet);
+    side.carry.coupling = coupling_unscaled.scale(rdet);
     if MARGINALS {
         store_inverse(node, adj.scale(rdet));
     } else {
-        let y = carry.omega.mul_vec(&carry.u) - g;
+        let y = outer.omega.mul_vec(&outer.u) - g;
         let u = adj.mul_vec(&y) * rdet;
         node.u = u;
-        next.u = u;
+        side.carry.u = u;
     }
-    next
 }
 
 /// The marginal computation needs `Dᵢ⁻¹` per node but no step: it is parked in the `dx` and
@@ -408,90 +501,101 @@ pub(crate) fn stored_inverse(node: &NodeScratch) -> Sym2 {
     }
 }
 
-/// Sweep 1: linearise at `x` (or `x + dx` if `pending`) and eliminate towards the middle, which
-/// is solved last (its step stored in `u`, its `G` zero). With `MARGINALS`, no right-hand side
-/// is formed and each `Dᵢ⁻¹` is parked for [`stored_inverse`].
-pub(crate) fn eliminate_sweep<const MARGINALS: bool>(
+/// Sweep 1: linearise at `x` and eliminate towards the middle, which is solved last (its step stored in `u`, its `G` zero). With `MARGINALS`, no right-hand side
+/// is formed and each `Dᵢ⁻¹` is parked for [`stored_inverse`]. `ROBUST = false` requires
+/// `!problem.is_robust()`. `x` is only read.
+pub(crate) fn eliminate_sweep<const MARGINALS: bool, const ROBUST: bool>(
     problem: &ChainProblem<'_>,
+    x: &[Vector2<f64>],
     ws: &mut [NodeScratch],
     cfg: &Elimination,
 ) -> Linearised {
+    let fail = Linearised {
+        cost: f64::NAN,
+        max_gradient: f64::NAN,
+        factorised: Err(NotPositiveDefinite),
+    };
     let scattered = !problem.is_sorted();
-    let pre_sum = if scattered {
-        scatter_for_elimination(problem, ws, cfg)
-    } else {
-        0.0
-    };
-    let mut totals = Totals {
-        sum: pre_sum,
-        delta: 0.0,
-        max_gradient: 0.0,
-        failed: false,
-        scattered,
-    };
-    let Some(h) = halves(ws, problem) else {
-        return Linearised {
-            cost: f64::NAN,
-            max_gradient: f64::NAN,
-            factorised: Err(NotPositiveDefinite),
-        };
-    };
+    let mut totals = TOTALS_START;
+    if scattered {
+        totals.sum = scatter_for_elimination::<ROBUST>(problem, x, ws, cfg);
+    }
     let n = problem.len();
-    let p_mid = position(h.middle, cfg.pending);
-
-    let mut lo_nodes = h.lower.iter_mut();
-    let mut lo_between = h.lower_between.iter();
-    let mut lo_unary = h.lower_unary;
-    let mut lo_index = 0;
-    let mut lo_cur = lo_nodes.next();
-    let mut lo = E_START;
-
-    let mut hi_nodes = h.upper.iter_mut().rev();
-    let mut hi_between = h.upper_between.iter().rev();
-    let mut hi_unary = h.upper_unary;
-    let mut hi_index = n.saturating_sub(1);
-    let mut hi_cur = hi_nodes.next();
-    let mut hi = E_START;
+    let Some(h) = halves(ws, problem) else {
+        return fail;
+    };
+    let m = h.m;
+    // Inner neighbours: x_{i+1} for the lower nodes 0..m, x_{i−1} for the upper m+1..n.
+    let (Some(x_lower_inner), Some(x_upper_inner), Some(p_mid), Some(p_first), Some(p_last)) = (
+        x.get(1..=m),
+        x.get(m..n.saturating_sub(1)),
+        x.get(m),
+        x.first(),
+        x.last(),
+    ) else {
+        return fail;
+    };
+    let settings = ESettings {
+        lambda: cfg.lambda,
+        newton: cfg.hessian == RobustHessian::Newton,
+        parked: scattered || cfg.reuse,
+    };
+    let mid = h.middle;
+    let p_mid = *p_mid;
+    let mut lo = ESide {
+        unary: h.lower_unary,
+        index: 0,
+        p: *p_first,
+        carry: E_START,
+    };
+    let mut hi = ESide {
+        unary: h.upper_unary,
+        index: n.wrapping_sub(1),
+        p: *p_last,
+        carry: E_START,
+    };
+    let mut lo_steps = h.lower.iter_mut().zip(h.lower_between).zip(x_lower_inner);
+    let mut hi_steps = h
+        .upper
+        .iter_mut()
+        .rev()
+        .zip(h.upper_between.iter().rev())
+        .zip(x_upper_inner.iter().rev());
 
     // The two sides are independent recurrences: stepping them alternately in one loop lets
-    // the processor overlap their latencies.
-    loop {
-        let mut progressed = false;
-        if let (Some(node), Some(f)) = (lo_cur.take(), lo_between.next()) {
-            let next = lo_nodes.next();
-            let p_inner = next.as_ref().map_or(p_mid, |q| position(q, cfg.pending));
-            let mine = take_front(&mut lo_unary, lo_index);
-            lo = e_step::<MARGINALS>(node, &p_inner, f, 1.0, mine, &lo, cfg, &mut totals);
-            lo_index += 1;
-            lo_cur = next;
-            progressed = true;
-        }
-        if let (Some(node), Some(f)) = (hi_cur.take(), hi_between.next()) {
-            let next = hi_nodes.next();
-            let p_inner = next.as_ref().map_or(p_mid, |q| position(q, cfg.pending));
-            let mine = take_back(&mut hi_unary, hi_index);
-            hi = e_step::<MARGINALS>(node, &p_inner, f, -1.0, mine, &hi, cfg, &mut totals);
-            hi_index = hi_index.saturating_sub(1);
-            hi_cur = next;
-            progressed = true;
-        }
-        if !progressed {
+    // the processor overlap their latencies. The lower side has `m` nodes, the upper `n−1−m`,
+    // at most one fewer.
+    for ((hi_node, hi_f), hi_p) in hi_steps.by_ref() {
+        let Some(((lo_node, lo_f), lo_p)) = lo_steps.next() else {
             break;
-        }
+        };
+        e_step::<true, MARGINALS, ROBUST>(&mut lo, lo_node, lo_f, lo_p, &settings, &mut totals);
+        e_step::<false, MARGINALS, ROBUST>(&mut hi, hi_node, hi_f, hi_p, &settings, &mut totals);
+    }
+    for ((lo_node, lo_f), lo_p) in lo_steps {
+        e_step::<true, MARGINALS, ROBUST>(&mut lo, lo_node, lo_f, lo_p, &settings, &mut totals);
     }
 
     // The middle node meets both sides:
     // D_m = A_m + λ diag(A_m) − Ω_{m−1} G_{m−1} − Ω_m G_{m+1}.
-    let mid = h.middle;
-    let newton = cfg.hessian == RobustHessian::Newton;
-    let t = if scattered || cfg.reuse {
-        scattered_terms(mid)
+    let (lo, hi) = (lo.carry, hi.carry);
+    let t = if settings.parked {
+        parked_terms(mid)
     } else {
-        unary_terms::<true, false>(h.middle_unary, &p_mid, &p_mid, &Vector2::zeros(), newton)
+        let mut cursor = h.middle_unary;
+        node_unary::<ROBUST, true, false>(
+            &mut cursor,
+            true,
+            h.m,
+            &p_mid,
+            &p_mid,
+            &Vector2::zeros(),
+            settings.newton,
+        )
     };
     totals.sum += t.rho;
     let g = t.g + lo.wr + hi.wr;
-    max_abs(&mut totals.max_gradient, &g);
+    totals.gradient.push(&g);
     let a = t.a.add(lo.omega).add(hi.omega);
     if !totals.failed {
         match pivot(a, cfg.lambda, lo.coupling.add(hi.coupling)) {
@@ -507,10 +611,9 @@ pub(crate) fn eliminate_sweep<const MARGINALS: bool>(
             None => totals.failed = true,
         }
     }
-    let _ = h.m;
     Linearised {
         cost: 0.5 * totals.sum,
-        max_gradient: totals.max_gradient,
+        max_gradient: totals.gradient.get(),
         factorised: if totals.failed {
             Err(NotPositiveDefinite)
         } else {
@@ -523,7 +626,7 @@ pub(crate) fn eliminate_sweep<const MARGINALS: bool>(
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Trial {
     pub cost: f64,
-    /// `F(x + Δx) − F(x)` summed factor by factor (only with `DELTA`, else 0).
+    /// `F(x + Δx) − F(x)` summed factor by factor (only with `ROBUST`, else 0).
     pub delta: f64,
     pub max_gradient: f64,
     /// Largest step component, metres (NaN if any is NaN).
@@ -541,64 +644,105 @@ struct BCarry {
     g: Vector2<f64>,
 }
 
-/// One back-substitution step at `node`, whose inner neighbour is described by `inner`.
-/// Returns the new carry and the gradient contribution `Ω r'` of the factor between the two to
-/// the inner node.
+/// The state of one side of a back substitution.
+struct BSide<'p> {
+    /// Its remaining sorted unary factors, innermost node's at the back (lower side) or front.
+    unary: &'p [Unary],
+    /// Index of the innermost remaining node.
+    index: usize,
+    inner: BCarry,
+    /// No node of this side done yet: the next one's factor completes the middle's gradient.
+    first: bool,
+}
+
+/// Per-sweep constants of a back substitution.
+#[derive(Clone, Copy)]
+struct BSettings {
+    newton: bool,
+    scattered: bool,
+}
+
+/// Back-substitute the innermost remaining node of one side (at `x`, joined to its inner
+/// neighbour by `f`) and evaluate it at the trial point. The gradient of its inner neighbour
+/// is complete afterwards: it goes into `totals`, or into `g_mid` for the middle node.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // an inlined step of one loop, not an API
-fn b_step<const DELTA: bool>(
+fn b_step<const LOWER: bool, const ROBUST: bool>(
+    side: &mut BSide<'_>,
     node: &mut NodeScratch,
-    inner: &BCarry,
     f: &Between,
-    sign: f64,
-    unary: &[Unary],
-    commit: bool,
-    newton: bool,
+    x: &Vector2<f64>,
+    cfg: &BSettings,
     totals: &mut Totals,
-    max_step: &mut f64,
-) -> (BCarry, Vector2<f64>) {
-    if commit {
-        node.x += node.dx;
-    }
+    max_step: &mut AbsMax,
+    g_mid: &mut Vector2<f64>,
+) {
+    let inner = side.inner;
+    // Δxᵢ = uᵢ + Gᵢ Δx_{i±1}
     let dx = node.u + node.gain * inner.dx;
     node.dx = dx;
-    max_abs(max_step, &dx);
-    let x = node.x;
+    max_step.push(&dx);
     let p = x + dx;
-    let t = unary_terms::<true, DELTA>(unary, &p, &x, &dx, newton);
+    let t = node_unary::<ROBUST, ROBUST, ROBUST>(
+        &mut side.unary,
+        !LOWER,
+        side.index,
+        &p,
+        x,
+        &dx,
+        cfg.newton,
+    );
+    side.index = if LOWER {
+        side.index.wrapping_sub(1)
+    } else {
+        side.index.wrapping_add(1)
+    };
     let omega = Sym2::from_matrix(&f.information);
-    let d = f.delta * sign;
-    let r = inner.p - p - d;
+    let r = if LOWER {
+        inner.p - p - f.delta
+    } else {
+        inner.p - p + f.delta
+    };
     let wr = omega.mul_vec(&r);
     totals.sum += r.dot(&wr) + t.rho;
-    if totals.scattered {
+    if cfg.scattered {
         node.u = wr;
         node.gain = Matrix2::zeros();
-    } else {
+    } else if ROBUST {
         park_terms(node, &t);
     }
-    if DELTA {
-        let r_old = inner.x - x - d;
+    if ROBUST {
+        // Change of the factor: (r + Δr)ᵀΩ(r + Δr) − rᵀΩr = Δrᵀ Ω (2r + Δr).
+        let r_old = if LOWER {
+            inner.x - x - f.delta
+        } else {
+            inner.x - x + f.delta
+        };
         let dr = inner.dx - dx;
         totals.delta += dr.dot(&omega.mul_vec(&(2.0 * r_old + dr))) + t.delta;
     }
-    (
-        BCarry {
-            dx,
-            x,
-            p,
-            g: t.g - wr,
-        },
-        wr,
-    )
+    if side.first {
+        *g_mid += wr;
+        side.first = false;
+    } else {
+        totals.gradient.push(&(inner.g + wr));
+    }
+    side.inner = BCarry {
+        dx,
+        x: *x,
+        p,
+        g: t.g - wr,
+    };
 }
 
-/// Sweep 2: back substitution outwards from the middle, folding a pending accepted step into
-/// `x` first (`commit`), and evaluating the trial point `x + Δx`.
-pub(crate) fn back_sweep<const DELTA: bool>(
+/// Sweep 2: back substitution outwards from the middle, evaluating the trial point `x + Δx`.
+/// With `ROBUST` the unary terms at the trial point (with the `hessian` given) are parked for
+/// the next elimination, and the cost change is summed; `ROBUST = false` requires
+/// `!problem.is_robust()`.
+pub(crate) fn back_sweep<const ROBUST: bool>(
     problem: &ChainProblem<'_>,
+    x: &[Vector2<f64>],
     ws: &mut [NodeScratch],
-    commit: bool,
     hessian: RobustHessian,
 ) -> Trial {
     let nan = Trial {
@@ -610,127 +754,109 @@ pub(crate) fn back_sweep<const DELTA: bool>(
     let Some(h) = halves(ws, problem) else {
         return nan;
     };
-    let newton = hessian == RobustHessian::Newton;
+    let Some((x_lower, x_rest)) = x.split_at_checked(h.m) else {
+        return nan;
+    };
+    let Some((x_mid, x_upper)) = x_rest.split_first() else {
+        return nan;
+    };
     let scattered = !problem.is_sorted();
-    let mut totals = Totals {
-        sum: 0.0,
-        delta: 0.0,
-        max_gradient: 0.0,
-        failed: false,
+    let cfg = BSettings {
+        newton: hessian == RobustHessian::Newton,
         scattered,
     };
-    let mut max_step: f64 = 0.0;
+    let mut totals = TOTALS_START;
+    let mut max_step = AbsMax::ZERO;
 
     let mid = h.middle;
-    if commit {
-        mid.x += mid.dx;
-    }
     mid.dx = mid.u;
     if scattered {
         // The middle has no factor of its own towards a middle.
         mid.u = Vector2::zeros();
         mid.gain = Matrix2::zeros();
     }
-    max_abs(&mut max_step, &mid.dx);
-    let p_mid = mid.x + mid.dx;
-    let t = unary_terms::<true, DELTA>(h.middle_unary, &p_mid, &mid.x, &mid.dx, newton);
-    if !scattered {
+    max_step.push(&mid.dx);
+    let p_mid = x_mid + mid.dx;
+    let mut cursor = h.middle_unary;
+    let t = node_unary::<ROBUST, ROBUST, ROBUST>(
+        &mut cursor,
+        true,
+        h.m,
+        &p_mid,
+        x_mid,
+        &mid.dx,
+        cfg.newton,
+    );
+    if ROBUST && !scattered {
         park_terms(mid, &t);
     }
     totals.sum += t.rho;
     totals.delta += t.delta;
     let start = BCarry {
         dx: mid.dx,
-        x: mid.x,
+        x: *x_mid,
         p: p_mid,
         g: Vector2::zeros(),
     };
     let mut g_mid = t.g;
 
-    let mut lo_nodes = h.lower.iter_mut().rev();
-    let mut lo_between = h.lower_between.iter().rev();
-    let mut lo_unary = h.lower_unary;
-    let mut lo_index = h.m.saturating_sub(1);
-    let mut lo = start;
-    let mut lo_first = true;
-
-    let mut hi_nodes = h.upper.iter_mut();
-    let mut hi_between = h.upper_between.iter();
-    let mut hi_unary = h.upper_unary;
-    let mut hi_index = h.m + 1;
-    let mut hi = start;
-    let mut hi_first = true;
-
-    loop {
-        let mut progressed = false;
-        if let (Some(node), Some(f)) = (lo_nodes.next(), lo_between.next()) {
-            let mine = take_back(&mut lo_unary, lo_index);
-            let (next, wr) = b_step::<DELTA>(
-                node,
-                &lo,
-                f,
-                1.0,
-                mine,
-                commit,
-                newton,
-                &mut totals,
-                &mut max_step,
-            );
-            if lo_first {
-                g_mid += wr;
-                lo_first = false;
-            } else {
-                max_abs(&mut totals.max_gradient, &(lo.g + wr));
-            }
-            lo = next;
-            lo_index = lo_index.saturating_sub(1);
-            progressed = true;
-        }
-        if let (Some(node), Some(f)) = (hi_nodes.next(), hi_between.next()) {
-            let mine = take_front(&mut hi_unary, hi_index);
-            let (next, wr) = b_step::<DELTA>(
-                node,
-                &hi,
-                f,
-                -1.0,
-                mine,
-                commit,
-                newton,
-                &mut totals,
-                &mut max_step,
-            );
-            if hi_first {
-                g_mid += wr;
-                hi_first = false;
-            } else {
-                max_abs(&mut totals.max_gradient, &(hi.g + wr));
-            }
-            hi = next;
-            hi_index += 1;
-            progressed = true;
-        }
-        if !progressed {
+    let mut lo = BSide {
+        unary: h.lower_unary,
+        index: h.m.wrapping_sub(1),
+        inner: start,
+        first: true,
+    };
+    let mut hi = BSide {
+        unary: h.upper_unary,
+        index: h.m + 1,
+        inner: start,
+        first: true,
+    };
+    let mut lo_steps = h
+        .lower
+        .iter_mut()
+        .rev()
+        .zip(h.lower_between.iter().rev())
+        .zip(x_lower.iter().rev());
+    let hi_steps = h.upper.iter_mut().zip(h.upper_between).zip(x_upper);
+    for ((hi_node, hi_f), hi_x) in hi_steps {
+        let Some(((lo_node, lo_f), lo_x)) = lo_steps.next() else {
             break;
-        }
+        };
+        let (t, s) = (&mut totals, &mut max_step);
+        b_step::<true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, &cfg, t, s, &mut g_mid);
+        b_step::<false, ROBUST>(&mut hi, hi_node, hi_f, hi_x, &cfg, t, s, &mut g_mid);
+    }
+    for ((lo_node, lo_f), lo_x) in lo_steps {
+        let (t, s) = (&mut totals, &mut max_step);
+        b_step::<true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, &cfg, t, s, &mut g_mid);
     }
     // The outermost nodes have no factor beyond them: their gradients are complete.
-    if !lo_first {
-        max_abs(&mut totals.max_gradient, &lo.g);
+    if !lo.first {
+        totals.gradient.push(&lo.inner.g);
     }
-    if !hi_first {
-        max_abs(&mut totals.max_gradient, &hi.g);
+    if !hi.first {
+        totals.gradient.push(&hi.inner.g);
     }
-    max_abs(&mut totals.max_gradient, &g_mid);
+    totals.gradient.push(&g_mid);
+    let mut max_gradient = totals.gradient.get();
     if scattered {
-        let (sum, delta, max_gradient) = scatter_after_back_sweep::<DELTA>(problem, ws, newton);
+        let (sum, delta, g) = scatter_after_back_sweep::<ROBUST>(problem, x, ws, cfg.newton);
         totals.sum += sum;
         totals.delta += delta;
-        totals.max_gradient = max_gradient;
+        max_gradient = g;
     }
     Trial {
         cost: 0.5 * totals.sum,
         delta: 0.5 * totals.delta,
-        max_gradient: totals.max_gradient,
-        max_step,
+        max_gradient,
+        max_step: max_step.get(),
+    }
+}
+
+/// Fold an accepted step into the estimate: `x ← x + Δx`.
+pub(crate) fn fold_step(x: &mut [Vector2<f64>], ws: &[NodeScratch]) {
+    for (x, s) in x.iter_mut().zip(ws) {
+        *x += s.dx;
     }
 }

@@ -1,8 +1,8 @@
 //! Caller-provided working storage.
 //!
-//! The solver needs a few numbers per node (the current estimate, the step, and the
-//! elimination results; the Hessian blocks and gradients are formed on the fly and never
-//! stored). They live in one slice of
+//! The solver needs a few numbers per node (the step and the elimination results; the
+//! current estimate is the caller's node slice itself, and the Hessian blocks and gradients
+//! are formed on the fly and never stored). They live in one slice of
 //! [`NodeScratch`] that the caller owns, so that the library never allocates and never puts an
 //! O(n) array on the stack:
 //!
@@ -16,11 +16,9 @@
 use nalgebra::{Matrix2, Vector2};
 
 /// Per-node working storage for the solver. Opaque: its contents between calls mean nothing
-/// to the caller. 80 bytes per node.
+/// to the caller. 64 bytes per node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeScratch {
-    /// Accepted estimate.
-    pub(crate) x: Vector2<f64>,
     /// Last computed step; the trial point is `x + dx`.
     pub(crate) dx: Vector2<f64>,
     /// `Gᵢ = Dᵢ⁻¹ Ωᵢ` from the forward elimination.
@@ -33,7 +31,6 @@ impl NodeScratch {
     /// An all-zero entry, for initialising arrays (`[NodeScratch::ZERO; N]`, including in
     /// `static`s).
     pub const ZERO: NodeScratch = NodeScratch {
-        x: Vector2::new(0.0, 0.0),
         dx: Vector2::new(0.0, 0.0),
         gain: Matrix2::new(0.0, 0.0, 0.0, 0.0),
         u: Vector2::new(0.0, 0.0),
@@ -84,7 +81,7 @@ impl<'a> Workspace<'a> {
 }
 
 /// Working storage with a compile-time capacity of `N` nodes, holding its own array: for a
-/// microcontroller (100 nodes take 8 kB) or for small chains on a host. Place it in a
+/// microcontroller (100 nodes take 6.4 kB) or for small chains on a host. Place it in a
 /// `static` or inside a larger state struct; it is too big to be a casual stack local for large
 /// `N`.
 ///
