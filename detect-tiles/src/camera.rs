@@ -67,6 +67,7 @@ impl Camera {
     /// [`Error::NonFinite`] for NaN or infinite input, [`Error::NonPositiveAltitude`] for
     /// an altitude at or below zero, [`Error::FovOutOfRange`] for a field of view outside
     /// `(0, pi)` or one whose footprint overflows `f32`.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn try_new(hfov_rad: f32, vfov_rad: f32, altitude_m: f32) -> Result<Self, Error> {
         if !(hfov_rad.is_finite() && vfov_rad.is_finite() && altitude_m.is_finite()) {
             return Err(Error::NonFinite);
@@ -148,6 +149,7 @@ impl Camera {
     ///
     /// # Errors
     /// [`Error::TileOutOfRange`] when `row` or `col` is not below `N`.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn tile_centre<const N: usize>(&self, row: usize, col: usize) -> Result<BodyPoint, Error> {
         if row >= N || col >= N {
             return Err(Error::TileOutOfRange { row, col });

@@ -161,6 +161,7 @@ impl DetectorConfig {
     /// # Ok::<(), detect_tiles::Error>(())
     /// ```
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn detect<const N: usize>(&self, camera: &Camera, grid: &TileGrid<N>) -> Detection {
         let count = grid.count();
         if count == 0 {

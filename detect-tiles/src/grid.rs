@@ -77,6 +77,7 @@ impl<const N: usize> TileGrid<N> {
     /// # Errors
     /// [`Error::NonFinite`] for a NaN or infinite threshold, [`Error::NonFiniteScore`] (with
     /// the first such tile in row-major order) for a NaN or infinite score.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn from_scores(scores: &[[f32; N]; N], threshold: f32) -> Result<Self, Error> {
         const { assert!(N > 0, "a tile grid needs at least one tile") };
         if !threshold.is_finite() {

@@ -166,6 +166,7 @@ impl CableObservation {
     /// # Errors
     /// [`Error::NonFinite`] for a NaN or infinite `look_ahead_m`,
     /// [`Error::NonPositiveLookAhead`] for one at or below zero.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn waypoint(&self, look_ahead_m: f64) -> Result<CablePoint, Error> {
         if !look_ahead_m.is_finite() {
             return Err(Error::NonFinite);
@@ -210,6 +211,7 @@ impl BodyObservation {
     /// # Ok::<(), Box<dyn core::error::Error>>(())
     /// ```
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn to_cable(
         &self,
         frame: &CableFrame,
