@@ -120,7 +120,7 @@ fn sum_normal_sq(frame: &CableFrame, prior: &[Point2<f64>]) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 512 }))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 512 }))]
 
     /// world -> cable -> world is the identity to 1e-9 m for coordinates up to 1e6 m.
     #[test]

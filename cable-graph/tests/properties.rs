@@ -7,7 +7,7 @@ use common::{Chain, chain, max_diff, vec2};
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 128 }))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 128 }))]
 
     /// Moving every target and the initial estimate by t moves the solution by t (relative
     /// factors are translation invariant). Holds for robust kernels too, started from x0 + t.

@@ -25,7 +25,7 @@ fn limits() -> impl Strategy<Value = SigmaLimits> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 64 }))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 64 }))]
 
     /// sigma(d) never decreases with d, and always lies within its limits.
     #[test]

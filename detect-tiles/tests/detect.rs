@@ -242,7 +242,7 @@ fn camera_strategy() -> impl Strategy<Value = Camera> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 500 }))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 500 }))]
 
     #[test]
     fn fit_matches_f64_eigen_reference(

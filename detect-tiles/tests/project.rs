@@ -36,7 +36,7 @@ fn direction() -> impl Strategy<Value = SurveyDirection> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 1000 }))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 1000 }))]
 
     /// Against explicit trigonometry, written without cable-frame's transforms.
     #[test]

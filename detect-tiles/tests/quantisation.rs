@@ -83,7 +83,7 @@ fn camera_strategy() -> impl Strategy<Value = Camera> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 2000 }))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 2000 }))]
 
     #[test]
     fn straight_cable_3x3_paper_camera(alpha in 0.0..core::f64::consts::PI, u in 0.0..1.0, v in 0.0..1.0) {

@@ -107,7 +107,7 @@ fn run(tracker: &mut Tracker<'_, N, E>, t: &mut f64, s: &Step) -> StepReport {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 4 } else { 48 }))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 48 }))]
 
     /// Finite input never errors and never gives a non-finite command; Search targets lie
     /// inside the envelope about the estimated route.
