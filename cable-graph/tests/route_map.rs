@@ -315,6 +315,7 @@ proptest! {
         ).unwrap();
         // The run follows the prior's shape, `offset` to one side.
         let step = 0.9;
+        let mut run = Vec::new();
         for i in 0..count {
             let x = (x0 + step * i as f64).min(118.8);
             // The prior's own lateral at x (linear between nodes), not the moving estimate.
@@ -322,13 +323,30 @@ proptest! {
             let t = (x - 1.2 * k as f64) / 1.2;
             let y = prior[k].normal_m + t * (prior[k + 1].normal_m - prior[k].normal_m) + offset;
             map.add_observation(CablePoint::new(x, y), i as f64).unwrap();
+            run.push((x, y));
         }
+        // Association interpolates the run between its own observations, whose breakpoints
+        // are not the prior's: at a node inside the run the target can lie a little beyond
+        // `offset` from the prior node when the prior bends there. No node may move further
+        // than the furthest such target.
+        let furthest_target = prior
+            .iter()
+            .filter_map(|node| {
+                run.windows(2).find_map(|w| {
+                    let ((xa, ya), (xb, yb)) = (w[0], w[1]);
+                    (xb > xa && node.along_m >= xa && node.along_m <= xb).then(|| {
+                        let y = ya + (node.along_m - xa) / (xb - xa) * (yb - ya);
+                        (y - node.normal_m) / offset
+                    })
+                })
+            })
+            .fold(1.0_f64, f64::max);
         let shift: Vec<f64> = map
             .nodes()
             .map(|n| (n.estimate.normal_m - n.prior.normal_m) / offset)
             .collect();
         for s in &shift {
-            prop_assert!(*s > 0.0 && *s < 1.0 + 1e-9, "{}", s);
+            prop_assert!(*s > 0.0 && *s < furthest_target + 1e-9, "{} > {}", s, furthest_target);
         }
         for w in shift.windows(3) {
             prop_assert!((w[0] - 2.0 * w[1] + w[2]).abs() < 0.01, "{:?}", w);
