@@ -57,11 +57,6 @@ pub enum Error {
     LayTensionAtOrAboveMbl,
     /// `sigma_min > sigma_max`.
     SigmaMinAboveMax,
-    /// The profile needs more nodes than the storage holds.
-    CapacityExceeded {
-        /// Nodes the storage holds.
-        capacity: usize,
-    },
 }
 
 impl fmt::Display for Error {
@@ -74,9 +69,6 @@ impl fmt::Display for Error {
                 f.write_str("lay tension must be below the minimum breaking load")
             }
             Self::SigmaMinAboveMax => f.write_str("sigma_min is greater than sigma_max"),
-            Self::CapacityExceeded { capacity } => {
-                write!(f, "the profile needs more than {capacity} nodes")
-            }
         }
     }
 }

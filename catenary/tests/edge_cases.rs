@@ -175,6 +175,6 @@ fn nan_and_infinite_distances() {
 fn errors_display() {
     let text = Error::NonFinite(Parameter::LayTension).to_string();
     assert!(text.contains("lay tension"));
-    let text = Error::CapacityExceeded { capacity: 4 }.to_string();
-    assert!(text.contains('4'));
+    let text = Error::SigmaMinAboveMax.to_string();
+    assert!(text.contains("sigma_min"));
 }
