@@ -284,10 +284,22 @@ fn a_line_detection_switches_to_follow_along_the_observed_cable() {
     let dx = c.target.along_m - c.segment_start.along_m;
     let dy = c.target.normal_m - c.segment_start.normal_m;
     assert!((dx.hypot(dy) - 12.0).abs() < 1e-9);
-    assert!((dy.atan2(dx) - obs.bearing_rad()).abs() < 1e-9);
+    // The followed bearing is the observed one fused with the route's direction: it lies
+    // between the two (the route's slope at x_c = 40, from an independent derivative of the
+    // prior 7.5 + 2 sin(x / 30)).
+    let route_rad = ((2.0 / 30.0) * (40.0f64 / 30.0).cos()).atan();
+    let followed = dy.atan2(dx);
+    let (lo, hi) = (
+        obs.bearing_rad().min(route_rad),
+        obs.bearing_rad().max(route_rad),
+    );
+    assert!(
+        followed >= lo - 1e-3 && followed <= hi + 1e-3,
+        "{followed} not in [{lo}, {hi}]"
+    );
     assert!(obs.bearing_rad().abs() < 1e-4);
-    // Steers along the cable: the world heading is the frame's.
-    assert!((c.heading_rad - tracker.frame().heading_rad()).abs() < 1e-3);
+    // Steers along the cable: the world heading is the frame's (within the route's slope).
+    assert!((c.heading_rad - tracker.frame().heading_rad()).abs() < 2e-2);
     // Pending in the filter, not yet accepted.
     assert!(!report.route_updated);
 }
@@ -319,6 +331,90 @@ fn far_outside_the_envelope_it_returns_normal_to_the_route() {
             time_s: 1.0,
             pose,
             frame: None,
+        })
+        .unwrap();
+    assert_eq!(r.command.mode, Mode::Search);
+}
+
+#[test]
+fn a_two_tile_diagonal_bearing_is_mostly_replaced_by_the_route_direction() {
+    let mut buffers = Box::new(Buffers::new());
+    let mut tracker = setup(&mut buffers);
+    let pose = world(&tracker, 40.0, 7.5 + 2.0 * (40.0f64 / 30.0).sin(), 0.0);
+    // Two diagonal neighbours: a line about 36 to 54 degrees off the vehicle's heading.
+    let tiles = TileGrid::from_tiles(&[(1, 1), (0, 2)]).unwrap();
+    let report = tracker
+        .step(&StepInput {
+            time_s: 0.0,
+            pose,
+            frame: Some(FrameResult {
+                pose_at_image: pose,
+                tiles,
+            }),
+        })
+        .unwrap();
+    let c = report.command;
+    assert_eq!(c.mode, Mode::Follow);
+    let obs = report.observation.unwrap();
+    assert!(
+        obs.bearing_rad().abs() > 30f64.to_radians(),
+        "{}",
+        obs.bearing_rad()
+    );
+    let followed = (c.target.normal_m - c.segment_start.normal_m)
+        .atan2(c.target.along_m - c.segment_start.along_m);
+    let route_rad = ((2.0 / 30.0) * (40.0f64 / 30.0).cos()).atan();
+    // Two diagonal tiles 0.96 m apart (tiles 0.77 x 0.57 m): lambda_1 = 2 (0.48)^2, the
+    // centre sd 0.478 / sqrt(3) = 0.276 m, so sigma_o = 0.276 / 0.68 = 0.41 rad against the
+    // route's 8 deg = 0.14 rad: weight 0.14^2 / (0.14^2 + 0.41^2) = 0.10.
+    let weight = (followed - route_rad) / (obs.bearing_rad() - route_rad);
+    assert!(
+        (0.05..0.2).contains(&weight),
+        "followed {followed}, observed {}",
+        obs.bearing_rad()
+    );
+}
+
+#[test]
+fn a_follow_ends_after_the_configured_frames_without_a_line() {
+    let mut buffers = Box::new(Buffers::new());
+    let mut tracker = setup(&mut buffers);
+    let pose = world(&tracker, 40.0, 7.5 + 2.0 * (40.0f64 / 30.0).sin(), 0.0);
+    let tiles = TileGrid::from_tiles(&[(0, 1), (1, 1), (2, 1)]).unwrap();
+    let frame = |tiles| {
+        Some(FrameResult {
+            pose_at_image: pose,
+            tiles,
+        })
+    };
+    let mut t = 0.0;
+    let r = tracker
+        .step(&StepInput {
+            time_s: t,
+            pose,
+            frame: frame(tiles),
+        })
+        .unwrap();
+    assert_eq!(r.command.mode, Mode::Follow);
+    let k = tracker.config().follow_miss_frames();
+    // The vehicle stays at the segment's start: only the empty frames can end the follow.
+    for i in 1..k {
+        t += 0.1;
+        let r = tracker
+            .step(&StepInput {
+                time_s: t,
+                pose,
+                frame: frame(TileGrid::default()),
+            })
+            .unwrap();
+        assert_eq!(r.command.mode, Mode::Follow, "after {i} empty frames");
+    }
+    t += 0.1;
+    let r = tracker
+        .step(&StepInput {
+            time_s: t,
+            pose,
+            frame: frame(TileGrid::default()),
         })
         .unwrap();
     assert_eq!(r.command.mode, Mode::Search);

@@ -24,6 +24,9 @@ pub struct TrackerConfig {
     envelope_step_m: f64,
     detector: DetectorConfig,
     camera: Camera,
+    route_bearing_sigma_rad: f64,
+    local_search_m: f64,
+    follow_miss_frames: u32,
 }
 
 impl TrackerConfig {
@@ -31,6 +34,19 @@ impl TrackerConfig {
     /// half footprint lengths, so that a vehicle a footprint off the segment turns back at
     /// about 35 degrees.
     pub const PAPER_LOS_LOOKAHEAD_M: f64 = 3.0;
+
+    /// Default standard deviation of the cable's direction about the estimated route's
+    /// tangent, rad (15 degrees): the prior of the bearing fusion (module
+    /// [`bearing`](super) docs in the tracker).
+    pub const DEFAULT_ROUTE_BEARING_SIGMA_RAD: f64 = 8.0 * core::f64::consts::PI / 180.0;
+
+    /// Default distance along the route over which a lost cable is first searched for
+    /// about the last observation, m (the tracker's local search).
+    pub const DEFAULT_LOCAL_SEARCH_M: f64 = 24.0;
+
+    /// Default number of consecutive classified frames without a line after which a follow
+    /// is given up even before its segment is used up.
+    pub const DEFAULT_FOLLOW_MISS_FRAMES: u32 = 20;
 
     /// The paper's field trial: `L_wp = 12 m`, zig-zag 30 to 50 degrees, return threshold
     /// 10 m, LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`] with no integral action (the paper
@@ -60,7 +76,125 @@ impl TrackerConfig {
             envelope_step_m: 0.1,
             detector: DetectorConfig::for_camera::<3>(&camera),
             camera,
+            route_bearing_sigma_rad: Self::DEFAULT_ROUTE_BEARING_SIGMA_RAD,
+            local_search_m: Self::DEFAULT_LOCAL_SEARCH_M,
+            follow_miss_frames: Self::DEFAULT_FOLLOW_MISS_FRAMES,
         }
+    }
+
+    /// The paper's method exactly: [`Self::paper_trial`] without this crate's improvements
+    /// (the observed bearing alone, the search always about the route map's corridor).
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerConfig;
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let config = TrackerConfig::paper_method(camera);
+    /// assert!(config.route_bearing_sigma_rad().is_infinite());
+    /// assert_eq!(config.local_search_m(), 0.0);
+    /// # Ok::<(), detect_tiles::Error>(())
+    /// ```
+    #[must_use]
+    pub fn paper_method(camera: Camera) -> Self {
+        Self {
+            route_bearing_sigma_rad: f64::INFINITY,
+            local_search_m: 0.0,
+            follow_miss_frames: u32::MAX,
+            ..Self::paper_trial(camera)
+        }
+    }
+
+    /// The same with another standard deviation of the cable's direction about the route's
+    /// tangent, the prior of the bearing fusion; `f64::INFINITY` follows the observed
+    /// bearing alone (the paper).
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerConfig;
+    /// let camera = Camera::try_new(1.0, 0.8, 2.0)?;
+    /// let config = TrackerConfig::paper_trial(camera).with_route_bearing_sigma_rad(0.2)?;
+    /// assert_eq!(config.route_bearing_sigma_rad(), 0.2);
+    /// assert!(TrackerConfig::paper_trial(camera).with_route_bearing_sigma_rad(-1.0).is_err());
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`TrackerError::InvalidBearingSigma`] for NaN or a value at or below zero.
+    pub fn with_route_bearing_sigma_rad(self, sigma_rad: f64) -> Result<Self, TrackerError> {
+        if sigma_rad.is_nan() || sigma_rad <= 0.0 {
+            return Err(TrackerError::InvalidBearingSigma);
+        }
+        Ok(Self {
+            route_bearing_sigma_rad: sigma_rad,
+            ..self
+        })
+    }
+
+    /// The same with another local-search distance `D_trust`, m (0: none, the paper).
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerConfig;
+    /// let camera = Camera::try_new(1.0, 0.8, 2.0)?;
+    /// let config = TrackerConfig::paper_trial(camera).with_local_search_m(12.0)?;
+    /// assert_eq!(config.local_search_m(), 12.0);
+    /// assert!(TrackerConfig::paper_trial(camera).with_local_search_m(f64::NAN).is_err());
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`TrackerError::InvalidLocalSearch`] unless finite and non-negative.
+    pub fn with_local_search_m(self, distance_m: f64) -> Result<Self, TrackerError> {
+        if !(distance_m.is_finite() && distance_m >= 0.0) {
+            return Err(TrackerError::InvalidLocalSearch);
+        }
+        Ok(Self {
+            local_search_m: distance_m,
+            ..self
+        })
+    }
+
+    /// The same with another number of consecutive classified frames without a line after
+    /// which a follow is given up (`u32::MAX`: only at the segment's end, the paper).
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerConfig;
+    /// let camera = Camera::try_new(1.0, 0.8, 2.0)?;
+    /// let config = TrackerConfig::paper_trial(camera).with_follow_miss_frames(5)?;
+    /// assert_eq!(config.follow_miss_frames(), 5);
+    /// assert!(TrackerConfig::paper_trial(camera).with_follow_miss_frames(0).is_err());
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`TrackerError::InvalidLocalSearch`] for 0 (a follow would end at once).
+    pub fn with_follow_miss_frames(self, frames: u32) -> Result<Self, TrackerError> {
+        if frames == 0 {
+            return Err(TrackerError::InvalidLocalSearch);
+        }
+        Ok(Self {
+            follow_miss_frames: frames,
+            ..self
+        })
+    }
+
+    /// Consecutive classified frames without a line after which a follow is given up.
+    #[must_use]
+    pub fn follow_miss_frames(&self) -> u32 {
+        self.follow_miss_frames
+    }
+
+    /// The standard deviation of the cable's direction about the route's tangent, rad.
+    #[must_use]
+    pub fn route_bearing_sigma_rad(&self) -> f64 {
+        self.route_bearing_sigma_rad
+    }
+
+    /// The local-search distance `D_trust`, m.
+    #[must_use]
+    pub fn local_search_m(&self) -> f64 {
+        self.local_search_m
     }
 
     /// The same with another cable-following look-ahead `L_wp`.

@@ -21,6 +21,10 @@ pub enum TrackerError {
     InvalidLookAhead,
     /// The envelope's step is not finite and positive.
     InvalidEnvelopeStep,
+    /// The route-bearing standard deviation is NaN or not positive.
+    InvalidBearingSigma,
+    /// The local-search distance is not finite and non-negative.
+    InvalidLocalSearch,
     /// A guidance parameter (LOS, zig-zag, return) was refused.
     Guidance(crate::Error),
     /// The route map refused its configuration, prior or storage.
@@ -42,6 +46,12 @@ impl fmt::Display for TrackerError {
             }
             Self::InvalidLookAhead => f.write_str("the look-ahead distance is not positive"),
             Self::InvalidEnvelopeStep => f.write_str("the envelope step is not positive"),
+            Self::InvalidBearingSigma => {
+                f.write_str("the route-bearing standard deviation is not positive")
+            }
+            Self::InvalidLocalSearch => {
+                f.write_str("the local-search distance is not finite and non-negative")
+            }
             Self::Guidance(e) => write!(f, "guidance: {e}"),
             Self::Route(e) => write!(f, "route map: {e}"),
             Self::Catenary(e) => write!(f, "catenary: {e}"),

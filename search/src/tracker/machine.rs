@@ -5,9 +5,13 @@ use cable_graph::{RouteMap, RouteStorage};
 use catenary::Envelope;
 use detect_tiles::{CableObservation, Detection, SurveyDirection};
 
+use super::bearing::{
+    fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad, waypoint,
+};
 use super::config::TrackerConfig;
 use super::corridor::RouteCorridor;
 use super::error::TrackerError;
+use super::local::LocalCorridor;
 use super::types::{Command, Mode, StepInput, StepReport};
 use crate::{Corridor, Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
 
@@ -32,6 +36,10 @@ pub struct Tracker<'a, const N: usize, const E: usize> {
     zigzag: ZigZag,
     ret: ReturnToRoute,
     last_time_s: f64,
+    /// The last observation that steered (the local search's anchor), if still trusted.
+    anchor: Option<CablePoint>,
+    /// Classified frames without a line since the last line (while following).
+    misses: u32,
 }
 
 impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
@@ -100,6 +108,8 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             zigzag: ZigZag::new(config.zigzag()),
             ret: ReturnToRoute::new(config.ret()),
             last_time_s: f64::NEG_INFINITY,
+            anchor: None,
+            misses: 0,
         })
     }
 
@@ -131,6 +141,11 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         };
         // Validated: nothing below fails.
         self.last_time_s = input.time_s;
+        if seen.is_some() {
+            self.misses = 0;
+        } else if input.frame.is_some() {
+            self.misses = self.misses.saturating_add(1);
+        }
         let mut report = StepReport {
             command: self.hold(&input.pose, vehicle.position),
             observation: seen.map(|(o, _)| o),
@@ -157,6 +172,12 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             if let Ok(segment) = PathSegment::try_new(observation.position(), waypoint) {
                 self.enter(Mode::Follow);
                 self.segment = Some(segment);
+                // Only an observation that continues a run (a second one within d_obs)
+                // anchors the local search: isolated false positives, frequent at a fast
+                // classifier rate, would otherwise pin the search to where no cable is.
+                if self.route.current_run().0 >= 2 {
+                    self.anchor = Some(observation.position());
+                }
             }
         }
 
@@ -181,6 +202,8 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             }
             self.enter(Mode::Return);
             self.segment = None;
+            // Far beyond where the cable can be: the last observation was not the cable.
+            self.anchor = None;
             report.command = Command {
                 mode: Mode::Return,
                 heading_rad: self.frame.heading_to_world_rad(back.heading_rad),
@@ -200,6 +223,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             if let Some(segment) = self.segment
                 && let Ok(out) = self.ilos.steer(&segment, position, dt_s)
                 && out.remaining_m >= 0.0
+                && self.misses < self.config.follow_miss_frames()
             {
                 report.command = self.steer_command(Mode::Follow, &segment, &out);
                 return Ok(report);
@@ -233,6 +257,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         self.zigzag.reset();
         self.ret.reset();
         self.ilos.reset();
+        self.anchor = None;
         Ok(())
     }
 
@@ -295,10 +320,19 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         if !(observation.position().is_finite() && observation.bearing_rad().is_finite()) {
             return Err(TrackerError::NonFinite);
         }
+        // The observed bearing fused with the route's direction (module `bearing`).
+        let corridor =
+            RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
+        let at = observation.position().along_m;
+        let beta = fused_bearing_rad(
+            observation.bearing_rad(),
+            observed_bearing_sigma_rad(&self.config.camera(), &result.tiles, &body),
+            route_direction_rad(&corridor, at, self.direction),
+            self.config.route_bearing_sigma_rad(),
+        );
         // x_wp = x_obs + L_wp cos(beta), y_wp = y_obs + L_wp sin(beta).
-        let waypoint = observation
-            .waypoint(self.config.look_ahead_m())
-            .map_err(|_| TrackerError::NonFinite)?;
+        let waypoint = waypoint(observation.position(), beta, self.config.look_ahead_m())
+            .ok_or(TrackerError::NonFinite)?;
         Ok(Some((observation, waypoint)))
     }
 
@@ -336,12 +370,30 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     fn plan_leg(&mut self, position: CablePoint) -> Option<PathSegment> {
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
-        if let Ok(leg) = self.zigzag.next_leg(&corridor, position, self.direction)
-            && let Ok(segment) = leg.segment()
+        let (first, last) = corridor.along_range();
+        // A vehicle just outside the range (a survey starts at its first node, navigation
+        // noise puts it a little before; a follow-up starts past the end) zig-zags at once:
+        // the leg is planned from the nearest point of the range and flown from the vehicle.
+        let from = CablePoint::new(position.along_m.clamp(first, last), position.normal_m);
+        let trust = self.config.local_search_m();
+        let local = self
+            .anchor
+            .filter(|_| trust > 0.0)
+            .and_then(|a| LocalCorridor::new(&corridor, self.route.envelope(), a, trust))
+            .filter(|l| l.applies_at(from.along_m));
+        if let Some(l) = &local
+            && let Ok(leg) = self.zigzag.next_leg(l, from, self.direction)
+            && let Ok(segment) = PathSegment::try_new(position, leg.end)
         {
             return Some(segment);
         }
-        let (first, last) = corridor.along_range();
+        // Past the trusted distance: the tentative centre is dropped for good.
+        self.anchor = None;
+        if let Ok(leg) = self.zigzag.next_leg(&corridor, from, self.direction)
+            && let Ok(segment) = PathSegment::try_new(position, leg.end)
+        {
+            return Some(segment);
+        }
         let d = self.direction.sign();
         let along = (position.along_m + d * self.config.look_ahead_m()).clamp(first, last);
         let normal = corridor.centre_m(along).unwrap_or(position.normal_m);

@@ -28,8 +28,44 @@
 //!    [`Tracker::start_follow_up`] reverses the direction and starts a survey from the
 //!    updated route and envelope, in Search mode from wherever the vehicle is.
 //!
-//! Outside the corridor's along range (a follow-up starts just past its end) no zig-zag leg
-//! can be planned; the vehicle then heads for the estimated route `L_wp` ahead.
+//! A vehicle outside the corridor's along range (a survey starts at its first node and
+//! navigation noise puts it a little before; a follow-up starts just past its end) zig-zags
+//! at once: the leg is planned from the nearest point of the range and flown from the
+//! vehicle. Only if no leg can be planned does the vehicle head for the route `L_wp` ahead.
+//!
+//! # Beyond the paper (measured, 20 seeds from 1; `TrackerConfig::paper_method` turns all
+//! # of it off)
+//!
+//! Each change is physically motivated; the figures are initial-survey inspection on
+//! `sim-2fp-25fn` (2 % FP / 25 % FN per tile, one pass) and combined inspection on the
+//! field trial (`field-trial`, CPU rate), from the paper's rules (51.5 % and 45.3 %).
+//!
+//! 1. **Zig-zag at once** (above): the survey used to start with a straight `L_wp` leg
+//!    along the prior, because the vehicle's estimate lay a few centimetres before the
+//!    range; part of the cable's first section was lost to it.
+//! 2. **Bearing fusion** (module `bearing`): the followed bearing is the detector's line
+//!    bearing fused with the estimated route's tangent, weighted by their variances; the
+//!    tile quantisation makes a two-tile bearing nearly uninformative (sd ~40 deg), while
+//!    the cable runs along its route within a few degrees (default sd 8 deg; 15 deg, the
+//!    RMS catenary angle over the envelope's growth, measured 68.4 % / 61.8 %, 8 deg
+//!    79.5 % / 75.7 %, the observed bearing alone 59.7 % / 37.5 %, all with change 3).
+//!    This is the largest single gain: the vehicle stays on the cable between detections.
+//! 3. **Local search** (module `local`): when a follow is lost, the zig-zag first sweeps a
+//!    narrow band about the last (confirmed) observation's lateral offset carried along the
+//!    route, with the catenary envelope grown from that observation, inside the route
+//!    map's envelope, for `D_trust = 24 m` along the route (then the route corridor).
+//!    Only an observation that continues a run (a second within `d_obs`) anchors it: at
+//!    the GPU rate isolated false positives otherwise pinned the search (field-trial-gpu
+//!    combined 67 % with any observation as anchor, 97 % with confirmed ones). On the CPU
+//!    field trial the local search is worth about +8 points combined (67.7 % without,
+//!    75.7 % with); on sim-2fp-25fn it is neutral (79.1 % / 79.5 %).
+//! 4. **Miss budget**: a follow is also given up after
+//!    [`TrackerConfig::follow_miss_frames`] (20) consecutive classified frames without a
+//!    line. At the paper's CPU rate (4.5 s, 0.9 m per frame) that is 18 m, beyond `L_wp`,
+//!    so the paper's rule is unchanged; at the GPU's 0.3 s it is 1.2 m of frames that each
+//!    looked at the followed line and saw nothing, which stops false positives (three per
+//!    12 m at that rate) from holding the vehicle on a parallel track indefinitely
+//!    (field-trial-gpu initial 23 % without, 50 % with, before the anchor rule of 3).
 //!
 //! # Failure behaviour
 //!
@@ -39,9 +75,11 @@
 //! beyond the route ends, full storage) is reported in [`StepReport::route_error`] and
 //! guidance goes on. A step never panics and never allocates.
 
+mod bearing;
 mod config;
 mod corridor;
 mod error;
+mod local;
 mod machine;
 mod types;
 

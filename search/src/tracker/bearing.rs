@@ -1,0 +1,143 @@
+//! The following bearing: the observed line bearing fused with the estimated route's local
+//! direction, each weighted by how much it is worth.
+//!
+//! A cable runs roughly along its route: the catenary envelope grows by about 10 m over
+//! 50 m from an observation (the trial cable), so the cable's direction relative to the
+//! route's tangent is a few degrees typically and rarely more than ~15 degrees. The tile
+//! detector's bearing, on the other hand, is a line through two or three tile *centres*:
+//! the cable crosses each marked tile anywhere inside it, so each centre is off the cable
+//! by up to half a tile diagonal, and over the short baseline of two neighbouring tiles
+//! that makes the bearing nearly uninformative (up to 54 degrees off with 3 x 3 tiles of
+//! 0.77 x 0.57 m). Driving the full look-ahead `L_wp` along such a bearing takes the vehicle
+//! off the cable within a few metres.
+//!
+//! Both are treated as Gaussian measurements of the cable's deviation `delta` from the
+//! route's direction `phi` (the route tangent, resolved along the survey direction):
+//!
+//! ```text
+//! route:        delta = 0                 sd  sigma_r  (TrackerConfig, 15 deg default)
+//! observation:  delta = delta_obs         sd  sigma_o = sigma_p / sqrt(lambda_1)
+//! fused:        delta = w delta_obs,      w = sigma_r^2 / (sigma_r^2 + sigma_o^2)
+//! beta_follow = phi + delta
+//! ```
+//!
+//! `sigma_p = d_half / sqrt(3)` is the standard deviation of a tile centre's offset from
+//! the cable (uniform over +/- half a tile diagonal `d_half`), and
+//! `lambda_1 = sum_i ((p_i - p_bar) . u)^2` the tiles' spread along the fitted line `u`:
+//! the textbook variance of a fitted line's angle, `sigma^2 / sum u_i^2`. Two neighbouring
+//! tiles give `sigma_o` of about 40 degrees (`w` about 0.13), three in a row along the
+//! image about 20 degrees (`w` about 0.36), a long diagonal run more. `sigma_r = infinity`
+//! gives the paper's rule (the observed bearing alone).
+
+use cable_frame::{CablePoint, wrap_angle_rad};
+use core::f64::consts::{FRAC_PI_2, PI};
+use detect_tiles::{BodyObservation, Camera, SurveyDirection, TileGrid};
+
+use crate::Corridor;
+
+/// Baseline of the route-tangent estimate, m (a central difference of the route's centre).
+const TANGENT_BASELINE_M: f64 = 2.0;
+/// Floor of the tiles' along-line spread `lambda_1`, m^2: keeps `sigma_o` finite.
+const MIN_SPREAD_M2: f64 = 1e-6;
+
+/// The route's direction at `along_m`, resolved along `direction`, rad from `+x_c`
+/// (`None` outside the corridor's range).
+pub(crate) fn route_direction_rad(
+    corridor: &impl Corridor,
+    along_m: f64,
+    direction: SurveyDirection,
+) -> Option<f64> {
+    let (first, last) = corridor.along_range();
+    let half = 0.5 * TANGENT_BASELINE_M;
+    let lo = (along_m - half).max(first);
+    let hi = (along_m + half).min(last);
+    if hi.is_nan() || lo.is_nan() || hi <= lo {
+        return None;
+    }
+    let slope = (corridor.centre_m(hi)? - corridor.centre_m(lo)?) / (hi - lo);
+    if !slope.is_finite() {
+        return None;
+    }
+    let theta = libm::atan(slope);
+    Some(match direction {
+        SurveyDirection::Increasing => theta,
+        SurveyDirection::Decreasing => wrap_angle_rad(theta + PI),
+    })
+}
+
+/// Standard deviation of the detector's bearing, rad (module docs), from the marked tiles.
+pub(crate) fn observed_bearing_sigma_rad<const N: usize>(
+    camera: &Camera,
+    tiles: &TileGrid<N>,
+    body: &BodyObservation,
+) -> f64 {
+    let (fore, athwart) = camera.tile_size_m::<N>();
+    let half_diagonal = 0.5 * libm::hypot(f64::from(fore), f64::from(athwart));
+    let sigma_p = half_diagonal / libm::sqrt(3.0);
+    let alpha = f64::from(body.bearing_rad());
+    let (sin_a, cos_a) = libm::sincos(alpha);
+    let mut count = 0.0;
+    let mut sum_u = 0.0;
+    let mut sum_uu = 0.0;
+    for (row, col) in tiles.detected_tiles() {
+        let Ok(p) = camera.tile_centre::<N>(row, col) else {
+            continue;
+        };
+        let u = f64::from(p.forward_m) * cos_a + f64::from(p.starboard_m) * sin_a;
+        count += 1.0;
+        sum_u += u;
+        sum_uu += u * u;
+    }
+    let spread = if count > 0.0 {
+        sum_uu - sum_u * sum_u / count
+    } else {
+        0.0
+    };
+    sigma_p / libm::sqrt(spread.max(MIN_SPREAD_M2))
+}
+
+/// The fused following bearing (module docs), rad from `+x_c`. Falls back to the observed
+/// bearing when the route direction is unknown or `sigma_route_rad` is not finite.
+pub(crate) fn fused_bearing_rad(
+    observed_rad: f64,
+    observed_sigma_rad: f64,
+    route_rad: Option<f64>,
+    sigma_route_rad: f64,
+) -> f64 {
+    let Some(phi) = route_rad else {
+        return observed_rad;
+    };
+    if !(sigma_route_rad.is_finite() && observed_sigma_rad.is_finite()) {
+        return observed_rad;
+    }
+    // The deviation of the line from the route direction; a line has no head or tail.
+    let mut delta = wrap_angle_rad(observed_rad - phi);
+    if delta > FRAC_PI_2 {
+        delta -= PI;
+    } else if delta <= -FRAC_PI_2 {
+        delta += PI;
+    }
+    let vr = sigma_route_rad * sigma_route_rad;
+    let vo = observed_sigma_rad * observed_sigma_rad;
+    let w = if vr + vo > 0.0 { vr / (vr + vo) } else { 1.0 };
+    let fused = wrap_angle_rad(phi + w * delta);
+    if fused.is_finite() {
+        fused
+    } else {
+        observed_rad
+    }
+}
+
+/// The look-ahead waypoint `L_wp` along `bearing_rad` from `start` (`None` on overflow).
+pub(crate) fn waypoint(
+    start: CablePoint,
+    bearing_rad: f64,
+    look_ahead_m: f64,
+) -> Option<CablePoint> {
+    let (sin, cos) = libm::sincos(bearing_rad);
+    let p = CablePoint::new(
+        start.along_m + look_ahead_m * cos,
+        start.normal_m + look_ahead_m * sin,
+    );
+    p.is_finite().then_some(p)
+}

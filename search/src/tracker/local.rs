@@ -1,0 +1,116 @@
+//! The local search corridor after tracking is lost: about the last observation's lateral
+//! position, carried along the estimated route's shape, with a catenary envelope grown from
+//! that observation, inside the route map's corridor, for a bounded distance.
+//!
+//! When a follow segment is used up without a new detection, the cable was seen a few
+//! metres back. The route map only moves when a run passes the consecutive filter
+//! (`N_obs = 3` within `d_obs = 2 m`); at one classified image per 4.5 s that is rare, so
+//! its route and envelope are often still the prior's, 7.5 m from the cable and 14 m wide.
+//! The last observation says more than that: the cable was at `(x_o, y_o)`, and physics
+//! (the same catenary that bounds the route map's envelope) bounds how far it can be from
+//! there at a distance `|x - x_o|`. With `c(x)` the route map's centre and `s(x)` its
+//! envelope:
+//!
+//! ```text
+//! centre_l(x) = c(x) + (y_o - c(x_o))           the offset seen, carried along the route
+//! half_l(x)   = sigma(|x - x_o|)                the catenary envelope from the observation
+//! [lo, hi]    = [c - s, c + s]  intersected with  [centre_l - half_l, centre_l + half_l]
+//! ```
+//!
+//! for `|x - x_o| <= D_trust`, and the route map's corridor beyond. The intersection keeps
+//! every zig-zag target inside the route map's envelope (the tracker's invariant); an
+//! observation whose catenary band does not meet the route's envelope at all is physically
+//! implausible and is ignored (the route corridor is used). Because an observation that did
+//! not pass the filter may be a false positive, the tentative centre is trusted only over
+//! `D_trust` along the route from it ([`TrackerConfig::local_search_m`](super::TrackerConfig));
+//! after that, or after a return to the route, the search falls back to the route map's
+//! corridor. An accepted observation has moved the route map there anyway, so the local
+//! corridor then nearly coincides with the route map's.
+
+use cable_frame::CablePoint;
+use catenary::Envelope;
+
+use super::corridor::RouteCorridor;
+use crate::Corridor;
+
+/// The local corridor (module docs) over a route corridor.
+#[derive(Clone, Copy, Debug)]
+pub struct LocalCorridor<'r, 'm, 'a, const E: usize> {
+    route: &'r RouteCorridor<'m, 'a, E>,
+    envelope: &'r Envelope<E>,
+    anchor: CablePoint,
+    offset_m: f64,
+    trust_m: f64,
+}
+
+impl<'r, 'm, 'a, const E: usize> LocalCorridor<'r, 'm, 'a, E> {
+    /// The corridor about `anchor` (an observation), trusted over `trust_m` from it; `None`
+    /// when the anchor lies outside the route's along range.
+    pub fn new(
+        route: &'r RouteCorridor<'m, 'a, E>,
+        envelope: &'r Envelope<E>,
+        anchor: CablePoint,
+        trust_m: f64,
+    ) -> Option<Self> {
+        let offset_m = anchor.normal_m - route.centre_m(anchor.along_m)?;
+        (offset_m.is_finite() && trust_m.is_finite()).then_some(Self {
+            route,
+            envelope,
+            anchor,
+            offset_m,
+            trust_m,
+        })
+    }
+
+    /// The local band `[lo, hi]` at `along_m`, if it applies there and meets the route's.
+    fn band(&self, along_m: f64) -> Option<(f64, f64)> {
+        let distance = libm::fabs(along_m - self.anchor.along_m);
+        if distance.is_nan() || distance > self.trust_m {
+            return None;
+        }
+        let c = self.route.centre_m(along_m)?;
+        let s = self.route.half_width_m(along_m);
+        let centre = c + self.offset_m;
+        let half = self.envelope.sigma_m(distance);
+        let lo = (c - s).max(centre - half);
+        let hi = (c + s).min(centre + half);
+        // A sliver of overlap (an observation at the route envelope's edge) is no band to
+        // zig-zag in: narrower than sigma_min, the route corridor is used instead.
+        let min_width = self.envelope.limits().min_m();
+        (hi - lo >= min_width && lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+    }
+
+    /// Whether the local band applies at `along_m`.
+    pub fn applies_at(&self, along_m: f64) -> bool {
+        self.band(along_m).is_some()
+    }
+}
+
+impl<const E: usize> Corridor for LocalCorridor<'_, '_, '_, E> {
+    fn centre_m(&self, along_m: f64) -> Option<f64> {
+        match self.band(along_m) {
+            Some((lo, hi)) => Some(0.5 * (lo + hi)),
+            None => self.route.centre_m(along_m),
+        }
+    }
+
+    fn half_width_m(&self, along_m: f64) -> f64 {
+        match self.band(along_m) {
+            // Rounding: keep `centre +/- half` inside `[lo, hi]`.
+            Some((lo, hi)) => (0.5 * (hi - lo) * (1.0 - 4.0 * f64::EPSILON)).max(0.0),
+            None => self.route.half_width_m(along_m),
+        }
+    }
+
+    /// The route's range cut to `x_o +/- D_trust`: a leg planned in the narrow local band
+    /// ends where the band's trust does (at the shallow angle of a narrow band it would
+    /// otherwise run on across the wide corridor), and the next leg is planned about the
+    /// route map's corridor.
+    fn along_range(&self) -> (f64, f64) {
+        let (first, last) = self.route.along_range();
+        (
+            first.max(self.anchor.along_m - self.trust_m),
+            last.min(self.anchor.along_m + self.trust_m),
+        )
+    }
+}
