@@ -60,15 +60,19 @@ fn field_trial_headline_metrics() {
         "lawnmower distance {mower_dist}"
     );
     assert!(mower_insp > 95.0, "lawnmower inspection {mower_insp}");
-    // Tracker: the paper's dives span 10-30 % initial, 36-55 % follow-up, 52-59 % combined,
-    // 21-35 % distance and 12-21 % survey efficiency. The bands are wide (4 seeds of a noisy
-    // process) but exclude a tracker that stops finding the cable or one that wanders.
-    assert!((8.0..=60.0).contains(&initial), "initial {initial}");
-    assert!((15.0..=75.0).contains(&follow), "follow-up {follow}");
-    assert!((30.0..=85.0).contains(&combined), "combined {combined}");
+    // Tracker: seeded values (seeds 1-4, release and debug builds alike) after the tracker's
+    // bearing fusion, local search, immediate zig-zag and miss budget: initial 61.7,
+    // follow-up 57.6, combined 81.3, distance 41.6, survey 34.0 (the paper's rules gave
+    // about 26 / 27 / 45 / 33 / 15 over 20 seeds; the dives 10-30 / 36-55 / 52-59 / 21-35 /
+    // 12-21). The bands are a few points wide: the closed loop is chaotic, so a rounding
+    // change in a solver can move a 4-seed mean by a point or two, but a regression towards
+    // the paper's figures fails.
+    assert!((56.0..=67.0).contains(&initial), "initial {initial}");
+    assert!((52.0..=63.0).contains(&follow), "follow-up {follow}");
+    assert!((77.0..=86.0).contains(&combined), "combined {combined}");
     assert!(combined >= initial.max(follow), "combined below a part");
-    assert!((18.0..=50.0).contains(&distance), "distance {distance}");
-    assert!((8.0..=35.0).contains(&survey), "survey {survey}");
+    assert!((39.5..=44.0).contains(&distance), "distance {distance}");
+    assert!((30.5..=37.5).contains(&survey), "survey {survey}");
     // And the point of the method: well above the lawnmower's survey efficiency.
     assert!(
         survey > 1.5 * mower_insp * mower_dist / 100.0,
