@@ -85,33 +85,6 @@ use crate::workspace::Workspace;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct NotPositiveDefinite;
 
-/// `D = A + λ diag(A) − coupling` with the positive-definiteness test, returning `adj(D)` and
-/// `1 / det D` separately (`D⁻¹ = adj(D) / det D`), so that callers can form products with the
-/// adjugate while the division is still in flight. `None` if `D` is not positive definite or
-/// so close to singular that `1 / det` overflows.
-#[inline(always)]
-pub(crate) fn pivot(a: Sym2, lambda: f64, coupling: Sym2) -> Option<(Sym2, f64)> {
-    let d = Sym2 {
-        a: a.a * (1.0 + lambda) - coupling.a,
-        b: a.b - coupling.b,
-        c: a.c * (1.0 + lambda) - coupling.c,
-    };
-    let det = d.a * d.c - d.b * d.b;
-    // `!(x > 0)` rather than `x <= 0` so that NaN also fails.
-    if !(d.a > 0.0 && det >= f64::MIN_POSITIVE) {
-        return None;
-    }
-    let r = 1.0 / det;
-    Some((
-        Sym2 {
-            a: d.c,
-            b: -d.b,
-            c: d.a,
-        },
-        r,
-    ))
-}
-
 /// Per-node marginal covariances `Σᵢ = (H⁻¹)ᵢᵢ` (m², 2×2) at the estimate `nodes`, in O(n).
 ///
 /// `H` is the Gauss-Newton Hessian at `nodes`, with the robust kernels' IRLS weights

@@ -20,9 +20,11 @@
 
 pub mod bench_problem;
 pub mod block_tridiagonal;
+mod eliminate;
 pub mod error;
 pub mod factors;
 pub mod kernel;
+mod lanes;
 pub mod problem;
 pub mod report;
 pub mod route;

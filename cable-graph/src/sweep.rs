@@ -2,7 +2,8 @@
 //!
 //! Each iteration touches every node exactly twice:
 //!
-//! 1. **Eliminate** (ends → middle, `eliminate_sweep`): at each node, evaluate its unary
+//! 1. **Eliminate** (ends → middle, `eliminate_sweep`, in the private `eliminate` module with
+//!    its step equations): at each node, evaluate its unary
 //!    factors and the between factor towards the middle, form `gᵢ` and `Aᵢ` in registers
 //!    (the contribution of the between factor on the outer side arrives as a carry from the
 //!    previous step), and eliminate the node at once (see
@@ -33,9 +34,10 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::block_tridiagonal::{NotPositiveDefinite, pivot};
+pub(crate) use crate::eliminate::{Elimination, eliminate_sweep, stored_inverse};
 use crate::factors::{Between, Unary};
 use crate::kernel::RobustHessian;
+use crate::lanes::AbsMax;
 use crate::problem::ChainProblem;
 use crate::sym2::Sym2;
 use crate::workspace::NodeScratch;
@@ -61,20 +63,23 @@ fn peek<T>(s: &[T], front: bool) -> Option<&T> {
 /// The chain split for the twisted order: lower nodes `0..m` (swept upwards towards `m`),
 /// the middle node `m`, upper nodes `m+1..n` (swept downwards), with their between factors
 /// (`between[0..m]` and `between[m..n−1]`) and their unary factors.
-struct Halves<'w, 'p> {
-    m: usize,
-    lower: &'w mut [NodeScratch],
-    middle: &'w mut NodeScratch,
-    upper: &'w mut [NodeScratch],
-    lower_between: &'p [Between],
-    upper_between: &'p [Between],
-    lower_unary: &'p [Unary],
-    middle_unary: &'p [Unary],
-    upper_unary: &'p [Unary],
+pub(crate) struct Halves<'w, 'p> {
+    pub m: usize,
+    pub lower: &'w mut [NodeScratch],
+    pub middle: &'w mut NodeScratch,
+    pub upper: &'w mut [NodeScratch],
+    pub lower_between: &'p [Between],
+    pub upper_between: &'p [Between],
+    pub lower_unary: &'p [Unary],
+    pub middle_unary: &'p [Unary],
+    pub upper_unary: &'p [Unary],
 }
 
 /// `None` only if `ws` and the problem disagree in length, which the callers exclude.
-fn halves<'w, 'p>(ws: &'w mut [NodeScratch], problem: &ChainProblem<'p>) -> Option<Halves<'w, 'p>> {
+pub(crate) fn halves<'w, 'p>(
+    ws: &'w mut [NodeScratch],
+    problem: &ChainProblem<'p>,
+) -> Option<Halves<'w, 'p>> {
     let m = ws.len() / 2;
     let (lower, rest) = ws.split_at_mut(m);
     let (middle, upper) = rest.split_first_mut()?;
@@ -102,55 +107,13 @@ fn halves<'w, 'p>(ws: &'w mut [NodeScratch], problem: &ChainProblem<'p>) -> Opti
     })
 }
 
-/// Running `max(|vₖ|)` over the components of many vectors, NaN-sticky (so that a NaN never
-/// passes a convergence test), in straight-line code: `f64::max` would silently drop a NaN,
-/// and a branch per component costs more than the probe `Σ 0·vₖ`, which stays exactly 0
-/// for finite components and turns NaN for any NaN or infinity.
-#[derive(Clone, Copy)]
-struct AbsMax {
-    max: Vector2<f64>,
-    probe: Vector2<f64>,
-}
-
-impl AbsMax {
-    const ZERO: AbsMax = AbsMax {
-        max: Vector2::new(0.0, 0.0),
-        probe: Vector2::new(0.0, 0.0),
-    };
-
-    #[inline(always)]
-    fn push(&mut self, v: &Vector2<f64>) {
-        let (ax, ay) = (v.x.abs(), v.y.abs());
-        // One `maxsd` each (a NaN here is caught by the probe).
-        self.max.x = if ax > self.max.x { ax } else { self.max.x };
-        self.max.y = if ay > self.max.y { ay } else { self.max.y };
-        self.probe += v * 0.0;
-    }
-
-    /// The maximum, NaN if any component was NaN or infinite (infinity if that was the
-    /// largest).
-    #[inline]
-    fn get(&self) -> f64 {
-        let m = if self.max.x > self.max.y {
-            self.max.x
-        } else {
-            self.max.y
-        };
-        if (self.probe.x + self.probe.y).is_nan() && m.is_finite() {
-            f64::NAN
-        } else {
-            m
-        }
-    }
-}
-
 /// Sums over a node's unary factors.
 #[derive(Clone, Copy)]
-struct UnaryTerms {
-    g: Vector2<f64>,
-    a: Sym2,
-    rho: f64,
-    delta: f64,
+pub(crate) struct UnaryTerms {
+    pub g: Vector2<f64>,
+    pub a: Sym2,
+    pub rho: f64,
+    pub delta: f64,
 }
 
 impl UnaryTerms {
@@ -215,7 +178,7 @@ fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
 /// sorted cursor; advances the cursor past them.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // an inlined part of one loop, not an API
-fn node_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
+pub(crate) fn node_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
     cursor: &mut &[Unary],
     front: bool,
     node: usize,
@@ -234,51 +197,6 @@ fn node_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
     t
 }
 
-/// Settings of one elimination sweep.
-#[derive(Clone, Copy)]
-pub(crate) struct Elimination {
-    /// Levenberg-Marquardt damping `λ`.
-    pub lambda: f64,
-    /// Hessian of robust factors.
-    pub hessian: RobustHessian,
-    /// The unary terms at the linearisation point were parked in the nodes' `u`/`gain` slots
-    /// by the previous [`back_sweep`] (which evaluated them at its trial point, with the same
-    /// Hessian type): read them instead of evaluating the factors a second time.
-    pub reuse: bool,
-}
-
-/// What an elimination sweep found at the linearisation point.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Linearised {
-    /// `F` at the linearisation point; complete only without `reuse` (parked terms carry no
-    /// `ρ`), which the solver needs only for the first sweep.
-    pub cost: f64,
-    pub max_gradient: f64,
-    /// `Err` if a pivot was not positive definite (then `G`, `u` are incomplete, but `cost`
-    /// and `max_gradient` are still right: the sweep goes on evaluating).
-    pub factorised: Result<(), NotPositiveDefinite>,
-}
-
-/// Carry of an elimination sweep from one node to the next towards the middle.
-#[derive(Clone, Copy)]
-struct ECarry {
-    /// The outer between factor's gradient contribution `Ω r` to this node.
-    wr: Vector2<f64>,
-    /// The outer between factor's information `Ω`.
-    omega: Sym2,
-    /// `Ω G` of the outer node (`Ω D⁻¹ Ω`).
-    coupling: Sym2,
-    /// `u` of the outer node.
-    u: Vector2<f64>,
-}
-
-const E_START: ECarry = ECarry {
-    wr: Vector2::new(0.0, 0.0),
-    omega: Sym2::ZERO,
-    coupling: Sym2::ZERO,
-    u: Vector2::new(0.0, 0.0),
-};
-
 /// Running totals of a sweep.
 #[derive(Clone, Copy)]
 struct Totals {
@@ -286,22 +204,23 @@ struct Totals {
     sum: f64,
     /// Twice the cost change (back substitution with `ROBUST` only).
     delta: f64,
-    gradient: AbsMax,
-    failed: bool,
+    gradient: AbsMax<f64>,
 }
 
-const TOTALS_START: Totals = Totals {
-    sum: 0.0,
-    delta: 0.0,
-    gradient: AbsMax::ZERO,
-    failed: false,
-};
+/// Before the first node.
+fn totals_start() -> Totals {
+    Totals {
+        sum: 0.0,
+        delta: 0.0,
+        gradient: AbsMax::zero(),
+    }
+}
 
 /// The unary terms that [`scatter_for_elimination`] or [`park_terms`] left in a node's `u`
 /// (gradient) and `gain` (Hessian, upper triangle) slots, which the elimination step
 /// overwrites only after reading them.
 #[inline(always)]
-fn parked_terms(node: &NodeScratch) -> UnaryTerms {
+pub(crate) fn parked_terms(node: &NodeScratch) -> UnaryTerms {
     UnaryTerms {
         g: node.u,
         a: Sym2 {
@@ -324,7 +243,7 @@ fn park_terms(node: &mut NodeScratch, t: &UnaryTerms) {
 
 /// For unsorted unary factors: accumulate each node's unary gradient and Hessian into its `u`
 /// and `gain` slots (see [`parked_terms`]). Returns `Σ ρ`.
-fn scatter_for_elimination<const ROBUST: bool>(
+pub(crate) fn scatter_for_elimination<const ROBUST: bool>(
     problem: &ChainProblem<'_>,
     x: &[Vector2<f64>],
     ws: &mut [NodeScratch],
@@ -376,7 +295,7 @@ fn scatter_after_back_sweep<const ROBUST: bool>(
     // gᵢ = unaryᵢ − Ω rᵢ (own factor, towards the middle) + the factors of the outer
     // neighbours pointing at i: node i−1 if it is on the lower side, i+1 if on the upper.
     let m = ws.len() / 2;
-    let mut max_gradient = AbsMax::ZERO;
+    let mut max_gradient = AbsMax::zero();
     for (i, node) in ws.iter().enumerate() {
         let mut g = Vector2::new(node.gain.m11, node.gain.m21) - node.u;
         if i <= m
@@ -389,237 +308,9 @@ fn scatter_after_back_sweep<const ROBUST: bool>(
         {
             g += next.u;
         }
-        max_gradient.push(&g);
+        max_gradient.push_vector(&g);
     }
     (t.rho, t.delta, max_gradient.get())
-}
-
-/// The state of one side of an elimination sweep.
-struct ESide<'p> {
-    /// Its remaining sorted unary factors, outermost node's at the front (lower side) or back.
-    unary: &'p [Unary],
-    /// Index of the outermost remaining node.
-    index: usize,
-    /// Its linearisation point (read once, as the previous step's inner neighbour).
-    p: Vector2<f64>,
-    carry: ECarry,
-}
-
-/// Per-sweep constants of an elimination.
-#[derive(Clone, Copy)]
-struct ESettings {
-    lambda: f64,
-    newton: bool,
-    /// Unary terms come from the `u`/`gain` slots (scattered or parked).
-    parked: bool,
-}
-
-/// Eliminate the outermost node of one side (`LOWER`: node `i` with inner neighbour `i+1`,
-/// else `i` with `i−1`), joined to its inner neighbour at `p_inner` by `f` with residual
-/// `r = p_inner − p ∓ δ` (− on the lower side, where `r = e_i`; + on the upper, `r = −e_{i−1}`).
-#[inline(always)]
-fn e_step<const LOWER: bool, const MARGINALS: bool, const ROBUST: bool>(
-    side: &mut ESide<'_>,
-    node: &mut NodeScratch,
-    f: &Between,
-    p_inner: &Vector2<f64>,
-    cfg: &ESettings,
-    totals: &mut Totals,
-) {
-    let p = side.p;
-    side.p = *p_inner;
-    let t = if cfg.parked {
-        parked_terms(node)
-    } else {
-        node_unary::<ROBUST, true, false>(
-            &mut side.unary,
-            LOWER,
-            side.index,
-            &p,
-            &p,
-            &Vector2::zeros(),
-            cfg.newton,
-        )
-    };
-    side.index = if LOWER {
-        side.index.wrapping_add(1)
-    } else {
-        side.index.wrapping_sub(1)
-    };
-    let omega = Sym2::from_matrix(&f.information);
-    let r = if LOWER {
-        p_inner - p - f.delta
-    } else {
-        p_inner - p + f.delta
-    };
-    let wr = omega.mul_vec(&r);
-    totals.sum += r.dot(&wr) + t.rho;
-    // ∂/∂p of the inner factor is −Ω r; the outer factor's +Ω r arrives in the carry.
-    let outer = side.carry;
-    let g = t.g + outer.wr - wr;
-    totals.gradient.push(&g);
-    let a = t.a.add(outer.omega).add(omega);
-    side.carry.wr = wr;
-    side.carry.omega = omega;
-    if totals.failed {
-        return;
-    }
-    let Some((adj, rdet)) = pivot(a, cfg.lambda, outer.coupling) else {
-        totals.failed = true;
-        return;
-    };
-    // Independent of the division: these overlap with it.
-    let gain_unscaled = adj.mul_sym(omega);
-    let coupling_unscaled = omega.mul_mat_sym(&gain_unscaled);
-    node.gain = gain_unscaled * rdet;
-    side.carry.coupling = coupling_unscaled.scale(rdet);
-    if MARGINALS {
-        store_inverse(node, adj.scale(rdet));
-    } else {
-        let y = outer.omega.mul_vec(&outer.u) - g;
-        let u = adj.mul_vec(&y) * rdet;
-        node.u = u;
-        side.carry.u = u;
-    }
-}
-
-/// The marginal computation needs `Dᵢ⁻¹` per node but no step: it is parked in the `dx` and
-/// `u` slots, which that computation does not otherwise use.
-#[inline(always)]
-fn store_inverse(node: &mut NodeScratch, d_inv: Sym2) {
-    node.dx = Vector2::new(d_inv.a, d_inv.b);
-    node.u = Vector2::new(d_inv.c, 0.0);
-}
-
-/// The inverse parked by [`store_inverse`].
-#[inline(always)]
-pub(crate) fn stored_inverse(node: &NodeScratch) -> Sym2 {
-    Sym2 {
-        a: node.dx.x,
-        b: node.dx.y,
-        c: node.u.x,
-    }
-}
-
-/// Sweep 1: linearise at `x` and eliminate towards the middle, which is solved last (its step stored in `u`, its `G` zero). With `MARGINALS`, no right-hand side
-/// is formed and each `Dᵢ⁻¹` is parked for [`stored_inverse`]. `ROBUST = false` requires
-/// `!problem.is_robust()`. `x` is only read.
-pub(crate) fn eliminate_sweep<const MARGINALS: bool, const ROBUST: bool>(
-    problem: &ChainProblem<'_>,
-    x: &[Vector2<f64>],
-    ws: &mut [NodeScratch],
-    cfg: &Elimination,
-) -> Linearised {
-    let fail = Linearised {
-        cost: f64::NAN,
-        max_gradient: f64::NAN,
-        factorised: Err(NotPositiveDefinite),
-    };
-    let scattered = !problem.is_sorted();
-    let mut totals = TOTALS_START;
-    if scattered {
-        totals.sum = scatter_for_elimination::<ROBUST>(problem, x, ws, cfg);
-    }
-    let n = problem.len();
-    let Some(h) = halves(ws, problem) else {
-        return fail;
-    };
-    let m = h.m;
-    // Inner neighbours: x_{i+1} for the lower nodes 0..m, x_{i−1} for the upper m+1..n.
-    let (Some(x_lower_inner), Some(x_upper_inner), Some(p_mid), Some(p_first), Some(p_last)) = (
-        x.get(1..=m),
-        x.get(m..n.saturating_sub(1)),
-        x.get(m),
-        x.first(),
-        x.last(),
-    ) else {
-        return fail;
-    };
-    let settings = ESettings {
-        lambda: cfg.lambda,
-        newton: cfg.hessian == RobustHessian::Newton,
-        parked: scattered || cfg.reuse,
-    };
-    let mid = h.middle;
-    let p_mid = *p_mid;
-    let mut lo = ESide {
-        unary: h.lower_unary,
-        index: 0,
-        p: *p_first,
-        carry: E_START,
-    };
-    let mut hi = ESide {
-        unary: h.upper_unary,
-        index: n.wrapping_sub(1),
-        p: *p_last,
-        carry: E_START,
-    };
-    let mut lo_steps = h.lower.iter_mut().zip(h.lower_between).zip(x_lower_inner);
-    let mut hi_steps = h
-        .upper
-        .iter_mut()
-        .rev()
-        .zip(h.upper_between.iter().rev())
-        .zip(x_upper_inner.iter().rev());
-
-    // The two sides are independent recurrences: stepping them alternately in one loop lets
-    // the processor overlap their latencies. The lower side has `m` nodes, the upper `n−1−m`,
-    // at most one fewer.
-    for ((hi_node, hi_f), hi_p) in hi_steps.by_ref() {
-        let Some(((lo_node, lo_f), lo_p)) = lo_steps.next() else {
-            break;
-        };
-        e_step::<true, MARGINALS, ROBUST>(&mut lo, lo_node, lo_f, lo_p, &settings, &mut totals);
-        e_step::<false, MARGINALS, ROBUST>(&mut hi, hi_node, hi_f, hi_p, &settings, &mut totals);
-    }
-    for ((lo_node, lo_f), lo_p) in lo_steps {
-        e_step::<true, MARGINALS, ROBUST>(&mut lo, lo_node, lo_f, lo_p, &settings, &mut totals);
-    }
-
-    // The middle node meets both sides:
-    // D_m = A_m + λ diag(A_m) − Ω_{m−1} G_{m−1} − Ω_m G_{m+1}.
-    let (lo, hi) = (lo.carry, hi.carry);
-    let t = if settings.parked {
-        parked_terms(mid)
-    } else {
-        let mut cursor = h.middle_unary;
-        node_unary::<ROBUST, true, false>(
-            &mut cursor,
-            true,
-            h.m,
-            &p_mid,
-            &p_mid,
-            &Vector2::zeros(),
-            settings.newton,
-        )
-    };
-    totals.sum += t.rho;
-    let g = t.g + lo.wr + hi.wr;
-    totals.gradient.push(&g);
-    let a = t.a.add(lo.omega).add(hi.omega);
-    if !totals.failed {
-        match pivot(a, cfg.lambda, lo.coupling.add(hi.coupling)) {
-            Some((adj, rdet)) => {
-                mid.gain = Matrix2::zeros();
-                if MARGINALS {
-                    store_inverse(mid, adj.scale(rdet));
-                } else {
-                    let y = lo.omega.mul_vec(&lo.u) + hi.omega.mul_vec(&hi.u) - g;
-                    mid.u = adj.mul_vec(&y) * rdet;
-                }
-            }
-            None => totals.failed = true,
-        }
-    }
-    Linearised {
-        cost: 0.5 * totals.sum,
-        max_gradient: totals.gradient.get(),
-        factorised: if totals.failed {
-            Err(NotPositiveDefinite)
-        } else {
-            Ok(())
-        },
-    }
 }
 
 /// What a back-substitution sweep found at the trial point.
@@ -674,14 +365,14 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
     x: &Vector2<f64>,
     cfg: &BSettings,
     totals: &mut Totals,
-    max_step: &mut AbsMax,
+    max_step: &mut AbsMax<f64>,
     g_mid: &mut Vector2<f64>,
 ) {
     let inner = side.inner;
     // Δxᵢ = uᵢ + Gᵢ Δx_{i±1}
     let dx = node.u + node.gain * inner.dx;
     node.dx = dx;
-    max_step.push(&dx);
+    max_step.push_vector(&dx);
     let p = x + dx;
     let t = node_unary::<ROBUST, ROBUST, ROBUST>(
         &mut side.unary,
@@ -725,7 +416,7 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
         *g_mid += wr;
         side.first = false;
     } else {
-        totals.gradient.push(&(inner.g + wr));
+        totals.gradient.push_vector(&(inner.g + wr));
     }
     side.inner = BCarry {
         dx,
@@ -765,8 +456,8 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
         newton: hessian == RobustHessian::Newton,
         scattered,
     };
-    let mut totals = TOTALS_START;
-    let mut max_step = AbsMax::ZERO;
+    let mut totals = totals_start();
+    let mut max_step = AbsMax::zero();
 
     let mid = h.middle;
     mid.dx = mid.u;
@@ -775,7 +466,7 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
         mid.u = Vector2::zeros();
         mid.gain = Matrix2::zeros();
     }
-    max_step.push(&mid.dx);
+    max_step.push_vector(&mid.dx);
     let p_mid = x_mid + mid.dx;
     let mut cursor = h.middle_unary;
     let t = node_unary::<ROBUST, ROBUST, ROBUST>(
@@ -833,12 +524,12 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
     }
     // The outermost nodes have no factor beyond them: their gradients are complete.
     if !lo.first {
-        totals.gradient.push(&lo.inner.g);
+        totals.gradient.push_vector(&lo.inner.g);
     }
     if !hi.first {
-        totals.gradient.push(&hi.inner.g);
+        totals.gradient.push_vector(&hi.inner.g);
     }
-    totals.gradient.push(&g_mid);
+    totals.gradient.push_vector(&g_mid);
     let mut max_gradient = totals.gradient.get();
     if scattered {
         let (sum, delta, g) = scatter_after_back_sweep::<ROBUST>(problem, x, ws, cfg.newton);

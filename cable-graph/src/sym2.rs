@@ -99,28 +99,6 @@ impl Sym2 {
         }
     }
 
-    /// `S T` for another symmetric `T` (in general not symmetric), in straight-line code.
-    #[inline]
-    pub fn mul_sym(self, t: Sym2) -> Matrix2<f64> {
-        Matrix2::new(
-            self.a * t.a + self.b * t.b,
-            self.a * t.b + self.b * t.c,
-            self.b * t.a + self.c * t.b,
-            self.b * t.b + self.c * t.c,
-        )
-    }
-
-    /// `S M` where the product is known to be symmetric (e.g. `Ω D⁻¹ Ω`); only the upper
-    /// triangle is computed.
-    #[inline]
-    pub fn mul_mat_sym(self, m: &Matrix2<f64>) -> Sym2 {
-        Sym2 {
-            a: self.a * m.m11 + self.b * m.m21,
-            b: self.a * m.m12 + self.b * m.m22,
-            c: self.b * m.m12 + self.c * m.m22,
-        }
-    }
-
     /// `M S Mᵀ` for a general `M`; symmetric by construction.
     #[inline]
     pub fn congruence(self, m: &Matrix2<f64>) -> Sym2 {
@@ -154,13 +132,6 @@ mod tests {
         let m = Matrix2::new(0.3, -2.0, 1.5, 0.7);
         let c = s.congruence(&m).to_matrix();
         assert!((c - m * s.to_matrix() * m.transpose()).abs().max() < 1e-14);
-        let t = Sym2 {
-            a: 0.3,
-            b: -2.0,
-            c: 0.7,
-        };
-        let p = s.mul_sym(t);
-        assert!((p - s.to_matrix() * t.to_matrix()).abs().max() < 1e-15);
     }
 
     #[test]
