@@ -19,7 +19,7 @@ pub struct Cli {
     /// First seed (default: the scenario's).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Output directory for CSVs and SVG plots (default: out/<scenario name>).
+    /// Output directory for CSVs and SVG plots (default: `out/<scenario name>`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print a machine-readable JSON summary on stdout instead of the table.
