@@ -165,6 +165,7 @@ impl Solver {
     /// assert_eq!(report.iterations, 1); // linear: one exact step
     /// assert!(report.final_cost < report.initial_cost);
     /// ```
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn solve(
         &self,
         problem: &ChainProblem<'_>,

@@ -48,6 +48,8 @@ impl Grid {
 
     /// `along_m` clamped onto `[first, last]`.
     pub fn clamp(&self, along_m: f64) -> f64 {
-        along_m.clamp(self.first_m, self.last_m)
+        // Not `f64::clamp`, which asserts `min <= max` (true here by construction, but not
+        // provable by the compiler): the per-frame paths must be panic-free.
+        along_m.max(self.first_m).min(self.last_m)
     }
 }

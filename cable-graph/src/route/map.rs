@@ -196,6 +196,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// Breaks the current run (tracking was lost): the next observation starts a new run. A
     /// run that had not reached `N_obs` is dropped. Nothing is re-solved: accepted
     /// observations were solved for as they came.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn end_run(&mut self) {
         self.run = None;
     }
@@ -206,6 +207,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// # Errors
     /// [`RouteError::Solver`] if the solver layer refuses the problem, which a validated map
     /// does not produce; the estimate is then unchanged.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn solve(&mut self) -> Result<SolveReport, RouteError> {
         let n = self.grid.n;
         let grid = self.grid;
@@ -284,6 +286,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// the node estimates between the two nodes around it (by their prior `x_c`, which the
     /// along-track shape sigma keeps them at). `None` outside the route or for NaN. O(1).
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn lateral_m(&self, along_m: f64) -> Option<f64> {
         if !(along_m >= self.grid.first_m && along_m <= self.grid.last_m) {
             return None;
@@ -304,6 +307,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// observations or for NaN. O(1) (see [`nearest`](super) in the module docs for the one
     /// case where `d` is overestimated by less than half a spacing).
     #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn sigma_m(&self, along_m: f64) -> f64 {
         match nearest::distance_m(self.nodes_slice(), &self.grid, along_m) {
             Some(d) => self.envelope.sigma_m(d),
