@@ -22,9 +22,13 @@ fn route_map_entry_points_link_without_panics() {
     let envelope =
         Envelope::<256>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.5).unwrap();
     let mut buffers = Box::new(RouteBuffers::<40, 32>::new());
-    let mut map =
-        RouteMap::try_new(RouteMapConfig::paper_trial(), envelope, &prior, buffers.storage())
-            .unwrap();
+    let mut map = RouteMap::try_new(
+        RouteMapConfig::paper_trial(),
+        envelope,
+        &prior,
+        buffers.storage(),
+    )
+    .unwrap();
     for i in 0..4 {
         let seen = CablePoint::new(black_box(20.0 + 0.9 * i as f64), black_box(0.0));
         map.add_observation(seen, i as f64).unwrap();
