@@ -220,6 +220,16 @@ impl DetectorConfig {
         if bearing_rad <= -core::f32::consts::FRAC_PI_2 {
             bearing_rad += core::f32::consts::PI;
         }
+        // A camera whose footprint or mount offset is near f32::MAX overflows the sums (found
+        // by fuzzing); an observation only ever holds finite values, so that is no line.
+        let finite = mean.forward_m.is_finite()
+            && mean.starboard_m.is_finite()
+            && bearing_rad.is_finite()
+            && quality.rms_residual_m.is_finite()
+            && quality.eigen_ratio.is_finite();
+        if !finite {
+            return Detection::NotALine(quality);
+        }
         Detection::Line(BodyObservation {
             position: mean,
             bearing_rad,

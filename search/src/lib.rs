@@ -16,7 +16,7 @@ pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};
 pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
-    Command, FrameResult, Mode, RouteCorridor, StepInput, StepReport, Tracker, TrackerConfig,
-    TrackerError,
+    Command, FrameResult, MAX_RANGE_M, Mode, RouteCorridor, StepInput, StepReport, Tracker,
+    TrackerConfig, TrackerError,
 };
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

@@ -42,6 +42,11 @@ pub struct Tracker<'a, const N: usize, const E: usize> {
     misses: u32,
 }
 
+/// The largest distance from the cable frame's origin, along or across, that a step accepts,
+/// metres: a hundred thousand kilometres, beyond any route, and far below where the
+/// guidance's squared distances overflow.
+pub const MAX_RANGE_M: f64 = 1e8;
+
 impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// A tracker for a survey of `interval` (along `x_c`, within the prior's nodes) in
     /// `direction`, over the route map built from `prior` (cable-frame nodes of `frame`,
@@ -119,9 +124,11 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// panics.
     ///
     /// # Errors
-    /// [`TrackerError::NonFinite`] for a non-finite time (or a pose or observation that
-    /// overflows in the cable frame), [`TrackerError::TimeReversed`] for a time before the
-    /// previous step's. The tracker is unchanged on error; finite input never errors.
+    /// [`TrackerError::NonFinite`] for a non-finite time, a pose farther than
+    /// [`MAX_RANGE_M`] from the cable frame's origin (where squared distances in the guidance
+    /// would overflow; found by fuzzing at 1e130 m), or an observation that overflows in the
+    /// cable frame; [`TrackerError::TimeReversed`] for a time before the previous step's. The
+    /// tracker is unchanged on error; finite input within range never errors.
     pub fn step(&mut self, input: &StepInput<N>) -> Result<StepReport, TrackerError> {
         if !input.time_s.is_finite() {
             return Err(TrackerError::NonFinite);
@@ -130,7 +137,9 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             return Err(TrackerError::TimeReversed);
         }
         let vehicle = self.frame.pose_to_cable(&input.pose);
-        if !(vehicle.position.is_finite() && vehicle.heading_rad.is_finite()) {
+        let in_range = vehicle.position.along_m.abs() <= MAX_RANGE_M
+            && vehicle.position.normal_m.abs() <= MAX_RANGE_M;
+        if !(in_range && vehicle.heading_rad.is_finite()) {
             return Err(TrackerError::NonFinite);
         }
         let seen = self.observe(input)?;

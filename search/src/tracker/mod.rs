@@ -86,5 +86,5 @@ mod types;
 pub use config::TrackerConfig;
 pub use corridor::RouteCorridor;
 pub use error::TrackerError;
-pub use machine::Tracker;
+pub use machine::{MAX_RANGE_M, Tracker};
 pub use types::{Command, FrameResult, Mode, StepInput, StepReport};
