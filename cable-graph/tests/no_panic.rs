@@ -15,6 +15,7 @@ use catenary::{CableParams, Envelope, SigmaLimits};
 use std::hint::black_box;
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn route_map_entry_points_link_without_panics() {
     let prior: Vec<CablePoint> = (0..40)
         .map(|i| CablePoint::new(1.2 * i as f64, 7.5))

@@ -8,6 +8,7 @@ use nalgebra::Point2;
 use search::{MAX_RANGE_M, StepInput, Tracker, TrackerConfig, TrackerError};
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn poses_beyond_the_range_are_refused_and_change_nothing() {
     let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
     let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();
