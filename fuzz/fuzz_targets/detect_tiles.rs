@@ -157,7 +157,13 @@ fn run<const N: usize>(input: &Input) {
     assert!(quality.rms_residual_m.is_finite() && quality.eigen_ratio.is_finite());
     // The mean of tile centres lies inside the footprint around the mount.
     let mount = camera.mount_offset();
-    let slack = 1e-4 * (1.0 + camera.width_m() + camera.height_m());
+    // f32 rounding of a sum of `count` centres about a mount offset far from the body origin
+    // grows with the count and the offset's magnitude (found by this target: 36 tiles, a
+    // 92 m mount, a tiny footprint).
+    let scale =
+        mount.forward_m.abs() + mount.starboard_m.abs() + camera.width_m() + camera.height_m();
+    let slack = 1e-4 * (1.0 + camera.width_m() + camera.height_m())
+        + 4.0 * count as f32 * f32::EPSILON * scale;
     assert!((position.forward_m - mount.forward_m).abs() <= 0.5 * camera.height_m() + slack);
     assert!((position.starboard_m - mount.starboard_m).abs() <= 0.5 * camera.width_m() + slack);
     assert!(quality.rms_residual_m >= 0.0 && quality.rms_residual_m <= config.max_rms_residual_m());
