@@ -324,13 +324,16 @@ fn waypoint(cable: &CableObservation, look_ahead_m: f64) {
             let p = cable.position();
             let distance = (wp.along_m - p.along_m).hypot(wp.normal_m - p.normal_m);
             let scale = look_ahead_m + p.along_m.abs() + p.normal_m.abs();
+            // Relative tolerance, plus an absolute one for subnormal look-aheads, where every
+            // product rounds to a multiple of the smallest subnormal (found by this target).
+            let tolerance = 1e-9 * scale + f64::MIN_POSITIVE;
             assert!(
-                (distance - look_ahead_m).abs() <= 1e-9 * scale,
+                (distance - look_ahead_m).abs() <= tolerance,
                 "waypoint {wp:?} of {cable:?}"
             );
             // It lies ahead along the survey direction (or level with it, at right angles).
             let ahead = (wp.along_m - p.along_m) * cable.direction().sign();
-            assert!(ahead >= -1e-9 * scale);
+            assert!(ahead >= -tolerance);
         }
         Err(Error::NonFinite) => {
             // Either the distance is not finite, or it is so large that the waypoint overflows.
