@@ -138,12 +138,13 @@ impl CableFrame {
             return Err(Error::TooFewPoints);
         };
         for (i, node) in nodes.iter_mut().enumerate() {
-            // The last node is placed exactly on the interval's end, not at a product that
-            // may round past it.
+            // The last node is exactly the interval's end; the others are capped by it, since
+            // `start + i spacing` can round past the end for a large start and a short
+            // interval (found by fuzzing).
             let along = if i + 1 == n {
                 interval.end_m()
             } else {
-                interval.start_m() + i as f64 * spacing
+                (interval.start_m() + i as f64 * spacing).min(interval.end_m())
             };
             while along > b.along_m {
                 match points.next() {
