@@ -1,12 +1,13 @@
 //! A tracker step allocates nothing, in every mode and with re-solves, with a counting global
 //! allocator (per thread) and a positive control.
 
-use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
-use cable_graph::RouteBuffers;
+mod common;
+
+use cable_frame::Pose2;
 use cable_graph_alloc_counter::{Counting, allocations_during};
-use detect_tiles::{Camera, SurveyDirection, TileGrid};
-use nalgebra::Point2;
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+use common::paper_tracker::{PaperBuffers, paper_tracker};
+use detect_tiles::TileGrid;
+use search::{FrameResult, Mode, StepInput};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -22,21 +23,8 @@ fn positive_control_counts_allocations() {
 #[test]
 #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn steps_never_allocate() {
-    let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
-    let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();
-    let prior: Vec<CablePoint> = (0..100)
-        .map(|i| CablePoint::new(1.2 * i as f64, 7.5))
-        .collect();
-    let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
-    let mut tracker = Tracker::<3, 2048>::try_new(
-        TrackerConfig::paper_trial(camera),
-        frame,
-        SurveyInterval::try_new(0.0, 118.8).unwrap(),
-        SurveyDirection::Increasing,
-        &prior,
-        buffers.storage(),
-    )
-    .unwrap();
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
     let line = TileGrid::<3>::from_tiles(&[(0, 1), (1, 1), (2, 1)]).unwrap();
     // Search, four detections (an accepted run, re-solves), follow, search again, return,
     // the end of the survey, Done, follow-up.

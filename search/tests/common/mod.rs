@@ -4,6 +4,8 @@
 
 #![allow(dead_code)]
 
+pub mod paper_tracker;
+
 use cable_frame::{CablePoint, CablePose, wrap_angle_rad};
 
 #[derive(Clone, Copy, Debug)]
