@@ -395,6 +395,52 @@ impl ZigZag {
         vehicle: CablePoint,
         direction: SurveyDirection,
     ) -> Result<Leg, Error> {
+        let config = self.config;
+        self.plan_next(corridor, vehicle, direction, |sigma| config.beta_rad(sigma))
+    }
+
+    /// Plans the next leg like [`Self::next_leg`], but at the fixed zig angle `beta_rad`
+    /// instead of `beta(sigma)`: the sides, the ends and the state are those of any other
+    /// leg. The tracker's acquisition sweep uses it to cross the envelope steeply at the
+    /// start of a survey.
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use detect_tiles::SurveyDirection;
+    /// use search::{UniformCorridor, ZigZag, ZigZagConfig};
+    /// let corridor = UniformCorridor::try_new(0.0, 120.0, 0.0, 14.0)?;
+    /// let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
+    /// let steep = 80f64.to_radians();
+    /// let leg = zz.next_leg_at_angle(&corridor, CablePoint::new(0.0, 0.0), SurveyDirection::Increasing, steep)?;
+    /// // To the 14 m edge at 80 degrees: 14 / tan(80 deg) = 2.47 m along x_c.
+    /// assert!((leg.end.along_m - 14.0 / steep.tan()).abs() < 1e-6);
+    /// assert!(zz.next_leg_at_angle(&corridor, leg.end, SurveyDirection::Increasing, 1.6).is_err());
+    /// # Ok::<(), search::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Those of [`Self::next_leg`], and [`Error::InvalidAngle`] unless `beta_rad` lies in
+    /// `(0, pi/2)`.
+    pub fn next_leg_at_angle(
+        &mut self,
+        corridor: &impl Corridor,
+        vehicle: CablePoint,
+        direction: SurveyDirection,
+        beta_rad: f64,
+    ) -> Result<Leg, Error> {
+        if !(beta_rad > 0.0 && beta_rad < FRAC_PI_2) {
+            return Err(Error::InvalidAngle);
+        }
+        self.plan_next(corridor, vehicle, direction, |_| beta_rad)
+    }
+
+    fn plan_next(
+        &mut self,
+        corridor: &impl Corridor,
+        vehicle: CablePoint,
+        direction: SurveyDirection,
+        beta_of_sigma: impl Fn(f64) -> f64,
+    ) -> Result<Leg, Error> {
         if !vehicle.is_finite() {
             return Err(Error::NonFinite);
         }
@@ -423,7 +469,7 @@ impl ZigZag {
         } else {
             away_from_offset
         };
-        let beta = self.config.beta_rad(sigma);
+        let beta = beta_of_sigma(sigma);
         let plan = |side: Side| -> Result<Leg, Error> {
             let slope = side.sign() * libm::tan(beta);
             let ray = Ray {

@@ -81,3 +81,31 @@ fn guidance_settings_are_checked_by_the_guidance() {
     assert!(config().with_return_threshold_m(5.0).is_ok());
     assert!(config().with_los(3.0, 0.05).is_ok());
 }
+
+#[test]
+fn acquisition_angle_must_lie_in_the_open_quarter_turn() {
+    for bad in [
+        0.0,
+        -0.5,
+        core::f64::consts::FRAC_PI_2,
+        2.0,
+        f64::NAN,
+        f64::INFINITY,
+    ] {
+        assert_eq!(
+            config().with_acquisition(Some(bad), 2),
+            Err(TrackerError::Guidance(Error::InvalidAngle)),
+            "{bad}"
+        );
+    }
+    assert_eq!(
+        config().with_acquisition(None, 0).map(|c| c.acquisition()),
+        Ok((None, 0))
+    );
+    assert_eq!(
+        config()
+            .with_acquisition(Some(1.0), 3)
+            .map(|c| c.acquisition()),
+        Ok((Some(1.0), 3))
+    );
+}

@@ -530,3 +530,83 @@ fn legs_are_translation_invariant_at_100_km() {
         assert!((a.normal_m - b.normal_m).abs() < 1e-6);
     }
 }
+
+#[test]
+fn fixed_angle_legs_match_the_closed_form_and_share_the_sides() {
+    // sigma = 14 m: a steep leg from the centre advances sigma / tan(beta); the next one,
+    // planned by `next_leg`, takes the other side at beta(sigma).
+    let sigma = 14.0;
+    let corridor = UniformCorridor::try_new(0.0, 1000.0, 0.0, sigma).unwrap();
+    let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
+    let steep = deg(85.0);
+    let inc = SurveyDirection::Increasing;
+    let first = zz
+        .next_leg_at_angle(&corridor, CablePoint::new(0.0, 0.0), inc, steep)
+        .unwrap();
+    assert_eq!(first.side, Side::Positive);
+    assert!((first.beta_rad - steep).abs() < 1e-15);
+    assert!((first.heading_rad() - steep).abs() < 1e-12);
+    assert!((first.end.along_m - sigma / steep.tan()).abs() < 1e-6);
+    assert!(first.end.normal_m <= sigma && first.end.normal_m > sigma - 1e-6);
+    let across = zz
+        .next_leg_at_angle(&corridor, first.end, inc, steep)
+        .unwrap();
+    assert_eq!(across.side, Side::Negative);
+    assert!((across.end.along_m - first.end.along_m - 2.0 * sigma / steep.tan()).abs() < 1e-6);
+    let normal = zz.next_leg(&corridor, across.end, inc).unwrap();
+    assert_eq!(normal.side, Side::Positive);
+    let beta = ZigZagConfig::paper_trial().beta_rad(sigma);
+    assert!((normal.heading_rad() - beta).abs() < 1e-12);
+}
+
+#[test]
+fn fixed_angles_outside_the_open_quarter_turn_are_refused_and_change_nothing() {
+    let corridor = UniformCorridor::try_new(0.0, 100.0, 0.0, 5.0).unwrap();
+    let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
+    let inc = SurveyDirection::Increasing;
+    zz.next_leg(&corridor, CablePoint::new(0.0, 0.0), inc)
+        .unwrap();
+    let before = zz;
+    for bad in [
+        0.0,
+        -0.1,
+        core::f64::consts::FRAC_PI_2,
+        2.0,
+        f64::NAN,
+        f64::INFINITY,
+    ] {
+        assert_eq!(
+            zz.next_leg_at_angle(&corridor, CablePoint::new(10.0, 0.0), inc, bad),
+            Err(Error::InvalidAngle),
+            "beta {bad}"
+        );
+        assert_eq!(zz, before);
+    }
+}
+
+proptest! {
+    /// On random curved corridors, a fixed-angle leg ends inside the envelope, advances in
+    /// the survey direction, and leaves at exactly the given angle where sigma is constant.
+    #[test]
+    fn fixed_angle_legs_end_inside(
+        (nodes, sigma) in corridor_data(),
+        frac in -1.0f64..1.0,
+        beta_deg in 1.0f64..89.9,
+        up in any::<bool>(),
+    ) {
+        let corridor = SampledCorridor::try_new(&nodes, &sigma).unwrap();
+        let (first, last) = corridor.along_range();
+        let direction = if up { SurveyDirection::Increasing } else { SurveyDirection::Decreasing };
+        let x0 = if up { first + 0.25 * (last - first) } else { last - 0.25 * (last - first) };
+        let centre = corridor.centre_m(x0).unwrap();
+        let half = corridor.half_width_m(x0);
+        let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
+        let leg = zz
+            .next_leg_at_angle(&corridor, CablePoint::new(x0, centre + frac * half), direction, deg(beta_deg))
+            .unwrap();
+        let end_centre = corridor.centre_m(leg.end.along_m).unwrap();
+        prop_assert!((leg.end.normal_m - end_centre).abs() <= corridor.half_width_m(leg.end.along_m));
+        prop_assert!(direction.sign() * (leg.end.along_m - leg.start.along_m) > 0.0);
+        prop_assert_eq!(leg.beta_rad, deg(beta_deg));
+    }
+}

@@ -27,6 +27,8 @@ pub struct TrackerConfig {
     route_bearing_sigma_rad: f64,
     local_search_m: f64,
     follow_miss_frames: u32,
+    acquisition_beta_rad: Option<f64>,
+    acquisition_legs: u32,
 }
 
 impl TrackerConfig {
@@ -34,6 +36,11 @@ impl TrackerConfig {
     /// half footprint lengths, so that a vehicle a footprint off the segment turns back at
     /// about 35 degrees.
     pub const PAPER_LOS_LOOKAHEAD_M: f64 = 3.0;
+
+    /// Default ILOS integral gain `kappa`, m/s: the integral action that cancels the
+    /// cross-track offset a cross current holds against plain LOS (module docs of the
+    /// tracker, change 5).
+    pub const DEFAULT_ILOS_GAIN_MPS: f64 = 0.2;
 
     /// Default standard deviation of the cable's direction about the estimated route's
     /// tangent, rad (15 degrees): the prior of the bearing fusion (module
@@ -48,11 +55,20 @@ impl TrackerConfig {
     /// is given up even before its segment is used up.
     pub const DEFAULT_FOLLOW_MISS_FRAMES: u32 = 20;
 
+    /// Default zig angle of the acquisition sweep, rad (85 degrees: nearly across the
+    /// route; module docs of the tracker, change 6).
+    pub const DEFAULT_ACQUISITION_BETA_RAD: f64 = 85.0 * core::f64::consts::PI / 180.0;
+
+    /// Default number of acquisition legs: one sweep to an edge and one across the whole
+    /// envelope to the other.
+    pub const DEFAULT_ACQUISITION_LEGS: u32 = 2;
+
     /// The paper's field trial: `L_wp = 12 m`, zig-zag 30 to 50 degrees, return threshold
-    /// 10 m, LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`] with no integral action (the paper
-    /// used plain LOS), [`RouteMapConfig::paper_trial`], the trial cable, a 0.1 m envelope
+    /// 10 m, LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`], [`RouteMapConfig::paper_trial`], the trial cable, a 0.1 m envelope
     /// step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
-    /// 3 x 3 tiles (use [`Self::with_detector`] for other grids).
+    /// 3 x 3 tiles (use [`Self::with_detector`] for other grids); with this crate's
+    /// improvements on the paper (module docs of the tracker), which
+    /// [`Self::paper_method`] turns off.
     ///
     /// ```
     /// use detect_tiles::Camera;
@@ -70,7 +86,7 @@ impl TrackerConfig {
             zigzag: ZigZagConfig::paper_trial(),
             ret: ReturnConfig::paper_trial(),
             los_lookahead_m: Self::PAPER_LOS_LOOKAHEAD_M,
-            ilos_gain_mps: 0.0,
+            ilos_gain_mps: Self::DEFAULT_ILOS_GAIN_MPS,
             route: RouteMapConfig::paper_trial(),
             cable: CableParams::PAPER_TRIAL,
             envelope_step_m: 0.1,
@@ -79,11 +95,15 @@ impl TrackerConfig {
             route_bearing_sigma_rad: Self::DEFAULT_ROUTE_BEARING_SIGMA_RAD,
             local_search_m: Self::DEFAULT_LOCAL_SEARCH_M,
             follow_miss_frames: Self::DEFAULT_FOLLOW_MISS_FRAMES,
+            acquisition_beta_rad: Some(Self::DEFAULT_ACQUISITION_BETA_RAD),
+            acquisition_legs: Self::DEFAULT_ACQUISITION_LEGS,
         }
     }
 
     /// The paper's method exactly: [`Self::paper_trial`] without this crate's improvements
-    /// (the observed bearing alone, the search always about the route map's corridor).
+    /// (the observed bearing alone, the search always about the route map's corridor, the
+    /// paper's zig-zag from the start, follows given up only at the look-ahead's end, and
+    /// plain LOS).
     ///
     /// ```
     /// use detect_tiles::Camera;
@@ -92,6 +112,7 @@ impl TrackerConfig {
     /// let config = TrackerConfig::paper_method(camera);
     /// assert!(config.route_bearing_sigma_rad().is_infinite());
     /// assert_eq!(config.local_search_m(), 0.0);
+    /// assert_eq!((config.acquisition().0, config.ilos_gain_mps()), (None, 0.0));
     /// # Ok::<(), detect_tiles::Error>(())
     /// ```
     #[must_use]
@@ -100,6 +121,8 @@ impl TrackerConfig {
             route_bearing_sigma_rad: f64::INFINITY,
             local_search_m: 0.0,
             follow_miss_frames: u32::MAX,
+            acquisition_beta_rad: None,
+            ilos_gain_mps: 0.0,
             ..Self::paper_trial(camera)
         }
     }
@@ -183,6 +206,43 @@ impl TrackerConfig {
     #[must_use]
     pub fn follow_miss_frames(&self) -> u32 {
         self.follow_miss_frames
+    }
+
+    /// The same with another acquisition sweep: the first `legs` zig-zag legs of a survey
+    /// that starts with no accepted observation are flown at the fixed angle `beta_rad`
+    /// instead of `beta(sigma)`; `None` (or `legs = 0`) flies the paper's zig-zag from the
+    /// start.
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerConfig;
+    /// let camera = Camera::try_new(1.0, 0.8, 2.0)?;
+    /// let config = TrackerConfig::paper_trial(camera).with_acquisition(Some(1.2), 3)?;
+    /// assert_eq!(config.acquisition(), (Some(1.2), 3));
+    /// assert!(TrackerConfig::paper_trial(camera).with_acquisition(Some(1.6), 2).is_err());
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`TrackerError::Guidance`] with [`crate::Error::InvalidAngle`] unless `beta_rad`
+    /// lies in `(0, pi/2)`.
+    pub fn with_acquisition(self, beta_rad: Option<f64>, legs: u32) -> Result<Self, TrackerError> {
+        if let Some(b) = beta_rad
+            && !(b > 0.0 && b < core::f64::consts::FRAC_PI_2)
+        {
+            return Err(TrackerError::Guidance(crate::Error::InvalidAngle));
+        }
+        Ok(Self {
+            acquisition_beta_rad: beta_rad,
+            acquisition_legs: legs,
+            ..self
+        })
+    }
+
+    /// The acquisition sweep: its zig angle (rad, `None` when off) and number of legs.
+    #[must_use]
+    pub fn acquisition(&self) -> (Option<f64>, u32) {
+        (self.acquisition_beta_rad, self.acquisition_legs)
     }
 
     /// The standard deviation of the cable's direction about the route's tangent, rad.

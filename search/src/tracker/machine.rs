@@ -40,6 +40,10 @@ pub struct Tracker<'a, const N: usize, const E: usize> {
     anchor: Option<CablePoint>,
     /// Classified frames without a line since the last line (while following).
     misses: u32,
+    /// Acquisition legs still to complete in this survey (change 6 of the module docs).
+    acquisition_left: u32,
+    /// Whether the current segment is an acquisition leg (it counts once completed).
+    acquisition_leg: bool,
 }
 
 /// The largest distance from the cable frame's origin, along or across, that a step accepts,
@@ -115,6 +119,8 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             last_time_s: f64::NEG_INFINITY,
             anchor: None,
             misses: 0,
+            acquisition_left: config.acquisition().1,
+            acquisition_leg: false,
         })
     }
 
@@ -181,6 +187,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             if let Ok(segment) = PathSegment::try_new(observation.position(), waypoint) {
                 self.enter(Mode::Follow);
                 self.segment = Some(segment);
+                self.acquisition_leg = false;
                 // Only an observation that continues a run (a second one within d_obs)
                 // anchors the local search: isolated false positives, frequent at a fast
                 // classifier rate, would otherwise pin the search to where no cable is.
@@ -211,6 +218,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             }
             self.enter(Mode::Return);
             self.segment = None;
+            self.acquisition_leg = false;
             // Far beyond where the cable can be: the last observation was not the cable.
             self.anchor = None;
             report.command = Command {
@@ -267,6 +275,12 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         self.ret.reset();
         self.ilos.reset();
         self.anchor = None;
+        self.acquisition_left = if self.route.accepted_count() == 0 {
+            self.config.acquisition().1
+        } else {
+            0
+        };
+        self.acquisition_leg = false;
         Ok(())
     }
 
@@ -356,6 +370,10 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         let (segment, out) = match current {
             Some(active) => active,
             None => {
+                if self.acquisition_leg {
+                    // Completed, not interrupted by a detection or a return: it counts.
+                    self.acquisition_left = self.acquisition_left.saturating_sub(1);
+                }
                 let planned = self.plan_leg(position);
                 self.segment = planned;
                 let steered = planned.and_then(|segment| {
@@ -377,6 +395,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     }
 
     fn plan_leg(&mut self, position: CablePoint) -> Option<PathSegment> {
+        self.acquisition_leg = false;
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
         let (first, last) = corridor.along_range();
@@ -398,6 +417,19 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         }
         // Past the trusted distance: the tentative centre is dropped for good.
         self.anchor = None;
+        // Acquisition: nothing seen yet, so the cable the vehicle passes before finding it
+        // is lost to this pass; the first legs cross the envelope steeply.
+        if let (Some(beta), true) = (
+            self.config.acquisition().0,
+            self.acquisition_left > 0 && self.route.accepted_count() == 0,
+        ) && let Ok(leg) = self
+            .zigzag
+            .next_leg_at_angle(&corridor, from, self.direction, beta)
+            && let Ok(segment) = PathSegment::try_new(position, leg.end)
+        {
+            self.acquisition_leg = true;
+            return Some(segment);
+        }
         if let Ok(leg) = self.zigzag.next_leg(&corridor, from, self.direction)
             && let Ok(segment) = PathSegment::try_new(position, leg.end)
         {

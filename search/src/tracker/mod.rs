@@ -39,6 +39,7 @@
 //! Each change is physically motivated; the figures are initial-survey inspection on
 //! `sim-2fp-25fn` (2 % FP / 25 % FN per tile, one pass) and combined inspection on the
 //! field trial (`field-trial`, CPU rate), from the paper's rules (51.5 % and 45.3 %).
+//! Changes 1 to 4 together gave 79.8 % and 72.4 %; all six give 91.6 % and 79.8 %.
 //!
 //! 1. **Zig-zag at once** (above): the survey used to start with a straight `L_wp` leg
 //!    along the prior, because the vehicle's estimate lay a few centimetres before the
@@ -66,6 +67,24 @@
 //!    looked at the followed line and saw nothing, which stops false positives (three per
 //!    12 m at that rate) from holding the vehicle on a parallel track indefinitely
 //!    (field-trial-gpu initial 23 % without, 50 % with, before the anchor rule of 3).
+//! 5. **Integral LOS** (`kappa` = [`TrackerConfig::DEFAULT_ILOS_GAIN_MPS`], 0.2 m/s, with
+//!    `Delta = 3 m`): plain LOS holds a cross current at a steady offset of
+//!    `Delta V_c / sqrt(U^2 - V_c^2)`, 0.45 to 0.75 m in the trial's 0.03 +/- 0.02 m/s at
+//!    0.2 m/s; with half the footprint 1.15 m wide, the followed cable sat near the
+//!    footprint's edge and was lost at the next false negatives. The integral state
+//!    cancels the offset ([`Ilos`](crate::Ilos)); it restarts at every change of mode.
+//!    With change 6: 86.2 % / 73.7 % without, 91.6 % / 79.8 % with.
+//! 6. **Acquisition sweep** ([`TrackerConfig::with_acquisition`], 85 degrees, 2 legs):
+//!    a survey that starts with no accepted observation flies its first legs nearly
+//!    across the route, one to an edge and one across the whole envelope, and only then
+//!    the paper's zig-zag. In one pass the cable the vehicle passes before it first finds
+//!    it is lost; at `beta_max = 50 deg` the first crossing of the 7.5 m offset comes
+//!    6 to 30 m along, at 85 degrees within about 3 m. A leg counts only when completed: one
+//!    cut short by a detection that did not become a run is flown again. With change 5:
+//!    87.3 % / 72.3 % without, 91.6 % / 79.8 % with; on more seeds (100 from 1001, and
+//!    100 from 2001) sim-2fp-25fn gives 91.9 % and 90.8 %. It costs distance: the
+//!    one-pass distance efficiency falls from 91 % to 78 % and the survey efficiency is
+//!    72 % (80.5 % without).
 //!
 //! # Failure behaviour
 //!
