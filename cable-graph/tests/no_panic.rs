@@ -1,8 +1,7 @@
-//! Calls every entry point that carries `#[no_panic]` (the solver, `RouteMap::solve`,
-//! `end_run`, `lateral_m`, `sigma_m`), so that a release build with the `no-panic` feature
-//! links them and fails if the compiler cannot prove one panic-free. `add_observation` and
-//! `start_follow_up` are called too but not yet proven: the proof fails for them, and the
-//! cause is still to be found.
+//! Calls every entry point that carries `#[no_panic]` (the solver, and `RouteMap`'s
+//! `add_observation`, `end_run`, `solve`, `lateral_m`, `sigma_m` and `start_follow_up`), so
+//! that a release build with the `no-panic` feature links them and fails if the compiler cannot
+//! prove one panic-free.
 //!
 //! ```text
 //! CARGO_PROFILE_RELEASE_LTO=fat CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 \

@@ -163,6 +163,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// [`RouteError::NonFiniteObservation`], [`RouteError::ObservationOffRoute`] (beyond the
     /// route ends by more than one spacing), [`RouteError::TimeReversed`],
     /// [`RouteError::CapacityExhausted`]. On error the map is exactly as it was.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn add_observation(
         &mut self,
         observation: CablePoint,
@@ -208,6 +209,10 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// [`RouteError::Solver`] if the solver layer refuses the problem, which a validated map
     /// does not produce; the estimate is then unchanged.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+    // Inlined into `add_observation` and `start_follow_up` for their proofs: out of line,
+    // `solve` ends up free of panic paths but LLVM does not mark it `nounwind` (the inference
+    // runs before the optimisations that remove them), so a call to it counts as unwinding.
+    #[cfg_attr(feature = "no-panic", inline(always))]
     pub fn solve(&mut self) -> Result<SolveReport, RouteError> {
         let n = self.grid.n;
         let grid = self.grid;
@@ -351,6 +356,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     ///
     /// # Errors
     /// [`RouteError::Solver`] if the marginals cannot be recomputed (not expected).
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn start_follow_up(&mut self) -> Result<(), RouteError> {
         let n = self.grid.n;
         for (slot, x) in self
@@ -541,10 +547,13 @@ impl<'a, const E: usize> RouteMap<'a, E> {
 
     /// Removes the observation at `position` of the (extended) run's slots.
     fn remove_slot(&mut self, run: &Run, position: usize) {
+        // `rotate_left(1)` asserts `1 <= len`. The tail is never empty here (`position` is
+        // inside the run), but the compiler cannot see that, so the check says it.
         if let Some(tail) = self
             .storage
             .observations
             .get_mut(run.start + position..run.start + run.len)
+            && !tail.is_empty()
         {
             tail.rotate_left(1);
         }
@@ -610,7 +619,11 @@ fn insert_sorted(run_slots: &mut [ObservationSlot], slot: ObservationSlot) -> us
         .take(len)
         .position(|o| o.point.along_m > slot.point.along_m)
         .unwrap_or(len);
-    if let Some(tail) = run_slots.get_mut(position..) {
+    // `rotate_right(1)` asserts `1 <= len`: the tail holds at least the new slot unless
+    // `run_slots` is empty, which the compiler cannot rule out.
+    if let Some(tail) = run_slots.get_mut(position..)
+        && !tail.is_empty()
+    {
         tail.rotate_right(1);
     }
     position
