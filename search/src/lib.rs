@@ -2,6 +2,7 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
+mod clamp;
 mod corridor;
 mod error;
 pub mod lawnmower;

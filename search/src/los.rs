@@ -88,6 +88,7 @@
 
 use cable_frame::{CablePoint, wrap_angle_rad};
 
+use crate::clamp::clamp_f64;
 use crate::error::Error;
 
 /// Shortest segment accepted, m: below it the path direction is numerically meaningless.
@@ -443,7 +444,7 @@ impl Ilos {
         if kappa > 0.0 {
             let rate = delta * e / (delta * delta + offset * offset);
             let limit_s = self.config.max_integral_offset_m() / kappa;
-            let next = (self.integral_s + dt_s * rate).clamp(-limit_s, limit_s);
+            let next = clamp_f64(self.integral_s + dt_s * rate, -limit_s, limit_s);
             // A non-finite result can only come from overflow of absurd inputs; keep the
             // old state rather than poison it.
             if next.is_finite() {

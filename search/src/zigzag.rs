@@ -81,6 +81,7 @@ use catenary::SigmaLimits;
 use core::f64::consts::FRAC_PI_2;
 use detect_tiles::SurveyDirection;
 
+use crate::clamp::clamp_f64;
 use crate::corridor::{Corridor, checked_range, sample};
 use crate::error::Error;
 use crate::los::PathSegment;
@@ -571,7 +572,7 @@ fn bisect(
 /// Moves `point` laterally to the nearest point of the envelope at its `x_c`.
 fn clamp_inside(corridor: &impl Corridor, point: CablePoint) -> Result<CablePoint, Error> {
     let (centre, sigma) = sample(corridor, point.along_m)?;
-    let lateral = (point.normal_m - centre).clamp(-sigma, sigma);
+    let lateral = clamp_f64(point.normal_m - centre, -sigma, sigma);
     let mut y = centre + lateral;
     // `centre + lateral` may round a hair outside; pull it in by an ulp-scale margin.
     if libm::fabs(y - centre) > sigma {

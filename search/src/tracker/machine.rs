@@ -13,6 +13,7 @@ use super::corridor::RouteCorridor;
 use super::error::TrackerError;
 use super::local::LocalCorridor;
 use super::types::{Command, Mode, StepInput, StepReport};
+use crate::clamp::clamp_f64;
 use crate::{Corridor, Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
 
 /// Relative tolerance when checking that the survey interval lies within the route.
@@ -135,6 +136,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// would overflow; found by fuzzing at 1e130 m), or an observation that overflows in the
     /// cable frame; [`TrackerError::TimeReversed`] for a time before the previous step's. The
     /// tracker is unchanged on error; finite input within range never errors.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn step(&mut self, input: &StepInput<N>) -> Result<StepReport, TrackerError> {
         if !input.time_s.is_finite() {
             return Err(TrackerError::NonFinite);
@@ -402,7 +404,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         // A vehicle just outside the range (a survey starts at its first node, navigation
         // noise puts it a little before; a follow-up starts past the end) zig-zags at once:
         // the leg is planned from the nearest point of the range and flown from the vehicle.
-        let from = CablePoint::new(position.along_m.clamp(first, last), position.normal_m);
+        let from = CablePoint::new(clamp_f64(position.along_m, first, last), position.normal_m);
         let trust = self.config.local_search_m();
         let local = self
             .anchor
@@ -436,7 +438,11 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             return Some(segment);
         }
         let d = self.direction.sign();
-        let along = (position.along_m + d * self.config.look_ahead_m()).clamp(first, last);
+        let along = clamp_f64(
+            position.along_m + d * self.config.look_ahead_m(),
+            first,
+            last,
+        );
         let normal = corridor.centre_m(along).unwrap_or(position.normal_m);
         let target = CablePoint::new(along, normal);
         PathSegment::try_new(position, target)

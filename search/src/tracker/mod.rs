@@ -92,7 +92,9 @@
 //! its input first (non-finite or reversed time, a pose or observation that overflows) and
 //! changes nothing on error; after that nothing fails: a route map refusal (an observation
 //! beyond the route ends, full storage) is reported in [`StepReport::route_error`] and
-//! guidance goes on. A step never panics and never allocates.
+//! guidance goes on. A step never panics and never allocates: with the `no-panic` feature,
+//! `Tracker::step` carries a `#[no_panic]` proof that fails to link if the compiler finds a
+//! panic path (`tests/no_panic.rs`, release build with fat LTO).
 
 mod bearing;
 mod config;
