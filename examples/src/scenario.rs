@@ -273,6 +273,21 @@ pub struct TrackerParams {
     pub d_obs_m: f64,
     /// Consecutive filter count `N_obs`.
     pub n_obs: usize,
+    /// The tracker's rules: this crate's (the default) or the paper's alone.
+    #[serde(default)]
+    pub method: TrackerMethod,
+}
+
+/// Which rules the tracker flies by.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum TrackerMethod {
+    /// `TrackerConfig::paper_trial`: the paper's parameters with the `search` crate's
+    /// improvements (its tracker module docs).
+    #[default]
+    Improved,
+    /// `TrackerConfig::paper_method`: the paper's rules alone.
+    Paper,
 }
 
 /// Which surveys to run.

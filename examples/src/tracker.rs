@@ -15,6 +15,7 @@ use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput, RouteRow};
 use crate::camera::N;
 use crate::run::{Setup, Streams, SurveyOutcome, fly, start_vehicle};
+use crate::scenario::TrackerMethod;
 use crate::trial::direction;
 
 /// Envelope table capacity: 0.1 m steps; the trial catenary reaches `sigma_max` within
@@ -43,7 +44,11 @@ pub fn config(setup: &Setup) -> Result<TrackerConfig, String> {
         c.mbl_n,
     )
     .map_err(|e| format!("cable parameters: {e}"))?;
-    TrackerConfig::paper_trial(setup.camera.camera)
+    let start = match t.method {
+        TrackerMethod::Improved => TrackerConfig::paper_trial(setup.camera.camera),
+        TrackerMethod::Paper => TrackerConfig::paper_method(setup.camera.camera),
+    };
+    start
         .with_route(route)
         .and_then(|x| x.with_cable(cable, ENVELOPE_STEP_M))
         .and_then(|x| x.with_look_ahead_m(t.look_ahead_m))
