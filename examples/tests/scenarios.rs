@@ -115,3 +115,16 @@ fn syntax_error_is_reported_not_panicked() {
     let msg = parse_err("name = \n");
     assert!(msg.contains("parse"), "{msg}");
 }
+
+#[test]
+fn the_tracker_method_defaults_to_improved_and_names_a_bad_value() {
+    use cable_survey::scenario::TrackerMethod;
+    let s = Scenario::field_trial().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.tracker.method, TrackerMethod::Improved);
+    let paper = FIELD_TRIAL_TOML.replace("n_obs = 3", "n_obs = 3\nmethod = \"paper\"");
+    let s = Scenario::from_toml(&paper).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.tracker.method, TrackerMethod::Paper);
+    let bad = FIELD_TRIAL_TOML.replace("n_obs = 3", "n_obs = 3\nmethod = \"papper\"");
+    let msg = parse_err(&bad);
+    assert!(msg.contains("method") || msg.contains("papper"), "{msg}");
+}
