@@ -12,9 +12,22 @@
 //! What it shows: the tracker, the route map, the envelope and every crate below them link
 //! and run with no heap (there is no `#[global_allocator]`, and no `alloc` crate: linking
 //! anything that allocates fails), no `std`, and the whole state in `.data`/`.bss`. The
-//! numbers (flash, RAM, largest stack frames) are in the CI log and notes/embedded.md.
+//! numbers (flash, RAM, largest stack frames) are in the CI log and the workspace README.
+//!
+//! With the `qemu` feature the same program is linked for QEMU's `mps2-an386` board
+//! (memory/qemu-mps2-an386.x) and reports both surveys over semihosting, ending the emulation with a
+//! pass or fail exit status (src/qemu.rs):
+//!
+//! ```text
+//! cargo build --release --features qemu --target-dir target/qemu
+//! qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native \
+//!     -kernel target/qemu/thumbv7em-none-eabihf/release/embedded-tracker
+//! ```
 #![no_std]
 #![no_main]
+
+#[cfg(feature = "qemu")]
+mod qemu;
 
 use cable_frame::{BodyOffset, CableFrame, CablePoint, Pose2, SurveyInterval};
 use cable_graph::RouteBuffers;
@@ -52,6 +65,9 @@ const MAX_STEPS: u32 = 6000;
 /// no unwinding, this is the only panic path, and the tracker's code has none reachable.)
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo<'_>) -> ! {
+    #[cfg(feature = "qemu")]
+    qemu::panicked();
+    #[cfg(not(feature = "qemu"))]
     park()
 }
 
@@ -65,6 +81,7 @@ fn park() -> ! {
 #[derive(Clone, Copy, Debug, Default)]
 struct Outcome {
     steps: u32,
+    end_time_s: f64,
     accepted: usize,
     lateral_at_middle_m: f64,
     finished: bool,
@@ -79,12 +96,17 @@ fn main() -> ! {
     let Some(tracker) = setup(BUFFERS, TRACKER) else {
         park()
     };
-    let first = survey(tracker);
+    let first = survey(tracker, 0.0);
     core::hint::black_box(first);
-    if tracker.start_follow_up().is_ok() {
-        let second = survey(tracker);
-        core::hint::black_box(second);
-    }
+    // The follow-up goes on in the same time line: the tracker refuses a time that runs back.
+    let second = tracker
+        .start_follow_up()
+        .ok()
+        .map(|()| survey(tracker, first.end_time_s + DT_S));
+    core::hint::black_box(second);
+    #[cfg(feature = "qemu")]
+    qemu::report(&first, second.as_ref());
+    #[cfg(not(feature = "qemu"))]
     park()
 }
 
@@ -117,9 +139,10 @@ fn setup(
     Some(slot.insert(tracker))
 }
 
-/// Runs one survey closed loop until the tracker is done (or the step limit).
+/// Runs one survey closed loop, from `start_time_s`, until the tracker is done (or the step
+/// limit).
 #[inline(never)]
-fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>) -> Outcome {
+fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) -> Outcome {
     let interval = tracker.interval();
     let start_along_m = match tracker.direction() {
         SurveyDirection::Increasing => interval.start_m() - 2.0,
@@ -138,7 +161,7 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>) -> Outcome {
     let mut pending: Option<FrameResult<TILES>> = None;
     let mut outcome = Outcome::default();
     for step in 0..MAX_STEPS {
-        let time_s = f64::from(step) * DT_S;
+        let time_s = start_time_s + f64::from(step) * DT_S;
         // An image is taken every STEPS_PER_IMAGE steps; its tiles arrive one image later.
         let frame = if step % STEPS_PER_IMAGE == 0 {
             let arrived = pending.take();
@@ -158,6 +181,7 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>) -> Outcome {
             break;
         };
         outcome.steps = step + 1;
+        outcome.end_time_s = time_s;
         if report.command.mode == Mode::Done {
             outcome.finished = true;
             break;
