@@ -15,7 +15,7 @@
 //! route's direction `phi` (the route tangent, resolved along the survey direction):
 //!
 //! ```text
-//! route:        delta = 0                 sd  sigma_r  (TrackerConfig, 15 deg default)
+//! route:        delta = 0                 sd  sigma_r  (TrackerConfig, 8 deg default)
 //! observation:  delta = delta_obs         sd  sigma_o = sigma_p / sqrt(lambda_1)
 //! fused:        delta = w delta_obs,      w = sigma_r^2 / (sigma_r^2 + sigma_o^2)
 //! beta_follow = phi + delta

@@ -43,7 +43,7 @@ impl TrackerConfig {
     pub const DEFAULT_ILOS_GAIN_MPS: f64 = 0.2;
 
     /// Default standard deviation of the cable's direction about the estimated route's
-    /// tangent, rad (15 degrees): the prior of the bearing fusion (module
+    /// tangent, rad (8 degrees): the prior of the bearing fusion (module
     /// [`bearing`](super) docs in the tracker).
     pub const DEFAULT_ROUTE_BEARING_SIGMA_RAD: f64 = 8.0 * core::f64::consts::PI / 180.0;
 
