@@ -102,6 +102,14 @@ impl<T: Lane> VecL<T> {
     pub fn dot(self, o: Self) -> T {
         self.x * o.x + self.y * o.y
     }
+    /// Lane-wise product: a diagonal 2×2 matrix (stored as its diagonal) times a vector.
+    #[inline(always)]
+    pub fn mul(self, o: Self) -> Self {
+        VecL {
+            x: self.x * o.x,
+            y: self.y * o.y,
+        }
+    }
 }
 
 /// A symmetric 2×2 block `[[a, b], [b, c]]`.
@@ -164,6 +172,11 @@ impl VecL<f64> {
     #[inline(always)]
     pub fn to_vector(self) -> Vector2<f64> {
         Vector2::new(self.x, self.y)
+    }
+    /// The diagonal `(m₁₁, m₂₂)` of a matrix.
+    #[inline(always)]
+    pub fn diagonal(m: &Matrix2<f64>) -> Self {
+        VecL { x: m.m11, y: m.m22 }
     }
 }
 

@@ -20,6 +20,7 @@
 
 pub mod bench_problem;
 pub mod block_tridiagonal;
+mod diagonal;
 mod eliminate;
 pub mod error;
 pub mod factors;

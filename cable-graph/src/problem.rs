@@ -49,6 +49,7 @@ pub struct ChainProblem<'a> {
     unary: &'a [Unary],
     robust: bool,
     sorted: bool,
+    diagonal: bool,
 }
 
 impl<'a> ChainProblem<'a> {
@@ -98,10 +99,12 @@ impl<'a> ChainProblem<'a> {
             check_information(&f.information)
                 .map_err(|fault| fault_error(fault, Input::Between, index))?;
         }
+        let mut diagonal = between.iter().all(|f| is_diagonal(&f.information));
         let mut previous_node = 0;
         let mut sorted = true;
         for (index, f) in unary.iter().enumerate() {
             sorted &= f.node >= previous_node;
+            diagonal &= is_diagonal(&f.information);
             previous_node = f.node;
             if f.node >= nodes {
                 return Err(Error::NodeOutOfRange {
@@ -128,6 +131,7 @@ impl<'a> ChainProblem<'a> {
             unary,
             robust: unary.iter().any(|f| f.kernel != Kernel::Quadratic),
             sorted,
+            diagonal,
         })
     }
 
@@ -150,6 +154,25 @@ impl<'a> ChainProblem<'a> {
     /// [`sweep`](crate::sweep)).
     pub fn is_sorted(&self) -> bool {
         self.sorted
+    }
+
+    /// Whether every information matrix (between `Ω` and unary `W`) is diagonal: both
+    /// off-diagonal entries exactly `0.0`. Then the `x` and `y` components of the normal
+    /// equations decouple, and a solve of a sorted problem takes the faster decoupled path
+    /// (the private `diagonal` module's docs have the equations; with robust kernels it changes
+    /// the Newton Hessian, see [`RobustHessian`](crate::RobustHessian)).
+    ///
+    /// ```
+    /// use cable_graph::{Between, ChainProblem, Unary};
+    /// use nalgebra::{Matrix2, Vector2};
+    /// let between = [Between::isotropic(Vector2::new(1.0, 0.0), 0.5)];
+    /// let unary = [Unary::isotropic(0, Vector2::zeros(), 1.0)];
+    /// assert!(ChainProblem::try_new(2, &between, &unary).unwrap().is_diagonal());
+    /// let tilted = [Unary::new(0, Vector2::zeros(), Matrix2::new(2.0, 0.5, 0.5, 1.0))];
+    /// assert!(!ChainProblem::try_new(2, &between, &tilted).unwrap().is_diagonal());
+    /// ```
+    pub fn is_diagonal(&self) -> bool {
+        self.diagonal
     }
 
     /// The between factors.
@@ -208,6 +231,11 @@ impl<'a> ChainProblem<'a> {
             None => Ok(()),
         }
     }
+}
+
+/// Both off-diagonal entries are exactly zero (`-0.0` included).
+fn is_diagonal(m: &nalgebra::Matrix2<f64>) -> bool {
+    m.m12 == 0.0 && m.m21 == 0.0
 }
 
 fn fault_error(fault: InformationFault, input: Input, index: usize) -> Error {

@@ -38,6 +38,7 @@
 
 use nalgebra::Vector2;
 
+use crate::diagonal;
 use crate::error::{Error, Input};
 use crate::factors::is_finite_vec;
 use crate::kernel::RobustHessian;
@@ -181,10 +182,14 @@ impl Solver {
             });
         }
         let ws = workspace.nodes_mut(n)?;
-        let (report, pending) = if problem.is_robust() {
-            self.iterate::<true>(problem, nodes, ws)?
-        } else {
-            self.iterate::<false>(problem, nodes, ws)?
+        // Diagonal informations decouple x and y: the scalar sweeps of the private `diagonal`
+        // module (sorted unary factors only; the general path scatters unsorted ones).
+        let decoupled = problem.is_diagonal() && problem.is_sorted();
+        let (report, pending) = match (problem.is_robust(), decoupled) {
+            (true, true) => self.iterate::<true, true>(problem, nodes, ws)?,
+            (true, false) => self.iterate::<true, false>(problem, nodes, ws)?,
+            (false, true) => self.iterate::<false, true>(problem, nodes, ws)?,
+            (false, false) => self.iterate::<false, false>(problem, nodes, ws)?,
         };
         if pending {
             // The best accepted estimate is `x + dx`: the last accepted step has not been
@@ -196,14 +201,15 @@ impl Solver {
 
     /// The iteration proper, in place on `nodes` (the estimate `x`), with `ws.len() == n`.
     /// Returns the report and whether the final estimate is `x + dx` (true) or `x` (false).
-    /// `ROBUST` must be `problem.is_robust()`.
+    /// `ROBUST` must be `problem.is_robust()`; `DIAGONAL` (the decoupled sweeps) requires
+    /// `problem.is_diagonal() && problem.is_sorted()`.
     ///
     /// The nodes are validated by the first elimination sweep, which only reads them: every
     /// node is in at least one between factor (`n ≥ 2`), whose `rᵀΩr` enters the cost through
     /// `+`, `−` and `×` only, so a NaN or infinite coordinate always makes the cost non-finite
     /// (`∞ · 0` and `∞ − ∞` are NaN). Only then is a search for the offending node needed; a
     /// finite cost proves all nodes finite, so no separate validation pass is made.
-    fn iterate<const ROBUST: bool>(
+    fn iterate<const ROBUST: bool, const DIAGONAL: bool>(
         &self,
         problem: &ChainProblem<'_>,
         nodes: &mut [Vector2<f64>],
@@ -241,7 +247,11 @@ impl Solver {
                 fold_step(nodes, ws);
                 pending = false;
             }
-            let lin = eliminate_sweep::<false, ROBUST>(problem, nodes, ws, &elimination);
+            let lin = if DIAGONAL {
+                diagonal::eliminate_sweep::<ROBUST>(problem, nodes, ws, &elimination)
+            } else {
+                eliminate_sweep::<false, ROBUST>(problem, nodes, ws, &elimination)
+            };
             // Whatever happens next, the parked terms are consumed (or overwritten).
             elimination.reuse = false;
             if report.iterations == 0 && report.initial_cost.is_nan() {
@@ -289,7 +299,11 @@ impl Solver {
             }
 
             // Sweep 2: the step, folded-in previous step, and the trial point's cost/gradient.
-            let trial = back_sweep::<ROBUST>(problem, nodes, ws, preferred);
+            let trial = if DIAGONAL {
+                diagonal::back_sweep::<ROBUST>(problem, nodes, ws, preferred)
+            } else {
+                back_sweep::<ROBUST>(problem, nodes, ws, preferred)
+            };
             if !trial.max_step.is_finite() {
                 // The previous accepted estimate is now in x; the step is unusable.
                 break Termination::NumericalFailure;

@@ -1,0 +1,734 @@
+//! The decoupled fast path: both sweeps of an iteration when every block of `H` is diagonal.
+//!
+//! # When it applies
+//!
+//! In the cable route map and in the benchmark chain every information matrix is diagonal
+//! (shape factors `diag(along, lateral)` in the cable frame, isotropic observations and
+//! anchors). [`ChainProblem::is_diagonal`] records at construction whether every `Ωᵢ` and
+//! every unary `W` has both off-diagonal entries exactly `0.0`. Then, in the normal equations
+//! of [`problem`](crate::problem),
+//!
+//! ```text
+//! Aᵢ = Σ K_u + Ω_{i−1} + Ωᵢ  and  −Ωᵢ  are diagonal, so  H = P (Hₓ ⊕ H_y) Pᵀ
+//! ```
+//!
+//! for a permutation `P`: the `x` and the `y` components are two independent scalar
+//! tridiagonal systems `Hₓ Δx = −gₓ`, `H_y Δy = −g_y`. The block recursion of
+//! [`block_tridiagonal`](crate::block_tridiagonal) then holds entry by entry (every product
+//! of diagonal blocks is the lane-wise product, `D⁻¹ = diag(1/Dₓ, 1/D_y)`):
+//!
+//! ```text
+//! Dᵢ = Aᵢ (1 + λ) − Ω_{i∓1} G_{i∓1}      (lane-wise, both lanes x and y)
+//! Gᵢ = Ωᵢ / Dᵢ,   uᵢ = (Ω_{i∓1} u_{i∓1} − gᵢ) / Dᵢ,   Δxᵢ = uᵢ + Gᵢ Δx_{i±1}
+//! ```
+//!
+//! which is the scalar Thomas (LDLᵀ) recurrence, run once per lane with `x` and `y` as the
+//! two lanes of the same operations: the pairing that the compiler turns into two-wide SIMD
+//! (see [`lanes`](crate::lanes)). Each pivot is positive if and only if the corresponding
+//! 2×2 pivot of the block recursion is positive definite, so the same factorisation failures
+//! are reported. Otherwise the sweeps are those of [`sweep`](crate::sweep), in the same
+//! twisted order (both ends towards the middle, then outwards), and they compute the same
+//! cost, gradient, step and cost change, with fewer operations: a 2×2 inverse and three 2×2
+//! products per node become two reciprocals and four lane-wise products.
+//!
+//! # Robust kernels
+//!
+//! The IRLS Hessian `ρ'(s) W` of a unary factor is diagonal with `W`. The Newton Hessian's
+//! second-order term `2ρ''(s) (W e)(W e)ᵀ` is not; on this path
+//! [`RobustHessian::Newton`] keeps its diagonal `2ρ''(s) diag((We)ₓ², (We)_y²)` and drops its
+//! off-diagonal entry, so that the system stays decoupled (see [`kernel`](crate::kernel)).
+//! The step is then a quasi-Newton step; the solver's safeguards are unchanged (a step that
+//! increases the cost, or a pivot that fails, falls back to IRLS from the same point).
+//!
+//! # Storage
+//!
+//! Per node, `Gᵢ` is diagonal: it is stored in the first column of the `gain` slot
+//! (`m₁₁` for `x`, `m₂₁` for `y`, adjacent in memory), `uᵢ` and `Δxᵢ` in their usual slots.
+//! Parked unary terms (robust kernels, for the next elimination) use `u` for the gradient
+//! and the second column of `gain` for the diagonal Hessian, which the elimination reads
+//! before it writes the first column and `u`.
+//!
+//! The path needs unary factors sorted by node ([`ChainProblem::is_sorted`]); unsorted
+//! problems take the general path.
+
+use nalgebra::Vector2;
+
+use crate::block_tridiagonal::NotPositiveDefinite;
+use crate::eliminate::{Elimination, Linearised};
+use crate::factors::{Between, Unary};
+use crate::kernel::RobustHessian;
+use crate::lanes::{AbsMax, VecL};
+use crate::problem::ChainProblem;
+use crate::sweep::{Trial, halves, peek, pop};
+use crate::workspace::NodeScratch;
+
+/// Sums over a node's unary factors: gradient, diagonal Hessian, `ρ` and `Δρ`.
+#[derive(Clone, Copy)]
+struct Terms {
+    g: VecL<f64>,
+    a: VecL<f64>,
+    rho: f64,
+    delta: f64,
+}
+
+impl Terms {
+    #[inline(always)]
+    fn zero() -> Self {
+        Terms {
+            g: VecL::zero(),
+            a: VecL::zero(),
+            rho: 0.0,
+            delta: 0.0,
+        }
+    }
+}
+
+/// Add one unary factor at `p` to `t`: gradient `ρ' W e`, diagonal Hessian (if `HESSIAN`):
+/// `ρ' W` plus, for Newton, `2ρ'' diag((We)ₓ², (We)_y²)` (module docs), `ρ(s)` and (if
+/// `DELTA`) `ρ(s') − ρ(s)` for the step `dx` from `x_old`. Without `ROBUST` the kernel is
+/// known to be quadratic. `W = diag(w)`, so `We = w ∘ e` and `s = e · (w ∘ e)`.
+#[inline(always)]
+fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
+    t: &mut Terms,
+    f: &Unary,
+    p: VecL<f64>,
+    x_old: VecL<f64>,
+    dx: VecL<f64>,
+    newton: bool,
+) {
+    let w = VecL::diagonal(&f.information);
+    let z = VecL::from_vector(&f.target);
+    let e = p.sub(z);
+    let we = w.mul(e);
+    let s = e.dot(we);
+    if !ROBUST {
+        t.rho += s;
+        t.g = t.g.add(we);
+        if HESSIAN {
+            t.a = t.a.add(w);
+        }
+        return;
+    }
+    let (rho, weight, beta) = if newton {
+        f.kernel.rho_weight_curvature(s)
+    } else {
+        let (rho, weight) = f.kernel.rho_and_weight(s);
+        (rho, weight, 0.0)
+    };
+    t.rho += rho;
+    t.g = t.g.add(we.scale(weight));
+    if HESSIAN {
+        // β = 0 (IRLS, or a quadratic factor) adds exactly +0.
+        t.a = t.a.add(w.scale(weight)).add(we.mul(we).scale(beta));
+    }
+    if DELTA {
+        // s' − s = Δxᵀ W (2 e_old + Δx), without cancellation.
+        let e_old = x_old.sub(z);
+        let ds = dx.dot(w.mul(e_old.add(e_old).add(dx)));
+        t.delta += f.kernel.rho_difference(e_old.dot(w.mul(e_old)), ds, s);
+    }
+}
+
+/// The unary terms of `node`, whose factors are next at the front (`front`) or back of the
+/// sorted cursor; advances the cursor past them.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // an inlined part of one loop, not an API
+fn node_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
+    cursor: &mut &[Unary],
+    front: bool,
+    node: usize,
+    p: VecL<f64>,
+    x_old: VecL<f64>,
+    dx: VecL<f64>,
+    newton: bool,
+) -> Terms {
+    let mut t = Terms::zero();
+    while let Some(f) = peek(cursor, front)
+        && f.node == node
+    {
+        add_unary::<ROBUST, HESSIAN, DELTA>(&mut t, f, p, x_old, dx, newton);
+        let _ = pop(cursor, front);
+    }
+    t
+}
+
+/// The unary terms parked by [`park`]: gradient in `u`, diagonal Hessian in `gain`'s second
+/// column (module docs).
+#[inline(always)]
+fn parked(node: &NodeScratch) -> Terms {
+    Terms {
+        g: VecL::from_vector(&node.u),
+        a: VecL {
+            x: node.gain.m12,
+            y: node.gain.m22,
+        },
+        rho: 0.0,
+        delta: 0.0,
+    }
+}
+
+/// Park a node's unary terms for the next elimination (the inverse of [`parked`]).
+#[inline(always)]
+fn park(node: &mut NodeScratch, t: &Terms) {
+    node.u = t.g.to_vector();
+    node.gain.m12 = t.a.x;
+    node.gain.m22 = t.a.y;
+}
+
+/// The diagonal gain `Gᵢ` stored in `gain`'s first column.
+#[inline(always)]
+fn gain_of(node: &NodeScratch) -> VecL<f64> {
+    VecL {
+        x: node.gain.m11,
+        y: node.gain.m21,
+    }
+}
+
+/// Carry of an elimination from one node to the next towards the middle (all diagonal).
+#[derive(Clone, Copy)]
+struct Carry {
+    /// The outer between factor's gradient contribution `Ω r` to this node.
+    wr: VecL<f64>,
+    /// The outer between factor's information `Ω`.
+    omega: VecL<f64>,
+    /// `Ω G` of the outer node (`Ω² / D`).
+    coupling: VecL<f64>,
+    /// `u` of the outer node.
+    u: VecL<f64>,
+}
+
+impl Carry {
+    /// Before the outermost node: no outer factor.
+    #[inline(always)]
+    fn start() -> Self {
+        Carry {
+            wr: VecL::zero(),
+            omega: VecL::zero(),
+            coupling: VecL::zero(),
+            u: VecL::zero(),
+        }
+    }
+}
+
+/// Running totals of an elimination, per chain end.
+#[derive(Clone, Copy)]
+struct Totals {
+    /// `Σ eᵀWe` (twice the cost).
+    sum: f64,
+    gradient: AbsMax<f64>,
+    /// Every pivot so far was positive.
+    ok: bool,
+}
+
+impl Totals {
+    #[inline(always)]
+    fn start() -> Self {
+        Totals {
+            sum: 0.0,
+            gradient: AbsMax::zero(),
+            ok: true,
+        }
+    }
+}
+
+/// A pivot lane is usable: positive, with a finite reciprocal (false for NaN).
+#[inline(always)]
+fn pivot_ok(d: VecL<f64>) -> bool {
+    (d.x >= f64::MIN_POSITIVE) & (d.y >= f64::MIN_POSITIVE)
+}
+
+/// One elimination step of one chain end, lane-wise (module docs): `r` is the residual of
+/// the between factor `omega` towards the middle. Returns `(Gᵢ, uᵢ)`.
+#[inline(always)]
+fn step<const EVALUATE: bool>(
+    t: &Terms,
+    omega: VecL<f64>,
+    r: VecL<f64>,
+    one_plus_lambda: f64,
+    carry: &mut Carry,
+    totals: &mut Totals,
+) -> (VecL<f64>, VecL<f64>) {
+    let outer = *carry;
+    let wr = omega.mul(r);
+    // ∂/∂xᵢ of the inner factor is −Ω r; the outer factor's +Ω r arrives in the carry.
+    let g = t.g.add(outer.wr).sub(wr);
+    if EVALUATE {
+        totals.sum += r.dot(wr) + t.rho;
+        totals.gradient.push(g);
+    }
+    // D = (A_unary + Ω_outer + Ω)(1 + λ) − (Ω G)_outer
+    let d = t
+        .a
+        .add(outer.omega)
+        .add(omega)
+        .scale(one_plus_lambda)
+        .sub(outer.coupling);
+    // Once a pivot fails, the rest are meaningless but harmless (the sweep only goes on to
+    // finish the cost and the gradient).
+    totals.ok &= pivot_ok(d);
+    let rd = VecL {
+        x: 1.0 / d.x,
+        y: 1.0 / d.y,
+    };
+    let gain = omega.mul(rd);
+    // u = (Ω_outer u_outer − g) / D
+    let u = outer.omega.mul(outer.u).sub(g).mul(rd);
+    *carry = Carry {
+        wr,
+        omega,
+        coupling: omega.mul(gain),
+        u,
+    };
+    (gain, u)
+}
+
+/// Write one end's `Gᵢ` and `uᵢ` into its node.
+#[inline(always)]
+fn store(node: &mut NodeScratch, gain: VecL<f64>, u: VecL<f64>) {
+    node.gain.m11 = gain.x;
+    node.gain.m21 = gain.y;
+    node.u = u.to_vector();
+}
+
+/// One end's cursor over its sorted unary factors.
+struct Cursor<'p> {
+    /// Its remaining sorted unary factors, outermost node's at the front (lower end) or back.
+    unary: &'p [Unary],
+    /// Index of the outermost remaining node.
+    index: usize,
+}
+
+/// The unary terms of the outermost remaining node of one end (`LOWER`: the lower end,
+/// moving up), at its position `p`, or the parked ones; advances the cursor.
+#[inline(always)]
+fn terms<const LOWER: bool, const ROBUST: bool>(
+    cursor: &mut Cursor<'_>,
+    node: &NodeScratch,
+    p: VecL<f64>,
+    reuse: bool,
+    newton: bool,
+) -> Terms {
+    let t = if ROBUST && reuse {
+        parked(node)
+    } else {
+        node_unary::<ROBUST, true, false>(
+            &mut cursor.unary,
+            LOWER,
+            cursor.index,
+            p,
+            p,
+            VecL::zero(),
+            newton,
+        )
+    };
+    cursor.index = if LOWER {
+        cursor.index.wrapping_add(1)
+    } else {
+        cursor.index.wrapping_sub(1)
+    };
+    t
+}
+
+/// Per-sweep constants of an elimination.
+#[derive(Clone, Copy)]
+struct Settings {
+    newton: bool,
+    /// Unary terms were parked by the previous back substitution.
+    reuse: bool,
+    one_plus_lambda: f64,
+}
+
+/// The state of one chain end during an elimination.
+struct End<'p> {
+    cursor: Cursor<'p>,
+    /// Position of the outermost remaining node.
+    p: VecL<f64>,
+    carry: Carry,
+    totals: Totals,
+}
+
+/// Linearise and eliminate the outermost remaining node of one end (`LOWER`: the lower end,
+/// moving up), joined by `f` to its inner neighbour at `inner`.
+#[inline(always)]
+fn end_step<const LOWER: bool, const ROBUST: bool, const EVALUATE: bool>(
+    end: &mut End<'_>,
+    node: &mut NodeScratch,
+    f: &Between,
+    inner: &Vector2<f64>,
+    settings: &Settings,
+) {
+    let t = terms::<LOWER, ROBUST>(
+        &mut end.cursor,
+        node,
+        end.p,
+        settings.reuse,
+        settings.newton,
+    );
+    let p_inner = VecL::from_vector(inner);
+    // The residual towards the middle: r = x_{i+1} − x_i − δ (lower), x_{i−1} − x_i + δ (upper).
+    let delta = VecL::from_vector(&f.delta);
+    let r = if LOWER {
+        p_inner.sub(end.p).sub(delta)
+    } else {
+        p_inner.sub(end.p).add(delta)
+    };
+    end.p = p_inner;
+    let omega = VecL::diagonal(&f.information);
+    let (gain, u) = step::<EVALUATE>(
+        &t,
+        omega,
+        r,
+        settings.one_plus_lambda,
+        &mut end.carry,
+        &mut end.totals,
+    );
+    store(node, gain, u);
+}
+
+/// Sweep 1 on the decoupled path: linearise at `x` and eliminate towards the middle, which
+/// is solved last (its step in `u`). Requires `problem.is_diagonal() && problem.is_sorted()`,
+/// and `ROBUST = problem.is_robust()`. `x` is only read. The counterpart of the general
+/// `eliminate_sweep`, with the same results.
+pub(crate) fn eliminate_sweep<const ROBUST: bool>(
+    problem: &ChainProblem<'_>,
+    x: &[Vector2<f64>],
+    ws: &mut [NodeScratch],
+    cfg: &Elimination,
+) -> Linearised {
+    // After the first sweep of a solve the solver needs only the factorisation; with parked
+    // terms the cost would be incomplete anyway (they carry no ρ).
+    if ROBUST && cfg.reuse {
+        eliminate::<ROBUST, false>(problem, x, ws, cfg)
+    } else {
+        eliminate::<ROBUST, true>(problem, x, ws, cfg)
+    }
+}
+
+/// [`eliminate_sweep`], accumulating the cost and the gradient norm only with `EVALUATE`.
+fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
+    problem: &ChainProblem<'_>,
+    x: &[Vector2<f64>],
+    ws: &mut [NodeScratch],
+    cfg: &Elimination,
+) -> Linearised {
+    let fail = Linearised {
+        cost: f64::NAN,
+        max_gradient: f64::NAN,
+        factorised: Err(NotPositiveDefinite),
+    };
+    let n = problem.len();
+    let Some(h) = halves(ws, problem) else {
+        return fail;
+    };
+    let m = h.m;
+    // Inner neighbours: x_{i+1} for the lower nodes 0..m, x_{i−1} for the upper m+1..n.
+    let (Some(x_lower_inner), Some(x_upper_inner), Some(p_mid), Some(p_first), Some(p_last)) = (
+        x.get(1..=m),
+        x.get(m..n.saturating_sub(1)),
+        x.get(m),
+        x.first(),
+        x.last(),
+    ) else {
+        return fail;
+    };
+    let newton = cfg.hessian == RobustHessian::Newton;
+    let reuse = cfg.reuse;
+    let settings = Settings {
+        newton,
+        reuse,
+        one_plus_lambda: 1.0 + cfg.lambda,
+    };
+    let mut lo_end = End {
+        cursor: Cursor {
+            unary: h.lower_unary,
+            index: 0,
+        },
+        p: VecL::from_vector(p_first),
+        carry: Carry::start(),
+        totals: Totals::start(),
+    };
+    let mut hi_end = End {
+        cursor: Cursor {
+            unary: h.upper_unary,
+            index: n.wrapping_sub(1),
+        },
+        p: VecL::from_vector(p_last),
+        carry: Carry::start(),
+        totals: Totals::start(),
+    };
+    let mut lo_steps = h.lower.iter_mut().zip(h.lower_between).zip(x_lower_inner);
+    let hi_steps = h
+        .upper
+        .iter_mut()
+        .rev()
+        .zip(h.upper_between.iter().rev())
+        .zip(x_upper_inner.iter().rev());
+
+    let one_plus_lambda = settings.one_plus_lambda;
+    // The upper end has `n−1−m` nodes, the lower `m`, at most one more.
+    for ((hi_node, hi_f), hi_inner) in hi_steps {
+        let Some(((lo_node, lo_f), lo_inner)) = lo_steps.next() else {
+            break;
+        };
+        let (l, u) = (&mut lo_end, &mut hi_end);
+        end_step::<true, ROBUST, EVALUATE>(l, lo_node, lo_f, lo_inner, &settings);
+        end_step::<false, ROBUST, EVALUATE>(u, hi_node, hi_f, hi_inner, &settings);
+    }
+    for ((lo_node, lo_f), lo_inner) in lo_steps {
+        end_step::<true, ROBUST, EVALUATE>(&mut lo_end, lo_node, lo_f, lo_inner, &settings);
+    }
+    let (lo_carry, lo_totals) = (lo_end.carry, lo_end.totals);
+    let (hi_carry, hi_totals) = (hi_end.carry, hi_end.totals);
+
+    // The middle node meets both ends:
+    // D_m = A_m (1 + λ) − Ω_{m−1} G_{m−1} − Ω_m G_{m+1},
+    // Δx_m = (Ω_{m−1} u_{m−1} + Ω_m u_{m+1} − g_m) / D_m.
+    let mid = h.middle;
+    let t = if ROBUST && reuse {
+        parked(mid)
+    } else {
+        let mut cursor = h.middle_unary;
+        let p = VecL::from_vector(p_mid);
+        node_unary::<ROBUST, true, false>(&mut cursor, true, m, p, p, VecL::zero(), newton)
+    };
+    let sum = lo_totals.sum + hi_totals.sum + t.rho;
+    let mut gradient = lo_totals.gradient.merge(hi_totals.gradient);
+    let g = t.g.add(lo_carry.wr).add(hi_carry.wr);
+    gradient.push(g);
+    let d = t
+        .a
+        .add(lo_carry.omega)
+        .add(hi_carry.omega)
+        .scale(one_plus_lambda)
+        .sub(lo_carry.coupling)
+        .sub(hi_carry.coupling);
+    let ok = lo_totals.ok && hi_totals.ok && pivot_ok(d);
+    if ok {
+        let y = lo_carry
+            .omega
+            .mul(lo_carry.u)
+            .add(hi_carry.omega.mul(hi_carry.u))
+            .sub(g);
+        store(
+            mid,
+            VecL::zero(),
+            VecL {
+                x: y.x / d.x,
+                y: y.y / d.y,
+            },
+        );
+    }
+    Linearised {
+        cost: if EVALUATE { 0.5 * sum } else { f64::NAN },
+        max_gradient: if EVALUATE { gradient.get() } else { f64::NAN },
+        factorised: if ok { Ok(()) } else { Err(NotPositiveDefinite) },
+    }
+}
+
+/// Running totals of a back substitution.
+#[derive(Clone, Copy)]
+struct BTotals {
+    /// `Σ eᵀWe` (twice the cost).
+    sum: f64,
+    /// Twice the cost change (with `ROBUST` only).
+    delta: f64,
+    gradient: AbsMax<f64>,
+    step: AbsMax<f64>,
+}
+
+/// Carry of a back substitution from one node to the next outwards.
+#[derive(Clone, Copy)]
+struct BCarry {
+    /// The inner node's step, accepted position and trial position.
+    dx: VecL<f64>,
+    x: VecL<f64>,
+    p: VecL<f64>,
+    /// The inner node's trial gradient, missing only the factor to this node.
+    g: VecL<f64>,
+}
+
+/// The state of one side of a back substitution.
+struct BSide<'p> {
+    /// Its remaining sorted unary factors, innermost node's at the back (lower side) or front.
+    unary: &'p [Unary],
+    /// Index of the innermost remaining node.
+    index: usize,
+    inner: BCarry,
+    /// No node of this side done yet: the next one's factor completes the middle's gradient.
+    first: bool,
+}
+
+/// Back-substitute the innermost remaining node of one side (at `x`, joined to its inner
+/// neighbour by `f`) and evaluate it at the trial point. The gradient of its inner neighbour
+/// is complete afterwards: it goes into `totals`, or into `g_mid` for the middle node.
+#[inline(always)]
+fn b_step<const LOWER: bool, const ROBUST: bool>(
+    side: &mut BSide<'_>,
+    node: &mut NodeScratch,
+    f: &Between,
+    x: &Vector2<f64>,
+    newton: bool,
+    totals: &mut BTotals,
+    g_mid: &mut VecL<f64>,
+) {
+    let inner = side.inner;
+    // Δxᵢ = uᵢ + Gᵢ Δx_{i±1}
+    let dx = VecL::from_vector(&node.u).add(gain_of(node).mul(inner.dx));
+    node.dx = dx.to_vector();
+    totals.step.push(dx);
+    let x = VecL::from_vector(x);
+    let p = x.add(dx);
+    let t = node_unary::<ROBUST, ROBUST, ROBUST>(
+        &mut side.unary,
+        !LOWER,
+        side.index,
+        p,
+        x,
+        dx,
+        newton,
+    );
+    side.index = if LOWER {
+        side.index.wrapping_sub(1)
+    } else {
+        side.index.wrapping_add(1)
+    };
+    let omega = VecL::diagonal(&f.information);
+    let delta = VecL::from_vector(&f.delta);
+    let r = if LOWER {
+        inner.p.sub(p).sub(delta)
+    } else {
+        inner.p.sub(p).add(delta)
+    };
+    let wr = omega.mul(r);
+    totals.sum += r.dot(wr) + t.rho;
+    if ROBUST {
+        park(node, &t);
+        // Change of the factor: (r + Δr)ᵀΩ(r + Δr) − rᵀΩr = Δrᵀ Ω (2r + Δr).
+        let r_old = if LOWER {
+            inner.x.sub(x).sub(delta)
+        } else {
+            inner.x.sub(x).add(delta)
+        };
+        let dr = inner.dx.sub(dx);
+        totals.delta += dr.dot(omega.mul(r_old.add(r_old).add(dr))) + t.delta;
+    }
+    if side.first {
+        *g_mid = g_mid.add(wr);
+        side.first = false;
+    } else {
+        totals.gradient.push(inner.g.add(wr));
+    }
+    side.inner = BCarry {
+        dx,
+        x,
+        p,
+        g: t.g.sub(wr),
+    };
+}
+
+/// Sweep 2 on the decoupled path: back substitution outwards from the middle, evaluating the
+/// trial point `x + Δx` (the counterpart of the general `back_sweep`, same requirements as
+/// [`eliminate_sweep`]). With `ROBUST` the unary terms at the trial point (with the `hessian`
+/// given) are parked for the next elimination, and the cost change is summed.
+pub(crate) fn back_sweep<const ROBUST: bool>(
+    problem: &ChainProblem<'_>,
+    x: &[Vector2<f64>],
+    ws: &mut [NodeScratch],
+    hessian: RobustHessian,
+) -> Trial {
+    let nan = Trial {
+        cost: f64::NAN,
+        delta: f64::NAN,
+        max_gradient: f64::NAN,
+        max_step: f64::NAN,
+    };
+    let Some(h) = halves(ws, problem) else {
+        return nan;
+    };
+    let Some((x_lower, x_rest)) = x.split_at_checked(h.m) else {
+        return nan;
+    };
+    let Some((x_mid, x_upper)) = x_rest.split_first() else {
+        return nan;
+    };
+    let newton = hessian == RobustHessian::Newton;
+    let mut totals = BTotals {
+        sum: 0.0,
+        delta: 0.0,
+        gradient: AbsMax::zero(),
+        step: AbsMax::zero(),
+    };
+
+    let mid = h.middle;
+    mid.dx = mid.u;
+    let dx_mid = VecL::from_vector(&mid.dx);
+    totals.step.push(dx_mid);
+    let x_mid = VecL::from_vector(x_mid);
+    let p_mid = x_mid.add(dx_mid);
+    let mut cursor = h.middle_unary;
+    let t = node_unary::<ROBUST, ROBUST, ROBUST>(
+        &mut cursor,
+        true,
+        h.m,
+        p_mid,
+        x_mid,
+        dx_mid,
+        newton,
+    );
+    if ROBUST {
+        park(mid, &t);
+    }
+    totals.sum += t.rho;
+    totals.delta += t.delta;
+    let start = BCarry {
+        dx: dx_mid,
+        x: x_mid,
+        p: p_mid,
+        g: VecL::zero(),
+    };
+    let mut g_mid = t.g;
+
+    let mut lo = BSide {
+        unary: h.lower_unary,
+        index: h.m.wrapping_sub(1),
+        inner: start,
+        first: true,
+    };
+    let mut hi = BSide {
+        unary: h.upper_unary,
+        index: h.m + 1,
+        inner: start,
+        first: true,
+    };
+    let mut lo_steps = h
+        .lower
+        .iter_mut()
+        .rev()
+        .zip(h.lower_between.iter().rev())
+        .zip(x_lower.iter().rev());
+    let hi_steps = h.upper.iter_mut().zip(h.upper_between).zip(x_upper);
+    for ((hi_node, hi_f), hi_x) in hi_steps {
+        let Some(((lo_node, lo_f), lo_x)) = lo_steps.next() else {
+            break;
+        };
+        b_step::<true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, newton, &mut totals, &mut g_mid);
+        b_step::<false, ROBUST>(&mut hi, hi_node, hi_f, hi_x, newton, &mut totals, &mut g_mid);
+    }
+    for ((lo_node, lo_f), lo_x) in lo_steps {
+        b_step::<true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, newton, &mut totals, &mut g_mid);
+    }
+    // The outermost nodes have no factor beyond them: their gradients are complete.
+    if !lo.first {
+        totals.gradient.push(lo.inner.g);
+    }
+    if !hi.first {
+        totals.gradient.push(hi.inner.g);
+    }
+    totals.gradient.push(g_mid);
+    Trial {
+        cost: 0.5 * totals.sum,
+        delta: 0.5 * totals.delta,
+        max_gradient: totals.gradient.get(),
+        max_step: totals.step.get(),
+    }
+}
