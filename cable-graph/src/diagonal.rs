@@ -56,19 +56,21 @@ use nalgebra::Vector2;
 use crate::block_tridiagonal::NotPositiveDefinite;
 use crate::eliminate::{Elimination, Linearised};
 use crate::factors::{Between, Unary};
-use crate::kernel::RobustHessian;
+use crate::kernel::{Kernel, RobustHessian};
 use crate::lanes::{AbsMax, VecL};
 use crate::problem::ChainProblem;
-use crate::sweep::{Trial, halves, peek, pop};
+use crate::sweep::{Trial, halves};
 use crate::workspace::NodeScratch;
 
-/// Sums over a node's unary factors: gradient, diagonal Hessian, `ρ` and `Δρ`.
+/// Sums over a node's unary factors: gradient, diagonal Hessian, `ρ` and `Δρ`. The two sums
+/// are kept as lanes whose total is the sum (a quadratic factor's `eᵀWe` lane by lane, a
+/// robust one's `ρ` in the `x` lane), so that the horizontal addition is made once per sweep.
 #[derive(Clone, Copy)]
 struct Terms {
     g: VecL<f64>,
     a: VecL<f64>,
-    rho: f64,
-    delta: f64,
+    rho: VecL<f64>,
+    delta: VecL<f64>,
 }
 
 impl Terms {
@@ -77,10 +79,22 @@ impl Terms {
         Terms {
             g: VecL::zero(),
             a: VecL::zero(),
-            rho: 0.0,
-            delta: 0.0,
+            rho: VecL::zero(),
+            delta: VecL::zero(),
         }
     }
+}
+
+/// `(v, 0)`: a scalar sum in the `x` lane.
+#[inline(always)]
+fn in_x(v: f64) -> VecL<f64> {
+    VecL { x: v, y: 0.0 }
+}
+
+/// The total of the lanes.
+#[inline(always)]
+fn total(v: VecL<f64>) -> f64 {
+    v.x + v.y
 }
 
 /// Add one unary factor at `p` to `t`: gradient `ρ' W e`, diagonal Hessian (if `HESSIAN`):
@@ -100,32 +114,57 @@ fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
     let z = VecL::from_vector(&f.target);
     let e = p.sub(z);
     let we = w.mul(e);
-    let s = e.dot(we);
-    if !ROBUST {
-        t.rho += s;
+    // A quadratic factor (every factor without `ROBUST`): ρ(s) = s, ρ' = 1, ρ'' = 0, all in
+    // lanes; the kernel's scalar path is only for the robust ones.
+    if !ROBUST || f.kernel == Kernel::Quadratic {
+        t.rho = t.rho.add(e.mul(we));
         t.g = t.g.add(we);
         if HESSIAN {
             t.a = t.a.add(w);
         }
+        if DELTA {
+            // s' − s = Δxᵀ W (2 e_old + Δx) = Δxᵀ W (e_old + e), lane by lane.
+            let e_old = x_old.sub(z);
+            t.delta = t.delta.add(dx.mul(w.mul(e_old.add(e))));
+        }
         return;
     }
+    robust_unary::<HESSIAN, DELTA>(t, f, e, x_old.sub(z), dx, newton);
+}
+
+/// The robust-kernel part of [`add_unary`], for a factor with residual `e` at the trial point
+/// and `e_old` at `x_old`. Out of line: the kernels call `libm` (`log1p`, `sqrt`), and a call
+/// inside the sweep loop would make the compiler keep the loop's whole state on the stack
+/// (every SIMD register is caller-saved); here only the rare robust factor pays for it.
+#[inline(never)]
+fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
+    t: &mut Terms,
+    f: &Unary,
+    e: VecL<f64>,
+    e_old: VecL<f64>,
+    dx: VecL<f64>,
+    newton: bool,
+) {
+    let w = VecL::diagonal(&f.information);
+    let we = w.mul(e);
+    let s = e.dot(we);
     let (rho, weight, beta) = if newton {
         f.kernel.rho_weight_curvature(s)
     } else {
         let (rho, weight) = f.kernel.rho_and_weight(s);
         (rho, weight, 0.0)
     };
-    t.rho += rho;
+    t.rho = t.rho.add(in_x(rho));
     t.g = t.g.add(we.scale(weight));
     if HESSIAN {
-        // β = 0 (IRLS, or a quadratic factor) adds exactly +0.
+        // β = 0 (IRLS) adds exactly +0.
         t.a = t.a.add(w.scale(weight)).add(we.mul(we).scale(beta));
     }
     if DELTA {
         // s' − s = Δxᵀ W (2 e_old + Δx), without cancellation.
-        let e_old = x_old.sub(z);
         let ds = dx.dot(w.mul(e_old.add(e_old).add(dx)));
-        t.delta += f.kernel.rho_difference(e_old.dot(w.mul(e_old)), ds, s);
+        let d_rho = f.kernel.rho_difference(e_old.dot(w.mul(e_old)), ds, s);
+        t.delta = t.delta.add(in_x(d_rho));
     }
 }
 
@@ -143,11 +182,18 @@ fn node_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
     newton: bool,
 ) -> Terms {
     let mut t = Terms::zero();
-    while let Some(f) = peek(cursor, front)
-        && f.node == node
-    {
+    loop {
+        let next = if front {
+            cursor.split_first()
+        } else {
+            cursor.split_last()
+        };
+        let Some((f, rest)) = next else { break };
+        if f.node != node {
+            break;
+        }
+        *cursor = rest;
         add_unary::<ROBUST, HESSIAN, DELTA>(&mut t, f, p, x_old, dx, newton);
-        let _ = pop(cursor, front);
     }
     t
 }
@@ -162,8 +208,8 @@ fn parked(node: &NodeScratch) -> Terms {
             x: node.gain.m12,
             y: node.gain.m22,
         },
-        rho: 0.0,
-        delta: 0.0,
+        rho: VecL::zero(),
+        delta: VecL::zero(),
     }
 }
 
@@ -210,31 +256,53 @@ impl Carry {
     }
 }
 
-/// Running totals of an elimination, per chain end.
+/// Running totals of an elimination, shared by both chain ends (fewer live registers than a
+/// set per end; the additions are off the critical path of the recurrences).
 #[derive(Clone, Copy)]
 struct Totals {
-    /// `Σ eᵀWe` (twice the cost).
-    sum: f64,
+    /// `Σ eᵀWe` (twice the cost), in lanes (see [`Terms`]).
+    sum: VecL<f64>,
     gradient: AbsMax<f64>,
-    /// Every pivot so far was positive.
-    ok: bool,
+    /// Lane-wise smallest pivot so far.
+    pivot_min: VecL<f64>,
+    /// `Σ (d − d)` over the pivots: 0, or NaN once a pivot was NaN or infinite (which the
+    /// minimum alone would not keep).
+    pivot_probe: VecL<f64>,
 }
 
 impl Totals {
     #[inline(always)]
     fn start() -> Self {
         Totals {
-            sum: 0.0,
+            sum: VecL::zero(),
             gradient: AbsMax::zero(),
-            ok: true,
+            pivot_min: VecL {
+                x: f64::INFINITY,
+                y: f64::INFINITY,
+            },
+            pivot_probe: VecL::zero(),
         }
     }
-}
 
-/// A pivot lane is usable: positive, with a finite reciprocal (false for NaN).
-#[inline(always)]
-fn pivot_ok(d: VecL<f64>) -> bool {
-    (d.x >= f64::MIN_POSITIVE) & (d.y >= f64::MIN_POSITIVE)
+    /// Record a pivot (both lanes).
+    #[inline(always)]
+    fn push_pivot(&mut self, d: VecL<f64>) {
+        let m = self.pivot_min;
+        self.pivot_min = VecL {
+            x: if d.x < m.x { d.x } else { m.x },
+            y: if d.y < m.y { d.y } else { m.y },
+        };
+        self.pivot_probe = self.pivot_probe.add(d.sub(d));
+    }
+
+    /// Every pivot was finite and at least `f64::MIN_POSITIVE` (a finite reciprocal): the
+    /// lane-wise counterpart of the block recursion's positive-definiteness test.
+    #[inline(always)]
+    fn pivots_ok(&self) -> bool {
+        self.pivot_min.x >= f64::MIN_POSITIVE
+            && self.pivot_min.y >= f64::MIN_POSITIVE
+            && total(self.pivot_probe) == 0.0
+    }
 }
 
 /// One elimination step of one chain end, lane-wise (module docs): `r` is the residual of
@@ -253,19 +321,18 @@ fn step<const EVALUATE: bool>(
     // ∂/∂xᵢ of the inner factor is −Ω r; the outer factor's +Ω r arrives in the carry.
     let g = t.g.add(outer.wr).sub(wr);
     if EVALUATE {
-        totals.sum += r.dot(wr) + t.rho;
+        totals.sum = totals.sum.add(r.mul(wr)).add(t.rho);
         totals.gradient.push(g);
     }
     // D = (A_unary + Ω_outer + Ω)(1 + λ) − (Ω G)_outer
-    let d = t
-        .a
-        .add(outer.omega)
-        .add(omega)
-        .scale(one_plus_lambda)
-        .sub(outer.coupling);
+    let d =
+        t.a.add(outer.omega)
+            .add(omega)
+            .scale(one_plus_lambda)
+            .sub(outer.coupling);
     // Once a pivot fails, the rest are meaningless but harmless (the sweep only goes on to
     // finish the cost and the gradient).
-    totals.ok &= pivot_ok(d);
+    totals.push_pivot(d);
     let rd = VecL {
         x: 1.0 / d.x,
         y: 1.0 / d.y,
@@ -344,7 +411,6 @@ struct End<'p> {
     /// Position of the outermost remaining node.
     p: VecL<f64>,
     carry: Carry,
-    totals: Totals,
 }
 
 /// Linearise and eliminate the outermost remaining node of one end (`LOWER`: the lower end,
@@ -356,6 +422,7 @@ fn end_step<const LOWER: bool, const ROBUST: bool, const EVALUATE: bool>(
     f: &Between,
     inner: &Vector2<f64>,
     settings: &Settings,
+    totals: &mut Totals,
 ) {
     let t = terms::<LOWER, ROBUST>(
         &mut end.cursor,
@@ -380,7 +447,7 @@ fn end_step<const LOWER: bool, const ROBUST: bool, const EVALUATE: bool>(
         r,
         settings.one_plus_lambda,
         &mut end.carry,
-        &mut end.totals,
+        totals,
     );
     store(node, gain, u);
 }
@@ -445,7 +512,6 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
         },
         p: VecL::from_vector(p_first),
         carry: Carry::start(),
-        totals: Totals::start(),
     };
     let mut hi_end = End {
         cursor: Cursor {
@@ -454,8 +520,8 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
         },
         p: VecL::from_vector(p_last),
         carry: Carry::start(),
-        totals: Totals::start(),
     };
+    let mut totals = Totals::start();
     let mut lo_steps = h.lower.iter_mut().zip(h.lower_between).zip(x_lower_inner);
     let hi_steps = h
         .upper
@@ -470,15 +536,15 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
         let Some(((lo_node, lo_f), lo_inner)) = lo_steps.next() else {
             break;
         };
-        let (l, u) = (&mut lo_end, &mut hi_end);
-        end_step::<true, ROBUST, EVALUATE>(l, lo_node, lo_f, lo_inner, &settings);
-        end_step::<false, ROBUST, EVALUATE>(u, hi_node, hi_f, hi_inner, &settings);
+        let (l, u, t) = (&mut lo_end, &mut hi_end, &mut totals);
+        end_step::<true, ROBUST, EVALUATE>(l, lo_node, lo_f, lo_inner, &settings, t);
+        end_step::<false, ROBUST, EVALUATE>(u, hi_node, hi_f, hi_inner, &settings, t);
     }
     for ((lo_node, lo_f), lo_inner) in lo_steps {
-        end_step::<true, ROBUST, EVALUATE>(&mut lo_end, lo_node, lo_f, lo_inner, &settings);
+        let t = &mut totals;
+        end_step::<true, ROBUST, EVALUATE>(&mut lo_end, lo_node, lo_f, lo_inner, &settings, t);
     }
-    let (lo_carry, lo_totals) = (lo_end.carry, lo_end.totals);
-    let (hi_carry, hi_totals) = (hi_end.carry, hi_end.totals);
+    let (lo_carry, hi_carry) = (lo_end.carry, hi_end.carry);
 
     // The middle node meets both ends:
     // D_m = A_m (1 + λ) − Ω_{m−1} G_{m−1} − Ω_m G_{m+1},
@@ -491,18 +557,17 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
         let p = VecL::from_vector(p_mid);
         node_unary::<ROBUST, true, false>(&mut cursor, true, m, p, p, VecL::zero(), newton)
     };
-    let sum = lo_totals.sum + hi_totals.sum + t.rho;
-    let mut gradient = lo_totals.gradient.merge(hi_totals.gradient);
+    let sum = total(totals.sum.add(t.rho));
     let g = t.g.add(lo_carry.wr).add(hi_carry.wr);
-    gradient.push(g);
-    let d = t
-        .a
-        .add(lo_carry.omega)
-        .add(hi_carry.omega)
-        .scale(one_plus_lambda)
-        .sub(lo_carry.coupling)
-        .sub(hi_carry.coupling);
-    let ok = lo_totals.ok && hi_totals.ok && pivot_ok(d);
+    totals.gradient.push(g);
+    let d =
+        t.a.add(lo_carry.omega)
+            .add(hi_carry.omega)
+            .scale(one_plus_lambda)
+            .sub(lo_carry.coupling)
+            .sub(hi_carry.coupling);
+    totals.push_pivot(d);
+    let ok = totals.pivots_ok();
     if ok {
         let y = lo_carry
             .omega
@@ -520,7 +585,11 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
     }
     Linearised {
         cost: if EVALUATE { 0.5 * sum } else { f64::NAN },
-        max_gradient: if EVALUATE { gradient.get() } else { f64::NAN },
+        max_gradient: if EVALUATE {
+            totals.gradient.get()
+        } else {
+            f64::NAN
+        },
         factorised: if ok { Ok(()) } else { Err(NotPositiveDefinite) },
     }
 }
@@ -528,10 +597,10 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
 /// Running totals of a back substitution.
 #[derive(Clone, Copy)]
 struct BTotals {
-    /// `Σ eᵀWe` (twice the cost).
-    sum: f64,
-    /// Twice the cost change (with `ROBUST` only).
-    delta: f64,
+    /// `Σ eᵀWe` (twice the cost), in lanes (see [`Terms`]).
+    sum: VecL<f64>,
+    /// Twice the cost change (with `ROBUST` only), in lanes.
+    delta: VecL<f64>,
     gradient: AbsMax<f64>,
     step: AbsMax<f64>,
 }
@@ -539,9 +608,8 @@ struct BTotals {
 /// Carry of a back substitution from one node to the next outwards.
 #[derive(Clone, Copy)]
 struct BCarry {
-    /// The inner node's step, accepted position and trial position.
+    /// The inner node's step and trial position.
     dx: VecL<f64>,
-    x: VecL<f64>,
     p: VecL<f64>,
     /// The inner node's trial gradient, missing only the factor to this node.
     g: VecL<f64>,
@@ -578,15 +646,8 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
     totals.step.push(dx);
     let x = VecL::from_vector(x);
     let p = x.add(dx);
-    let t = node_unary::<ROBUST, ROBUST, ROBUST>(
-        &mut side.unary,
-        !LOWER,
-        side.index,
-        p,
-        x,
-        dx,
-        newton,
-    );
+    let t =
+        node_unary::<ROBUST, ROBUST, ROBUST>(&mut side.unary, !LOWER, side.index, p, x, dx, newton);
     side.index = if LOWER {
         side.index.wrapping_sub(1)
     } else {
@@ -600,17 +661,14 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
         inner.p.sub(p).add(delta)
     };
     let wr = omega.mul(r);
-    totals.sum += r.dot(wr) + t.rho;
+    totals.sum = totals.sum.add(r.mul(wr)).add(t.rho);
     if ROBUST {
         park(node, &t);
-        // Change of the factor: (r + Δr)ᵀΩ(r + Δr) − rᵀΩr = Δrᵀ Ω (2r + Δr).
-        let r_old = if LOWER {
-            inner.x.sub(x).sub(delta)
-        } else {
-            inner.x.sub(x).add(delta)
-        };
+        // Change of the factor, with r = r_old + Δr at the trial point:
+        // rᵀΩr − r_oldᵀΩr_old = Δrᵀ Ω (r_old + r) = Δrᵀ (2 Ω r − Ω Δr).
         let dr = inner.dx.sub(dx);
-        totals.delta += dr.dot(omega.mul(r_old.add(r_old).add(dr))) + t.delta;
+        let d_between = dr.mul(wr.add(wr).sub(omega.mul(dr)));
+        totals.delta = totals.delta.add(d_between).add(t.delta);
     }
     if side.first {
         *g_mid = g_mid.add(wr);
@@ -620,7 +678,6 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
     }
     side.inner = BCarry {
         dx,
-        x,
         p,
         g: t.g.sub(wr),
     };
@@ -653,8 +710,8 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
     };
     let newton = hessian == RobustHessian::Newton;
     let mut totals = BTotals {
-        sum: 0.0,
-        delta: 0.0,
+        sum: VecL::zero(),
+        delta: VecL::zero(),
         gradient: AbsMax::zero(),
         step: AbsMax::zero(),
     };
@@ -666,23 +723,15 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
     let x_mid = VecL::from_vector(x_mid);
     let p_mid = x_mid.add(dx_mid);
     let mut cursor = h.middle_unary;
-    let t = node_unary::<ROBUST, ROBUST, ROBUST>(
-        &mut cursor,
-        true,
-        h.m,
-        p_mid,
-        x_mid,
-        dx_mid,
-        newton,
-    );
+    let t =
+        node_unary::<ROBUST, ROBUST, ROBUST>(&mut cursor, true, h.m, p_mid, x_mid, dx_mid, newton);
     if ROBUST {
         park(mid, &t);
     }
-    totals.sum += t.rho;
-    totals.delta += t.delta;
+    totals.sum = totals.sum.add(t.rho);
+    totals.delta = totals.delta.add(t.delta);
     let start = BCarry {
         dx: dx_mid,
-        x: x_mid,
         p: p_mid,
         g: VecL::zero(),
     };
@@ -700,22 +749,19 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
         inner: start,
         first: true,
     };
-    let mut lo_steps = h
+    // One side after the other: unlike the elimination, the back substitution has no long
+    // serial latency (one multiply-add per node), and one side's state fits the registers.
+    let lo_steps = h
         .lower
         .iter_mut()
         .rev()
         .zip(h.lower_between.iter().rev())
         .zip(x_lower.iter().rev());
-    let hi_steps = h.upper.iter_mut().zip(h.upper_between).zip(x_upper);
-    for ((hi_node, hi_f), hi_x) in hi_steps {
-        let Some(((lo_node, lo_f), lo_x)) = lo_steps.next() else {
-            break;
-        };
-        b_step::<true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, newton, &mut totals, &mut g_mid);
-        b_step::<false, ROBUST>(&mut hi, hi_node, hi_f, hi_x, newton, &mut totals, &mut g_mid);
+    for ((node, f), x) in lo_steps {
+        b_step::<true, ROBUST>(&mut lo, node, f, x, newton, &mut totals, &mut g_mid);
     }
-    for ((lo_node, lo_f), lo_x) in lo_steps {
-        b_step::<true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, newton, &mut totals, &mut g_mid);
+    for ((node, f), x) in h.upper.iter_mut().zip(h.upper_between).zip(x_upper) {
+        b_step::<false, ROBUST>(&mut hi, node, f, x, newton, &mut totals, &mut g_mid);
     }
     // The outermost nodes have no factor beyond them: their gradients are complete.
     if !lo.first {
@@ -726,8 +772,8 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
     }
     totals.gradient.push(g_mid);
     Trial {
-        cost: 0.5 * totals.sum,
-        delta: 0.5 * totals.delta,
+        cost: 0.5 * total(totals.sum),
+        delta: 0.5 * total(totals.delta),
         max_gradient: totals.gradient.get(),
         max_step: totals.step.get(),
     }

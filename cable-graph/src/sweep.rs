@@ -44,7 +44,7 @@ use crate::workspace::NodeScratch;
 
 /// Remove the front (`front`) or back element of a slice cursor and return it.
 #[inline(always)]
-pub(crate) fn pop<'a, T>(s: &mut &'a [T], front: bool) -> Option<&'a T> {
+fn pop<'a, T>(s: &mut &'a [T], front: bool) -> Option<&'a T> {
     let (item, rest) = if front {
         s.split_first()?
     } else {
@@ -56,7 +56,7 @@ pub(crate) fn pop<'a, T>(s: &mut &'a [T], front: bool) -> Option<&'a T> {
 
 /// The front (`front`) or back element of a slice.
 #[inline(always)]
-pub(crate) fn peek<T>(s: &[T], front: bool) -> Option<&T> {
+fn peek<T>(s: &[T], front: bool) -> Option<&T> {
     if front { s.first() } else { s.last() }
 }
 
