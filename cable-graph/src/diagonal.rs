@@ -400,8 +400,6 @@ fn terms<const LOWER: bool, const ROBUST: bool>(
 #[derive(Clone, Copy)]
 struct Settings {
     newton: bool,
-    /// Unary terms were parked by the previous back substitution.
-    reuse: bool,
     one_plus_lambda: f64,
 }
 
@@ -424,13 +422,9 @@ fn end_step<const LOWER: bool, const ROBUST: bool, const EVALUATE: bool>(
     settings: &Settings,
     totals: &mut Totals,
 ) {
-    let t = terms::<LOWER, ROBUST>(
-        &mut end.cursor,
-        node,
-        end.p,
-        settings.reuse,
-        settings.newton,
-    );
+    // Parked terms exactly when not evaluating (see `eliminate_sweep`): a constant, so the
+    // sweep over parked terms has no factor evaluation (and no `libm` call) in its loop.
+    let t = terms::<LOWER, ROBUST>(&mut end.cursor, node, end.p, !EVALUATE, settings.newton);
     let p_inner = VecL::from_vector(inner);
     // The residual towards the middle: r = x_{i+1} − x_i − δ (lower), x_{i−1} − x_i + δ (upper).
     let delta = VecL::from_vector(&f.delta);
@@ -471,7 +465,8 @@ pub(crate) fn eliminate_sweep<const ROBUST: bool>(
     }
 }
 
-/// [`eliminate_sweep`], accumulating the cost and the gradient norm only with `EVALUATE`.
+/// [`eliminate_sweep`], accumulating the cost and the gradient norm only with `EVALUATE`;
+/// without it (only with `ROBUST`), the unary terms are the parked ones.
 fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
     problem: &ChainProblem<'_>,
     x: &[Vector2<f64>],
@@ -499,10 +494,8 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
         return fail;
     };
     let newton = cfg.hessian == RobustHessian::Newton;
-    let reuse = cfg.reuse;
     let settings = Settings {
         newton,
-        reuse,
         one_plus_lambda: 1.0 + cfg.lambda,
     };
     let mut lo_end = End {
@@ -550,7 +543,7 @@ fn eliminate<const ROBUST: bool, const EVALUATE: bool>(
     // D_m = A_m (1 + λ) − Ω_{m−1} G_{m−1} − Ω_m G_{m+1},
     // Δx_m = (Ω_{m−1} u_{m−1} + Ω_m u_{m+1} − g_m) / D_m.
     let mid = h.middle;
-    let t = if ROBUST && reuse {
+    let t = if ROBUST && !EVALUATE {
         parked(mid)
     } else {
         let mut cursor = h.middle_unary;
@@ -764,11 +757,10 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
         b_step::<false, ROBUST>(&mut hi, node, f, x, newton, &mut totals, &mut g_mid);
     }
     // The outermost nodes have no factor beyond them: their gradients are complete.
-    if !lo.first {
-        totals.gradient.push(lo.inner.g);
-    }
-    if !hi.first {
-        totals.gradient.push(hi.inner.g);
+    for side in [&lo, &hi] {
+        if !side.first {
+            totals.gradient.push(side.inner.g);
+        }
     }
     totals.gradient.push(g_mid);
     Trial {
@@ -776,5 +768,106 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
         delta: 0.5 * total(totals.delta),
         max_gradient: totals.gradient.get(),
         max_step: totals.step.get(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench_problem::{self, Variant};
+    use crate::sweep;
+    use crate::{Between, Unary};
+
+    const N: usize = 101;
+    const U: usize = bench_problem::unary_len(N);
+
+    struct Bench {
+        x0: [Vector2<f64>; N],
+        between: [Between; N - 1],
+        unary: [Unary; U],
+    }
+
+    fn bench(variant: Variant) -> Bench {
+        let mut b = Bench {
+            x0: [Vector2::zeros(); N],
+            between: [Between::isotropic(Vector2::zeros(), 1.0); N - 1],
+            unary: [Unary::isotropic(0, Vector2::zeros(), 1.0); U],
+        };
+        bench_problem::build(variant, &mut b.x0, &mut b.between, &mut b.unary).unwrap();
+        b
+    }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-11 * (1.0 + a.abs().max(b.abs()))
+    }
+
+    /// One iteration of both sweeps on the decoupled and on the general path, from the same
+    /// point, with the IRLS Hessian (the one both paths share exactly), twice: the second
+    /// elimination reads the parked terms.
+    #[test]
+    fn sweeps_agree_with_the_general_path() {
+        for variant in [Variant::Linear, Variant::Robust] {
+            let b = bench(variant);
+            let problem = ChainProblem::try_new(N, &b.between, &b.unary).unwrap();
+            assert!(problem.is_diagonal() && problem.is_sorted());
+            let robust = problem.is_robust();
+            let mut x = b.x0;
+            let mut ws_d = [NodeScratch::ZERO; N];
+            let mut ws_g = [NodeScratch::ZERO; N];
+            for round in 0..2 {
+                let cfg = Elimination {
+                    lambda: 0.25,
+                    hessian: RobustHessian::Irls,
+                    reuse: robust && round > 0,
+                };
+                let (ld, lg) = if robust {
+                    (
+                        eliminate_sweep::<true>(&problem, &x, &mut ws_d, &cfg),
+                        sweep::eliminate_sweep::<false, true>(&problem, &x, &mut ws_g, &cfg),
+                    )
+                } else {
+                    (
+                        eliminate_sweep::<false>(&problem, &x, &mut ws_d, &cfg),
+                        sweep::eliminate_sweep::<false, false>(&problem, &x, &mut ws_g, &cfg),
+                    )
+                };
+                assert!(ld.factorised.is_ok() && lg.factorised.is_ok());
+                if !cfg.reuse {
+                    assert!(close(ld.cost, lg.cost), "{ld:?} {lg:?}");
+                    assert!(close(ld.max_gradient, lg.max_gradient), "{ld:?} {lg:?}");
+                }
+                let (td, tg) = if robust {
+                    (
+                        back_sweep::<true>(&problem, &x, &mut ws_d, RobustHessian::Irls),
+                        sweep::back_sweep::<true>(&problem, &x, &mut ws_g, RobustHessian::Irls),
+                    )
+                } else {
+                    (
+                        back_sweep::<false>(&problem, &x, &mut ws_d, RobustHessian::Irls),
+                        sweep::back_sweep::<false>(&problem, &x, &mut ws_g, RobustHessian::Irls),
+                    )
+                };
+                assert!(close(td.cost, tg.cost), "{variant:?} {round} {td:?} {tg:?}");
+                assert!(
+                    close(td.delta, tg.delta),
+                    "{variant:?} {round} {td:?} {tg:?}"
+                );
+                assert!(close(td.max_step, tg.max_step), "{td:?} {tg:?}");
+                assert!(
+                    close(td.max_gradient, tg.max_gradient),
+                    "{variant:?} {round} {td:?} {tg:?}"
+                );
+                for (d, g) in ws_d.iter().zip(&ws_g) {
+                    assert!(close(d.dx.x, g.dx.x) && close(d.dx.y, g.dx.y));
+                    if robust {
+                        // Parked terms: gradient in u, diagonal Hessian in the second column
+                        // here, the upper triangle (m11, m12, m22) there.
+                        assert!(close(d.u.x, g.u.x) && close(d.u.y, g.u.y));
+                        assert!(close(d.gain.m12, g.gain.m11) && close(d.gain.m22, g.gain.m22));
+                    }
+                }
+                sweep::fold_step(&mut x, &ws_d);
+            }
+        }
     }
 }
