@@ -117,7 +117,10 @@ fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
     // A quadratic factor (every factor without `ROBUST`): ρ(s) = s, ρ' = 1, ρ'' = 0, all in
     // lanes; the kernel's scalar path is only for the robust ones.
     if !ROBUST || f.kernel == Kernel::Quadratic {
-        t.rho = t.rho.add(e.mul(we));
+        // A robust back substitution takes the cost from the cost change (`back_sweep`).
+        if !(ROBUST && DELTA) {
+            t.rho = t.rho.add(e.mul(we));
+        }
         t.g = t.g.add(we);
         if HESSIAN {
             t.a = t.a.add(w);
@@ -148,13 +151,14 @@ fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     let w = VecL::diagonal(&f.information);
     let we = w.mul(e);
     let s = e.dot(we);
-    let (rho, weight, beta) = if newton {
-        f.kernel.rho_weight_curvature(s)
+    let (weight, beta) = if DELTA {
+        // The back substitution needs no ρ (module docs): no logarithm here.
+        f.kernel.weight_curvature(s, newton)
     } else {
-        let (rho, weight) = f.kernel.rho_and_weight(s);
-        (rho, weight, 0.0)
+        let (rho, weight, beta) = f.kernel.rho_weight_curvature(s);
+        t.rho = t.rho.add(in_x(rho));
+        (weight, if newton { beta } else { 0.0 })
     };
-    t.rho = t.rho.add(in_x(rho));
     t.g = t.g.add(we.scale(weight));
     if HESSIAN {
         // β = 0 (IRLS) adds exactly +0.
@@ -654,8 +658,9 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
         inner.p.sub(p).add(delta)
     };
     let wr = omega.mul(r);
-    totals.sum = totals.sum.add(r.mul(wr)).add(t.rho);
-    if ROBUST {
+    if !ROBUST {
+        totals.sum = totals.sum.add(r.mul(wr)).add(t.rho);
+    } else {
         park(node, &t);
         // Change of the factor, with r = r_old + Δr at the trial point:
         // rᵀΩr − r_oldᵀΩr_old = Δrᵀ Ω (r_old + r) = Δrᵀ (2 Ω r − Ω Δr).
@@ -723,6 +728,7 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
     }
     totals.sum = totals.sum.add(t.rho);
     totals.delta = totals.delta.add(t.delta);
+    // With ROBUST, `t.rho` and the sum stay 0: the cost is F(x) + ΔF (below).
     let start = BCarry {
         dx: dx_mid,
         p: p_mid,
@@ -757,14 +763,19 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
         b_step::<false, ROBUST>(&mut hi, node, f, x, newton, &mut totals, &mut g_mid);
     }
     // The outermost nodes have no factor beyond them: their gradients are complete.
-    for side in [&lo, &hi] {
-        if !side.first {
-            totals.gradient.push(side.inner.g);
-        }
+    if !lo.first {
+        totals.gradient.push(lo.inner.g);
+    }
+    if !hi.first {
+        totals.gradient.push(hi.inner.g);
     }
     totals.gradient.push(g_mid);
     Trial {
-        cost: 0.5 * total(totals.sum),
+        cost: if ROBUST {
+            f64::NAN
+        } else {
+            0.5 * total(totals.sum)
+        },
         delta: 0.5 * total(totals.delta),
         max_gradient: totals.gradient.get(),
         max_step: totals.step.get(),

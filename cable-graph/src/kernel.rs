@@ -126,6 +126,31 @@ impl Kernel {
         }
     }
 
+    /// `(ρ'(s), 2 ρ''(s))` (Newton) or `(ρ'(s), 0)` (IRLS) without `ρ(s)`: no logarithm, for a
+    /// sweep that takes the cost change from [`rho_difference`](Self::rho_difference) rather
+    /// than summing `ρ`. The same expressions as [`rho_weight_curvature`](Self::rho_weight_curvature).
+    #[inline]
+    pub(crate) fn weight_curvature(&self, s: f64, newton: bool) -> (f64, f64) {
+        let (w, beta) = match *self {
+            Kernel::Quadratic => (1.0, 0.0),
+            Kernel::Huber { c } => {
+                let r = libm::sqrt(s);
+                if r <= c {
+                    (1.0, 0.0)
+                } else {
+                    let w = c / r;
+                    (w, -w / s)
+                }
+            }
+            Kernel::Cauchy { c } => {
+                let c2 = c * c;
+                let w = c2 / (c2 + s);
+                (w, -2.0 * w * w / c2)
+            }
+        };
+        (w, if newton { beta } else { 0.0 })
+    }
+
     /// `ρ(s_old + ds) − ρ(s_old)`, computed without the cancellation of subtracting two nearly
     /// equal costs: near convergence the cost changes by less than its own rounding error, and
     /// the step acceptance test must still see the sign right.
@@ -169,6 +194,28 @@ impl Kernel {
                 let c2 = c * c;
                 // log1p keeps inliers (s ≪ c²) accurate: ρ(s) → s as s → 0.
                 (c2 * libm::log1p(s / c2), c2 / (c2 + s))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weight_curvature_matches_rho_weight_curvature() {
+        let kernels = [
+            Kernel::Quadratic,
+            Kernel::Huber { c: 1.3 },
+            Kernel::Cauchy { c: 0.7 },
+        ];
+        for k in kernels {
+            for s in [0.0, 0.01, 0.5, 1.69, 2.0, 30.0, 1e6] {
+                let (_, w, beta) = k.rho_weight_curvature(s);
+                assert_eq!(k.weight_curvature(s, true), (w, beta), "{k:?} {s}");
+                assert_eq!(k.weight_curvature(s, false), (w, 0.0), "{k:?} {s}");
+                assert_eq!(k.weight(s), w);
             }
         }
     }

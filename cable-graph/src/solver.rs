@@ -299,11 +299,18 @@ impl Solver {
             }
 
             // Sweep 2: the step, folded-in previous step, and the trial point's cost/gradient.
-            let trial = if DIAGONAL {
+            let mut trial = if DIAGONAL {
                 diagonal::back_sweep::<ROBUST>(problem, nodes, ws, preferred)
             } else {
                 back_sweep::<ROBUST>(problem, nodes, ws, preferred)
             };
+            if DIAGONAL && ROBUST {
+                // The decoupled robust sweep sums only the cost change (no logarithm per
+                // robust factor): F(x + Δx) = F(x) + ΔF, with F(x) = `final_cost`, the cost
+                // at the accepted estimate. ΔF is summed factor by factor, so this is as
+                // accurate as summing F itself, and non-finite whenever that would be.
+                trial.cost = report.final_cost + trial.delta;
+            }
             if !trial.max_step.is_finite() {
                 // The previous accepted estimate is now in x; the step is unusable.
                 break Termination::NumericalFailure;

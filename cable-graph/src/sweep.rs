@@ -316,6 +316,8 @@ fn scatter_after_back_sweep<const ROBUST: bool>(
 /// What a back-substitution sweep found at the trial point.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Trial {
+    /// `F(x + Δx)`; NaN from the decoupled robust back substitution, whose caller takes
+    /// `F(x) + delta` instead.
     pub cost: f64,
     /// `F(x + Δx) − F(x)` summed factor by factor (only with `ROBUST`, else 0).
     pub delta: f64,
