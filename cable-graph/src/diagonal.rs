@@ -825,6 +825,7 @@ mod tests {
             let mut x = b.x0;
             let mut ws_d = [NodeScratch::ZERO; N];
             let mut ws_g = [NodeScratch::ZERO; N];
+            let mut cost_x = f64::NAN;
             for round in 0..2 {
                 let cfg = Elimination {
                     lambda: 0.25,
@@ -844,6 +845,7 @@ mod tests {
                 };
                 assert!(ld.factorised.is_ok() && lg.factorised.is_ok());
                 if !cfg.reuse {
+                    cost_x = lg.cost;
                     assert!(close(ld.cost, lg.cost), "{ld:?} {lg:?}");
                     assert!(close(ld.max_gradient, lg.max_gradient), "{ld:?} {lg:?}");
                 }
@@ -858,7 +860,10 @@ mod tests {
                         sweep::back_sweep::<false>(&problem, &x, &mut ws_g, RobustHessian::Irls),
                     )
                 };
-                assert!(close(td.cost, tg.cost), "{variant:?} {round} {td:?} {tg:?}");
+                // The robust decoupled sweep returns only the change: F(x + Δx) = F(x) + ΔF.
+                let cost_d = if robust { cost_x + td.delta } else { td.cost };
+                assert!(close(cost_d, tg.cost), "{variant:?} {round} {td:?} {tg:?}");
+                cost_x = tg.cost;
                 assert!(
                     close(td.delta, tg.delta),
                     "{variant:?} {round} {td:?} {tg:?}"

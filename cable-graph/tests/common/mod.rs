@@ -198,3 +198,24 @@ pub fn bench_chain(n: usize, variant: cable_graph::bench_problem::Variant) -> Ch
         unary,
     }
 }
+
+/// The same chain with every information matrix replaced by its diagonal (still positive
+/// definite: the diagonal entries of a positive definite matrix are positive), so that the
+/// solver takes its decoupled x/y path.
+pub fn diagonalised(mut chain: Chain) -> Chain {
+    let diag = |m: &mut Matrix2<f64>| *m = Matrix2::new(m.m11, 0.0, 0.0, m.m22);
+    chain
+        .between
+        .iter_mut()
+        .for_each(|f| diag(&mut f.information));
+    chain
+        .unary
+        .iter_mut()
+        .for_each(|f| diag(&mut f.information));
+    chain
+}
+
+/// A random chain (as [`chain`]) whose information matrices are all diagonal.
+pub fn diagonal_chain(max_n: usize, robust: bool) -> impl Strategy<Value = Chain> {
+    chain(max_n, robust).prop_map(diagonalised)
+}
