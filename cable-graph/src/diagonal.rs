@@ -40,6 +40,12 @@
 //! The step is then a quasi-Newton step; the solver's safeguards are unchanged (a step that
 //! increases the cost, or a pivot that fails, falls back to IRLS from the same point).
 //!
+//! With robust kernels the back substitution sums only the cost change `ΔF`, factor by
+//! factor, not the cost itself: the solver takes `F(x + Δx) = F(x) + ΔF` (the cost of the
+//! accepted estimate is known), which saves the logarithm of `ρ(s)` per robust factor. The
+//! robust factors' kernel evaluation is an out-of-line call (`robust_unary`), made for the
+//! rare robust factor only.
+//!
 //! # Storage
 //!
 //! Per node, `Gᵢ` is diagonal: it is stored in the first column of the `gain` slot

@@ -39,6 +39,13 @@
 //!   tried and rejected: on the benchmark even the inliers sit just beyond `√s = c`, and the
 //!   clamp there slowed convergence to linear again (10 iterations). For Huber the exact
 //!   radial curvature beyond `c` is exactly zero, so both views agree.
+//! * On the decoupled path for diagonal informations (see
+//!   [`ChainProblem::is_diagonal`](crate::ChainProblem::is_diagonal)), **Newton** keeps only the
+//!   diagonal of the second-order term, `ρ'(s) W + 2 ρ''(s) diag((We)ₓ², (We)_y²)`, so that the
+//!   `x` and `y` systems stay decoupled: a quasi-Newton step, with the same fallback. On the
+//!   benchmark chain it converges linearly but fast, 5 iterations instead of 3 (each about
+//!   2.3× cheaper), to the same minimum: the cost agrees to all 13 printed digits. IRLS is
+//!   diagonal anyway and unchanged.
 //!
 //! Shape factors stay quadratic; only unary factors carry a kernel.
 
@@ -48,7 +55,8 @@ pub enum RobustHessian {
     /// `ρ'(s) W`: plain iteratively reweighted least squares.
     Irls,
     /// `ρ'(s) W + 2 ρ''(s) (W e)(W e)ᵀ`, the exact Hessian; the solver falls back to IRLS for
-    /// a step where it is not positive definite or would increase the cost.
+    /// a step where it is not positive definite or would increase the cost. On problems with
+    /// only diagonal informations, only its diagonal (module docs).
     #[default]
     Newton,
 }

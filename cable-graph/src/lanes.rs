@@ -5,6 +5,13 @@
 //! [`MatL`]: a general block), not as nalgebra matrices, and are written once over a [`Lane`]
 //! number type. Only `f64` implements it today: one chain end per step.
 //!
+//! The decoupled path for diagonal informations (the private `diagonal` module) uses
+//! [`VecL`] alone, with lane-wise products ([`VecL::mul`]): there every operation acts on the
+//! `x` and the `y` component alike, exactly the pairing the vectoriser prefers, and the
+//! compiled sweeps are two-wide SIMD throughout (`mulpd`, `divpd`; one division per node for
+//! both pivots). The linear 10,000-node benchmark takes 2.05 M instructions per solve there,
+//! against 3.42 M on the general 2×2 path below.
+//!
 //! A two-wide lane type holding the same quantity for both chain ends (the sweeps run two
 //! identical, independent recurrences, see [`block_tridiagonal`](crate::block_tridiagonal))
 //! was tried, as a plain `(f64, f64)` struct, and measured slower (3.66 M instructions per

@@ -23,6 +23,11 @@
 //! largest step component is below `step_tolerance_m`, after `max_iterations` linear solves,
 //! or when the damped Hessian cannot be factorised with `λ ≤ lambda_max`.
 //!
+//! Problems whose information matrices are all diagonal (and whose unary factors are sorted)
+//! run the decoupled scalar sweeps (the private `diagonal` module) with the same loop; with
+//! robust kernels their back substitution returns only the factor-by-factor cost change
+//! `ΔF`, and the trial cost is `F(x) + ΔF` with `F(x)` the cost of the accepted estimate.
+//!
 //! A linear problem takes one iteration (two sweeps): the Gauss-Newton step is exact, and the
 //! gradient at the trial point, computed in sweep 2 at no extra cost, passes the test. With Huber or Cauchy
 //! kernels the Newton steps converge quadratically once the inliers are identified, and

@@ -28,6 +28,11 @@
 //! That was the first design for all inputs: it touches each node's memory four times per
 //! iteration instead of two, and is about 1.5–2× slower on the benchmark chain.
 //!
+//! When every information matrix is diagonal and the unary factors are sorted, the solver
+//! runs the scalar counterparts of both sweeps instead (the private `diagonal` module: the
+//! same order and results, `x` and `y` as two SIMD lanes; see
+//! [`ChainProblem::is_diagonal`]).
+//!
 //! Both sweeps are generic over `ROBUST`: without robust kernels (`!problem.is_robust()`)
 //! every unary factor is quadratic, so the kernel dispatch, the factor-by-factor cost change
 //! and the parking of unary terms for the next sweep are compiled out.
