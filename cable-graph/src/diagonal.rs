@@ -54,6 +54,11 @@
 //! and the second column of `gain` for the diagonal Hessian, which the elimination reads
 //! before it writes the first column and `u`.
 //!
+//! The back substitution moves the estimate to the trial point in place, `x ← x + Δx`, and
+//! keeps the old `x` in the first column of `gain` (whose `Gᵢ` it has just used), so an
+//! accepted step needs no separate folding pass; the solver calls `restore` for a step it
+//! rejects, which puts the old estimate back bit for bit.
+//!
 //! The path needs unary factors sorted by node ([`ChainProblem::is_sorted`]); unsorted
 //! problems take the general path.
 
@@ -637,7 +642,7 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
     side: &mut BSide<'_>,
     node: &mut NodeScratch,
     f: &Between,
-    x: &Vector2<f64>,
+    estimate: &mut Vector2<f64>,
     newton: bool,
     totals: &mut BTotals,
     g_mid: &mut VecL<f64>,
@@ -647,8 +652,11 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
     let dx = VecL::from_vector(&node.u).add(gain_of(node).mul(inner.dx));
     node.dx = dx.to_vector();
     totals.step.push(dx);
-    let x = VecL::from_vector(x);
+    let x = VecL::from_vector(estimate);
     let p = x.add(dx);
+    // Move to the trial point in place; `Gᵢ`, just used, makes room for the old estimate.
+    *estimate = p.to_vector();
+    save_estimate(node, x);
     let t =
         node_unary::<ROBUST, ROBUST, ROBUST>(&mut side.unary, !LOWER, side.index, p, x, dx, newton);
     side.index = if LOWER {
@@ -687,13 +695,30 @@ fn b_step<const LOWER: bool, const ROBUST: bool>(
     };
 }
 
+/// Keep a node's estimate before the step in `gain`'s first column (see [`restore`]).
+#[inline(always)]
+fn save_estimate(node: &mut NodeScratch, x: VecL<f64>) {
+    node.gain.m11 = x.x;
+    node.gain.m21 = x.y;
+}
+
+/// Undo a [`back_sweep`]'s move to the trial point: `x ← x_old`, bit for bit (the solver calls
+/// it for a step it does not accept; the next elimination overwrites the saved copies).
+pub(crate) fn restore(x: &mut [Vector2<f64>], ws: &[NodeScratch]) {
+    for (x, s) in x.iter_mut().zip(ws) {
+        *x = Vector2::new(s.gain.m11, s.gain.m21);
+    }
+}
+
 /// Sweep 2 on the decoupled path: back substitution outwards from the middle, evaluating the
 /// trial point `x + Δx` (the counterpart of the general `back_sweep`, same requirements as
-/// [`eliminate_sweep`]). With `ROBUST` the unary terms at the trial point (with the `hessian`
-/// given) are parked for the next elimination, and the cost change is summed.
+/// [`eliminate_sweep`]). Unlike that one it moves `x` to the trial point in place, keeping the
+/// old estimate for [`restore`], so that no separate pass folds an accepted step in. With
+/// `ROBUST` the unary terms at the trial point (with the `hessian` given) are parked for the
+/// next elimination, and the cost change is summed.
 pub(crate) fn back_sweep<const ROBUST: bool>(
     problem: &ChainProblem<'_>,
-    x: &[Vector2<f64>],
+    x: &mut [Vector2<f64>],
     ws: &mut [NodeScratch],
     hessian: RobustHessian,
 ) -> Trial {
@@ -706,10 +731,10 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
     let Some(h) = halves(ws, problem) else {
         return nan;
     };
-    let Some((x_lower, x_rest)) = x.split_at_checked(h.m) else {
+    let Some((x_lower, x_rest)) = x.split_at_mut_checked(h.m) else {
         return nan;
     };
-    let Some((x_mid, x_upper)) = x_rest.split_first() else {
+    let Some((x_mid, x_upper)) = x_rest.split_first_mut() else {
         return nan;
     };
     let newton = hessian == RobustHessian::Newton;
@@ -724,8 +749,11 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
     mid.dx = mid.u;
     let dx_mid = VecL::from_vector(&mid.dx);
     totals.step.push(dx_mid);
-    let x_mid = VecL::from_vector(x_mid);
-    let p_mid = x_mid.add(dx_mid);
+    let x_old_mid = VecL::from_vector(x_mid);
+    let p_mid = x_old_mid.add(dx_mid);
+    *x_mid = p_mid.to_vector();
+    save_estimate(mid, x_old_mid);
+    let x_mid = x_old_mid;
     let mut cursor = h.middle_unary;
     let t =
         node_unary::<ROBUST, ROBUST, ROBUST>(&mut cursor, true, h.m, p_mid, x_mid, dx_mid, newton);
@@ -761,11 +789,16 @@ pub(crate) fn back_sweep<const ROBUST: bool>(
         .iter_mut()
         .rev()
         .zip(h.lower_between.iter().rev())
-        .zip(x_lower.iter().rev());
+        .zip(x_lower.iter_mut().rev());
     for ((node, f), x) in lo_steps {
         b_step::<true, ROBUST>(&mut lo, node, f, x, newton, &mut totals, &mut g_mid);
     }
-    for ((node, f), x) in h.upper.iter_mut().zip(h.upper_between).zip(x_upper) {
+    for ((node, f), x) in h
+        .upper
+        .iter_mut()
+        .zip(h.upper_between)
+        .zip(x_upper.iter_mut())
+    {
         b_step::<false, ROBUST>(&mut hi, node, f, x, newton, &mut totals, &mut g_mid);
     }
     // The outermost nodes have no factor beyond them: their gradients are complete.
@@ -829,6 +862,7 @@ mod tests {
             assert!(problem.is_diagonal() && problem.is_sorted());
             let robust = problem.is_robust();
             let mut x = b.x0;
+            let mut x_d = b.x0;
             let mut ws_d = [NodeScratch::ZERO; N];
             let mut ws_g = [NodeScratch::ZERO; N];
             let mut cost_x = f64::NAN;
@@ -840,12 +874,12 @@ mod tests {
                 };
                 let (ld, lg) = if robust {
                     (
-                        eliminate_sweep::<true>(&problem, &x, &mut ws_d, &cfg),
+                        eliminate_sweep::<true>(&problem, &x_d, &mut ws_d, &cfg),
                         sweep::eliminate_sweep::<false, true>(&problem, &x, &mut ws_g, &cfg),
                     )
                 } else {
                     (
-                        eliminate_sweep::<false>(&problem, &x, &mut ws_d, &cfg),
+                        eliminate_sweep::<false>(&problem, &x_d, &mut ws_d, &cfg),
                         sweep::eliminate_sweep::<false, false>(&problem, &x, &mut ws_g, &cfg),
                     )
                 };
@@ -857,12 +891,12 @@ mod tests {
                 }
                 let (td, tg) = if robust {
                     (
-                        back_sweep::<true>(&problem, &x, &mut ws_d, RobustHessian::Irls),
+                        back_sweep::<true>(&problem, &mut x_d, &mut ws_d, RobustHessian::Irls),
                         sweep::back_sweep::<true>(&problem, &x, &mut ws_g, RobustHessian::Irls),
                     )
                 } else {
                     (
-                        back_sweep::<false>(&problem, &x, &mut ws_d, RobustHessian::Irls),
+                        back_sweep::<false>(&problem, &mut x_d, &mut ws_d, RobustHessian::Irls),
                         sweep::back_sweep::<false>(&problem, &x, &mut ws_g, RobustHessian::Irls),
                     )
                 };
@@ -888,7 +922,14 @@ mod tests {
                         assert!(close(d.gain.m12, g.gain.m11) && close(d.gain.m22, g.gain.m22));
                     }
                 }
+                // The decoupled sweep moved its estimate to the trial point; `restore` undoes
+                // that exactly.
+                let mut back = x_d;
+                restore(&mut back, &ws_d);
+                assert_eq!(back, x);
+                // ... and it is x + Δx exactly, as the general path's fold would make it.
                 sweep::fold_step(&mut x, &ws_d);
+                assert_eq!(x, x_d);
             }
         }
     }

@@ -44,7 +44,7 @@
 //!   diagonal of the second-order term, `ρ'(s) W + 2 ρ''(s) diag((We)ₓ², (We)_y²)`, so that the
 //!   `x` and `y` systems stay decoupled: a quasi-Newton step, with the same fallback. On the
 //!   benchmark chain it converges linearly but fast, 5 iterations instead of 3 (each about
-//!   2.1× cheaper in instructions), to the same minimum: the cost agrees to all 13 printed
+//!   2.2× cheaper in instructions), to the same minimum: the cost agrees to all 13 printed
 //!   digits. IRLS is diagonal anyway and unchanged.
 //!
 //! Shape factors stay quadratic; only unary factors carry a kernel.

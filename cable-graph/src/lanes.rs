@@ -9,7 +9,7 @@
 //! [`VecL`] alone, with lane-wise products ([`VecL::mul`]): there every operation acts on the
 //! `x` and the `y` component alike, exactly the pairing the vectoriser prefers, and the
 //! compiled sweeps are two-wide SIMD throughout (`mulpd`, `divpd`; one division per node for
-//! both pivots). The linear 10,000-node benchmark takes 2.05 M instructions per solve there,
+//! both pivots). The linear 10,000-node benchmark takes 1.99 M instructions per solve there,
 //! against 3.42 M on the general 2×2 path below.
 //!
 //! A two-wide lane type holding the same quantity for both chain ends (the sweeps run two

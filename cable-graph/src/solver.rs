@@ -27,6 +27,8 @@
 //! run the decoupled scalar sweeps (the private `diagonal` module) with the same loop; with
 //! robust kernels their back substitution returns only the factor-by-factor cost change
 //! `ΔF`, and the trial cost is `F(x) + ΔF` with `F(x)` the cost of the accepted estimate.
+//! Their back substitution moves the estimate to the trial point in place; a rejected step
+//! (or an unusable one) is undone from the copy it keeps.
 //!
 //! A linear problem takes one iteration (two sweeps): the Gauss-Newton step is exact, and the
 //! gradient at the trial point, computed in sweep 2 at no extra cost, passes the test. With Huber or Cauchy
@@ -317,7 +319,11 @@ impl Solver {
                 trial.cost = report.final_cost + trial.delta;
             }
             if !trial.max_step.is_finite() {
-                // The previous accepted estimate is now in x; the step is unusable.
+                // The previous accepted estimate is now in x (the decoupled sweep moved x to
+                // the trial point: move it back); the step is unusable.
+                if DIAGONAL {
+                    diagonal::restore(nodes, ws);
+                }
                 break Termination::NumericalFailure;
             }
             // `delta` is the cost change summed factor by factor, accurate where the
@@ -328,7 +334,8 @@ impl Solver {
                 && trial.max_gradient.is_finite()
                 && (!robust || trial.delta <= 0.0);
             if accept {
-                pending = true;
+                // The decoupled sweep has already moved x to the trial point.
+                pending = !DIAGONAL;
                 elimination.hessian = preferred;
                 // With robust kernels, sweep 2 parked the unary terms at the accepted point,
                 // with this Hessian.
@@ -350,6 +357,9 @@ impl Solver {
             } else {
                 // Back at x; the next sweep 1 re-linearises there, with the IRLS Hessian,
                 // whose full step cannot increase the cost (kernel docs).
+                if DIAGONAL {
+                    diagonal::restore(nodes, ws);
+                }
                 let rejected = elimination.hessian;
                 elimination.hessian = RobustHessian::Irls;
                 if trial.max_step < cfg.step_tolerance_m {

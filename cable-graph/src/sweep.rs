@@ -31,7 +31,8 @@
 //! When every information matrix is diagonal and the unary factors are sorted, the solver
 //! runs the scalar counterparts of both sweeps instead (the private `diagonal` module: the
 //! same order and results, `x` and `y` as two SIMD lanes; see
-//! [`ChainProblem::is_diagonal`]).
+//! [`ChainProblem::is_diagonal`]). Its back substitution moves `x` to the trial point in place
+//! (keeping the old estimate for a rejected step), so that path has no `fold_step` pass.
 //!
 //! Both sweeps are generic over `ROBUST`: without robust kernels (`!problem.is_robust()`)
 //! every unary factor is quadratic, so the kernel dispatch, the factor-by-factor cost change
