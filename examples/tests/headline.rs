@@ -63,7 +63,7 @@ fn field_trial_headline_metrics() {
     // Tracker: seeded values (seeds 1-4, release and debug builds alike) with the tracker's
     // bearing fusion, local search, immediate zig-zag, miss budget, integral LOS and
     // acquisition sweep: initial 62.0, follow-up 68.2, combined 84.8, distance 35.2, survey
-    // 30.0 (the paper's rules gave about 26 / 27 / 45 / 33 / 15 over 20 seeds; the dives
+    // 30.0 (the paper's rules give about 23 / 25 / 41 / 32 / 13 over 20 seeds; the dives
     // 10-30 / 36-55 / 52-59 / 21-35 / 12-21). The bands are a few points wide: the closed
     // loop is chaotic, so a rounding change in a solver can move a 4-seed mean by a point
     // or two, but a regression towards the paper's figures fails.

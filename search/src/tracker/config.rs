@@ -64,9 +64,9 @@ impl TrackerConfig {
     pub const DEFAULT_ACQUISITION_LEGS: u32 = 2;
 
     /// The paper's field trial: `L_wp = 12 m`, zig-zag 30 to 50 degrees, return threshold
-    /// 10 m, LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`], [`RouteMapConfig::paper_trial`], the trial cable, a 0.1 m envelope
-    /// step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
-    /// 3 x 3 tiles (use [`Self::with_detector`] for other grids); with this crate's
+    /// 10 m, LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`], [`RouteMapConfig::paper_trial`],
+    /// the trial cable, a 0.1 m envelope step, and the detector thresholds of
+    /// [`DetectorConfig::for_camera`] for the paper's 3 x 3 tiles (use [`Self::with_detector`] for other grids); with this crate's
     /// improvements on the paper (module docs of the tracker), which
     /// [`Self::paper_method`] turns off.
     ///

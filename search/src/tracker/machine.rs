@@ -421,12 +421,12 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         self.anchor = None;
         // Acquisition: nothing seen yet, so the cable the vehicle passes before finding it
         // is lost to this pass; the first legs cross the envelope steeply.
-        if let (Some(beta), true) = (
-            self.config.acquisition().0,
-            self.acquisition_left > 0 && self.route.accepted_count() == 0,
-        ) && let Ok(leg) = self
-            .zigzag
-            .next_leg_at_angle(&corridor, from, self.direction, beta)
+        if let Some(beta) = self.config.acquisition().0
+            && self.acquisition_left > 0
+            && self.route.accepted_count() == 0
+            && let Ok(leg) = self
+                .zigzag
+                .next_leg_at_angle(&corridor, from, self.direction, beta)
             && let Ok(segment) = PathSegment::try_new(position, leg.end)
         {
             self.acquisition_leg = true;

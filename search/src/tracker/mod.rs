@@ -38,8 +38,10 @@
 //!
 //! Each change is physically motivated; the figures are initial-survey inspection on
 //! `sim-2fp-25fn` (2 % FP / 25 % FN per tile, one pass) and combined inspection on the
-//! field trial (`field-trial`, CPU rate), from the paper's rules (51.5 % and 45.3 %).
-//! Changes 1 to 4 together gave 79.8 % and 72.4 %; all six give 91.6 % and 79.8 %.
+//! field trial (`field-trial`, CPU rate). Each change's figures were measured when it was
+//! made, against the tracker of that time; at the last measurement the paper's rules gave
+//! 56.0 % and 40.7 %, changes 1 to 4 together 79.8 % and 72.4 %, and all six 91.6 % and
+//! 79.8 %.
 //!
 //! 1. **Zig-zag at once** (above): the survey used to start with a straight `L_wp` leg
 //!    along the prior, because the vehicle's estimate lay a few centimetres before the
