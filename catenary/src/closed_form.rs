@@ -2,7 +2,9 @@
 //! the integrator is tested against.
 //!
 //! With arc length `s` from the point where the cable leaves its as-laid line, the friction
-//! balance of DESIGN.md is
+//! balance on a cable element (the paper's Eqs. 11 and 12, read as the reaction that the
+//! tension must balance: axial friction raises the tension towards the load, normal friction
+//! bends the cable) is
 //!
 //! ```text
 //! dT/ds   = mu_a w           T(0)   = T0
