@@ -8,6 +8,11 @@ mod frame;
 mod pose;
 mod resample;
 
+/// The `nalgebra` that this crate's API is written in ([`Point2`](nalgebra::Point2),
+/// [`Vector2`](nalgebra::Vector2), [`Isometry2`](nalgebra::Isometry2)), re-exported so that a
+/// caller builds a prior without pinning the same version by hand.
+pub use nalgebra;
+
 pub use angle::wrap_angle_rad;
 pub use error::Error;
 pub use frame::{CableFrame, CablePoint, CablePose};

@@ -4,6 +4,7 @@ use core::fmt;
 
 /// A named cable or envelope parameter, for error messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Parameter {
     /// Immersed (wet) weight per metre, N/m.
     WetWeight,
@@ -46,6 +47,7 @@ impl fmt::Display for Parameter {
 
 /// Why cable parameters or an envelope request were rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Error {
     /// The parameter is NaN (or infinite where only a finite value makes sense).
     NonFinite(Parameter),

@@ -284,6 +284,7 @@ impl BodyObservation {
 
 /// The outcome of one image.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Detection {
     /// The detected tiles form a line: an observation.
     Line(BodyObservation),

@@ -134,6 +134,7 @@ fn run<const N: usize>(input: &Input) {
             return;
         }
         Detection::Line(observation) => observation,
+        other => panic!("a detection outcome this target does not check: {other:?}"),
     };
     assert!(count >= config.min_tiles() && !grid.is_full());
     let quality = observation.quality();
