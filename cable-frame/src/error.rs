@@ -7,6 +7,7 @@ use core::fmt;
 /// Every fallible function of this crate returns this type and leaves its inputs and any
 /// caller storage as they were when it fails.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Error {
     /// A coordinate, heading, range or interval bound was NaN or infinite.

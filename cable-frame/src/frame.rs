@@ -27,6 +27,8 @@ use crate::pose::{BodyOffset, Pose2};
 
 /// A point in the cable frame: `x_c` along the fitted route, `y_c` normal to it, metres.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct CablePoint {
     /// Along-route coordinate `x_c`, metres.
     pub along_m: f64,
@@ -50,6 +52,8 @@ impl CablePoint {
 
 /// A vehicle pose expressed in the cable frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct CablePose {
     /// Position in the cable frame.
     pub position: CablePoint,

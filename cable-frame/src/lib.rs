@@ -7,6 +7,8 @@ mod error;
 mod frame;
 mod pose;
 mod resample;
+#[cfg(feature = "serde")]
+mod serde_impls;
 
 /// The `nalgebra` that this crate's API is written in ([`Point2`](nalgebra::Point2),
 /// [`Vector2`](nalgebra::Vector2), [`Isometry2`](nalgebra::Isometry2)), re-exported so that a

@@ -60,6 +60,7 @@ pub struct ProfileNode {
 
 /// What ends a profile.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum ProfileEnd {
     /// The tension reached the minimum breaking load: beyond it the cable would part.

@@ -4,6 +4,7 @@ use core::fmt;
 
 /// A named cable or envelope parameter, for error messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Parameter {
     /// Immersed (wet) weight per metre, N/m.
@@ -47,6 +48,7 @@ impl fmt::Display for Parameter {
 
 /// Why cable parameters or an envelope request were rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Error {
     /// The parameter is NaN (or infinite where only a finite value makes sense).

@@ -7,6 +7,8 @@ mod envelope;
 mod error;
 mod integrator;
 mod params;
+#[cfg(feature = "serde")]
+mod serde_impls;
 
 pub use closed_form::{ProfileEnd, ProfileNode};
 pub use envelope::{Envelope, MIN_ALLOWANCE_FRACTION, SigmaLimits};

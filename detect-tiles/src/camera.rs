@@ -35,6 +35,8 @@ use crate::error::Error;
 
 /// A point in the body frame, in `f32`: forward and starboard of the body origin, metres.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct BodyPoint {
     /// Forward of the body origin, metres.
     pub forward_m: f32,

@@ -7,6 +7,7 @@ use core::fmt;
 /// Every fallible function of this crate returns this type; on failure nothing is built and
 /// nothing the caller owns is changed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Error {
     /// An altitude, field of view, offset, threshold or distance was NaN or infinite.

@@ -240,6 +240,8 @@ impl DetectorConfig {
 
 /// How well the detected tiles fit a line.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct FitQuality {
     /// Number of detected tiles.
     pub tiles: usize,
@@ -256,6 +258,8 @@ pub struct FitQuality {
 /// Holds only finite values, with the bearing in `(-pi/2, pi/2]`: it is built only by
 /// [`DetectorConfig::detect`].
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct BodyObservation {
     pub(crate) position: BodyPoint,
     pub(crate) bearing_rad: f32,
@@ -284,6 +288,8 @@ impl BodyObservation {
 
 /// The outcome of one image.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Detection {
     /// The detected tiles form a line: an observation.

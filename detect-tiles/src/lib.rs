@@ -7,6 +7,8 @@ mod error;
 mod fit;
 mod grid;
 mod project;
+#[cfg(feature = "serde")]
+mod serde_impls;
 
 pub use camera::{BodyPoint, Camera};
 pub use error::Error;

@@ -27,6 +27,8 @@ use crate::fit::{BodyObservation, FitQuality};
 
 /// The direction in which the survey runs along the cable frame's `x_c` axis.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum SurveyDirection {
     /// Towards increasing `x_c` (increasing prior node index).
     Increasing,

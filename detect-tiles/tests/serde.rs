@@ -1,0 +1,58 @@
+//! The `serde` feature: round trips, and a bad file refused with the constructor's error.
+#![cfg(feature = "serde")]
+
+use cable_frame::CablePoint;
+use detect_tiles::{CableObservation, DetectorConfig, FitQuality, SurveyDirection};
+
+#[test]
+fn configuration_and_observation_round_trip() {
+    let config = DetectorConfig::try_new(2, 0.35, 0.2).unwrap();
+    let text = serde_json::to_string(&config).unwrap();
+    assert_eq!(
+        text,
+        r#"{"min_tiles":2,"max_rms_residual_m":0.35,"max_eigen_ratio":0.2}"#
+    );
+    assert_eq!(
+        serde_json::from_str::<DetectorConfig>(&text).unwrap(),
+        config
+    );
+
+    let quality = FitQuality {
+        tiles: 3,
+        rms_residual_m: 0.0,
+        eigen_ratio: 0.0,
+    };
+    let observation = CableObservation::try_new(
+        CablePoint::new(4.0, -1.5),
+        0.3,
+        SurveyDirection::Decreasing,
+        quality,
+    )
+    .unwrap();
+    let text = serde_json::to_string(&observation).unwrap();
+    assert!(text.contains(r#""direction":"Decreasing""#), "{text}");
+    assert_eq!(
+        serde_json::from_str::<CableObservation>(&text).unwrap(),
+        observation
+    );
+}
+
+#[test]
+fn a_bad_file_gives_the_constructors_error() {
+    let bad = r#"{"min_tiles":1,"max_rms_residual_m":0.35,"max_eigen_ratio":0.2}"#;
+    let message = serde_json::from_str::<DetectorConfig>(bad)
+        .unwrap_err()
+        .to_string();
+    let expected = DetectorConfig::try_new(1, 0.35, 0.2)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains(&expected), "{message} vs {expected}");
+    let bad = r#"{"min_tiles":2,"max_rms_residual_m":0.35,"max_eigen_ratio":1.5}"#;
+    let message = serde_json::from_str::<DetectorConfig>(bad)
+        .unwrap_err()
+        .to_string();
+    let expected = DetectorConfig::try_new(2, 0.35, 1.5)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains(&expected), "{message} vs {expected}");
+}
