@@ -60,7 +60,7 @@ fn real_main() -> Result<(), String> {
     }
     let summary = report::summarise(&setup, &trials, seed);
     if cli.json {
-        println!("{}", report::json(&setup, &summary));
+        println!("{}", report::json(&summary).map_err(|e| e.to_string())?);
     } else {
         print!("{}", report::rates(&setup));
         println!();

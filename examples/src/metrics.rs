@@ -19,7 +19,99 @@ use cable_frame::Pose2;
 use nalgebra::Point2;
 
 use crate::camera::CameraModel;
+use crate::run::{Setup, Trial};
 use crate::world::World;
+
+/// The paper's headline figures: of one trial as fractions (`Metrics<f64>`, from
+/// [`Trial::metrics`]), or their statistics over the seeds (`Metrics<Stat>` in the summary).
+/// The field names are the JSON keys of `--json`.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct Metrics<T = f64> {
+    /// Tracker, initial survey inspection.
+    pub inspection_initial: T,
+    /// Tracker, follow-up survey inspection (NaN without a follow-up).
+    pub inspection_followup: T,
+    /// Tracker, either survey.
+    pub inspection_combined: T,
+    /// Tracker distance efficiency (of the combined surveys when there is a follow-up).
+    pub distance_efficiency: T,
+    /// Tracker survey efficiency (combined).
+    pub survey_efficiency: T,
+    /// Tracker, initial survey alone: distance efficiency.
+    pub distance_efficiency_initial: T,
+    /// Tracker, initial survey alone: survey efficiency.
+    pub survey_efficiency_initial: T,
+    /// Lawnmower inspection.
+    pub lawnmower_inspection: T,
+    /// Lawnmower distance efficiency.
+    pub lawnmower_distance_efficiency: T,
+    /// Lawnmower survey efficiency.
+    pub lawnmower_survey_efficiency: T,
+}
+
+impl<T> Metrics<T> {
+    /// Builds every field with `f`, which is handed that field's accessor on another
+    /// metrics set (typically to aggregate one field over many trials). Besides the
+    /// declaration, this is the one place that names each metric.
+    pub fn from_each<U>(mut f: impl FnMut(fn(&Metrics<U>) -> &U) -> T) -> Self {
+        Self {
+            inspection_initial: f(|m| &m.inspection_initial),
+            inspection_followup: f(|m| &m.inspection_followup),
+            inspection_combined: f(|m| &m.inspection_combined),
+            distance_efficiency: f(|m| &m.distance_efficiency),
+            survey_efficiency: f(|m| &m.survey_efficiency),
+            distance_efficiency_initial: f(|m| &m.distance_efficiency_initial),
+            survey_efficiency_initial: f(|m| &m.survey_efficiency_initial),
+            lawnmower_inspection: f(|m| &m.lawnmower_inspection),
+            lawnmower_distance_efficiency: f(|m| &m.lawnmower_distance_efficiency),
+            lawnmower_survey_efficiency: f(|m| &m.lawnmower_survey_efficiency),
+        }
+    }
+}
+
+impl<T> Metrics<T> {
+    /// `f` applied to every field.
+    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> Metrics<U> {
+        Metrics::from_each(|field: fn(&Self) -> &T| f(field(self)))
+    }
+}
+
+impl<T: Copy> Metrics<T> {
+    /// Every field set to `value`.
+    pub fn splat(value: T) -> Self {
+        Self::from_each(|_: fn(&Self) -> &T| value)
+    }
+}
+
+impl Trial {
+    /// The headline metrics (NaN where a survey did not run).
+    pub fn metrics(&self, setup: &Setup) -> Metrics {
+        let len = setup.world.cable.length_m();
+        let mut m = Metrics::splat(f64::NAN);
+        if let Some(i) = &self.initial {
+            m.inspection_initial = i.inspection();
+            m.distance_efficiency_initial = distance_efficiency(len, i.distance_m);
+            m.survey_efficiency_initial = m.inspection_initial * m.distance_efficiency_initial;
+            let (cov, dist) = match &self.follow_up {
+                Some(f) => {
+                    m.inspection_followup = f.inspection();
+                    (i.coverage.union(&f.coverage), i.distance_m + f.distance_m)
+                }
+                None => (i.coverage.clone(), i.distance_m),
+            };
+            m.inspection_combined = cov.inspection_efficiency();
+            m.distance_efficiency = distance_efficiency(len, dist);
+            m.survey_efficiency = m.inspection_combined * m.distance_efficiency;
+        }
+        if let Some(l) = &self.lawnmower {
+            m.lawnmower_inspection = l.inspection();
+            m.lawnmower_distance_efficiency = distance_efficiency(len, l.distance_m);
+            m.lawnmower_survey_efficiency =
+                m.lawnmower_inspection * m.lawnmower_distance_efficiency;
+        }
+        m
+    }
+}
 
 /// Which of the `N` true-cable points have been inspected.
 #[derive(Clone, Debug)]

@@ -1,90 +1,114 @@
-//! Aggregation over seeds and the printed results table (laid out like the paper's
-//! efficiency table, with the paper's figures beside ours) and the JSON summary.
+//! Aggregation over seeds, the printed results table (laid out like the paper's efficiency
+//! table, with the paper's figures beside ours) and the JSON summary.
 
 use std::fmt::Write as _;
 
-use crate::run::{Metrics, Setup, Trial};
+use serde::ser::{SerializeMap as _, Serializer};
+use tabled::builder::Builder;
+use tabled::settings::style::HorizontalLine;
+use tabled::settings::{Alignment, Span, Style};
 
-/// The metrics in a fixed order, with their JSON names.
-const FIELDS: [&str; 10] = [
-    "inspection_initial",
-    "inspection_followup",
-    "inspection_combined",
-    "distance_efficiency",
-    "survey_efficiency",
-    "distance_efficiency_initial",
-    "survey_efficiency_initial",
-    "lawnmower_inspection",
-    "lawnmower_distance_efficiency",
-    "lawnmower_survey_efficiency",
-];
+use crate::metrics::Metrics;
+use crate::run::{Setup, Trial};
 
-fn values(m: &Metrics) -> [f64; 10] {
-    [
-        m.inspection_initial,
-        m.inspection_followup,
-        m.inspection_combined,
-        m.distance_efficiency,
-        m.survey_efficiency,
-        m.distance_efficiency_initial,
-        m.survey_efficiency_initial,
-        m.lawnmower_inspection,
-        m.lawnmower_distance_efficiency,
-        m.lawnmower_survey_efficiency,
-    ]
+/// Mean and sample standard deviation of one metric over the runs, in percent; NaN when
+/// no run has the metric (a survey that did not run).
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Stat {
+    /// Mean, percent.
+    pub mean: f64,
+    /// Sample standard deviation, percent (0 for a single run).
+    pub sd: f64,
 }
 
-/// Mean and sample standard deviation of each metric over the runs, in percent (NaN
-/// entries, i.e. surveys that did not run, are skipped).
-#[derive(Clone, Debug)]
-pub struct Summary {
-    /// Number of runs.
-    pub runs: usize,
-    /// First seed.
-    pub seed: u64,
-    /// Mean per field, percent.
-    pub mean: [f64; 10],
-    /// Standard deviation per field, percent.
-    pub sd: [f64; 10],
-    /// Surveys stopped by the time limit.
-    pub timed_out: usize,
-    /// Surveys stopped by a pilot error, with the first message.
-    pub errors: (usize, Option<String>),
-    /// Mean per-run wall time, s.
-    pub wall_s: f64,
-    /// Observations per tracker survey (mean) and the share whose image truly held cable.
-    pub observations: (f64, f64),
-    /// Classifier results per tracker survey (mean) and the share with cable truly in view.
-    pub frames: (f64, f64),
-}
-
-/// Aggregates the trials.
-pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
-    let all: Vec<[f64; 10]> = trials.iter().map(|t| values(&t.metrics(setup))).collect();
-    let mut mean = [f64::NAN; 10];
-    let mut sd = [f64::NAN; 10];
-    for k in 0..10 {
-        let xs: Vec<f64> = all
-            .iter()
-            .filter_map(|v| v.get(k).copied())
+impl Stat {
+    /// The statistics of the finite `fractions`, in percent.
+    pub fn of_fractions(fractions: impl Iterator<Item = f64>) -> Self {
+        let xs: Vec<f64> = fractions
             .filter(|x| x.is_finite())
             .map(|x| 100.0 * x)
             .collect();
         if xs.is_empty() {
-            continue;
+            return Self {
+                mean: f64::NAN,
+                sd: f64::NAN,
+            };
         }
         let n = xs.len() as f64;
-        let m = xs.iter().sum::<f64>() / n;
+        let mean = xs.iter().sum::<f64>() / n;
         let var = if xs.len() > 1 {
-            xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)
+            xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)
         } else {
             0.0
         };
-        if let (Some(a), Some(b)) = (mean.get_mut(k), sd.get_mut(k)) {
-            *a = m;
-            *b = var.sqrt();
+        Self {
+            mean,
+            sd: var.sqrt(),
         }
     }
+
+    /// The table cell: `mean ± sd` over several runs, the value alone for one, `-` for none.
+    fn cell(self, runs: usize) -> String {
+        if !self.mean.is_finite() {
+            "-".into()
+        } else if runs > 1 {
+            format!("{:.1} ± {:.1}", self.mean, self.sd)
+        } else {
+            format!("{:.2}", self.mean)
+        }
+    }
+}
+
+/// What the runs gave, aggregated. Its serialisation is the `--json` summary: each metric's
+/// mean under the metric's name and its standard deviation under `<name>_sd` (null where no
+/// run has it), plus the fields below that are not skipped.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Number of runs.
+    pub runs: usize,
+    /// First seed.
+    pub seed: u64,
+    /// Each headline metric over the runs.
+    #[serde(flatten, serialize_with = "stats_flat")]
+    pub metrics: Metrics<Stat>,
+    /// Surveys stopped by the time limit.
+    pub timed_out: usize,
+    /// Mean per-run wall time, s.
+    #[serde(rename = "wall_s_per_run")]
+    pub wall_s: f64,
+    /// Surveys stopped by a pilot error, with the first message.
+    #[serde(skip)]
+    pub errors: (usize, Option<String>),
+    /// Observations per tracker survey (mean) and the share whose image truly held cable.
+    #[serde(skip)]
+    pub observations: (f64, f64),
+    /// Classifier results per tracker survey (mean) and the share with cable truly in view.
+    #[serde(skip)]
+    pub frames: (f64, f64),
+}
+
+/// Writes each `Stat` of `metrics` as two flat entries, `name: mean` and `name_sd: sd`.
+fn stats_flat<S: Serializer>(metrics: &Metrics<Stat>, serializer: S) -> Result<S::Ok, S::Error> {
+    let means = serde_json::to_value(metrics.map(|s| s.mean)).map_err(serde::ser::Error::custom)?;
+    let sds = serde_json::to_value(metrics.map(|s| s.sd)).map_err(serde::ser::Error::custom)?;
+    let mut map = serializer.serialize_map(None)?;
+    for (name, mean) in means.as_object().into_iter().flatten() {
+        map.serialize_entry(name, mean)?;
+    }
+    for (name, sd) in sds.as_object().into_iter().flatten() {
+        map.serialize_entry(&format!("{name}_sd"), sd)?;
+    }
+    map.end()
+}
+
+/// Aggregates the trials.
+pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
+    let per_trial: Vec<Metrics> = trials.iter().map(|t| t.metrics(setup)).collect();
+    let metrics = Metrics::from_each(|field: fn(&Metrics) -> &f64| {
+        Stat::of_fractions(per_trial.iter().map(|m| *field(m)))
+    });
     let surveys = || {
         trials
             .iter()
@@ -111,10 +135,10 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
     let frames_cable: usize = tracker_surveys.iter().map(|s| s.frames_with_cable).sum();
     let errors: Vec<&String> = surveys().filter_map(|s| s.error.as_ref()).collect();
     Summary {
+        scenario: setup.scenario.name.clone(),
         runs: trials.len(),
         seed,
-        mean,
-        sd,
+        metrics,
         timed_out: surveys().filter(|s| s.timed_out).count(),
         errors: (errors.len(), errors.first().map(|s| (*s).clone())),
         wall_s: trials.iter().map(|t| t.wall_s).sum::<f64>() / trials.len().max(1) as f64,
@@ -126,122 +150,99 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
     }
 }
 
-fn cell(mean: f64, sd: f64, runs: usize) -> String {
-    if !mean.is_finite() {
-        "-".into()
-    } else if runs > 1 {
-        format!("{mean:.1} ± {sd:.1}")
-    } else {
-        format!("{mean:.2}")
-    }
-}
-
-/// The paper's rows: (label, initial, follow-up, combined, distance, survey).
-const PAPER: [(&str, &str, &str, &str, &str, &str); 4] = [
-    (
+/// The paper's rows: label, inspection initial, follow-up and combined, distance and survey
+/// efficiency.
+const PAPER: [[&str; 6]; 4] = [
+    [
         "Paper dive 1 (L_wp 12 m)",
         "21.59",
         "36.36",
         "52.27",
         "26.62",
         "13.91",
-    ),
-    (
+    ],
+    [
         "Paper dive 2 (L_wp 12 m)",
         "29.55",
         "46.59",
         "57.95",
         "21.18",
         "12.27",
-    ),
-    (
+    ],
+    [
         "Paper dive 3 (L_wp 6 m)",
         "10.23",
         "54.55",
         "59.09",
         "34.94",
         "20.65",
-    ),
-    ("Paper lawnmower", "100", "-", "-", "8", "8"),
+    ],
+    ["Paper lawnmower", "100", "-", "-", "8", "8"],
 ];
 
-/// The results table.
-pub fn table(setup: &Setup, s: &Summary) -> String {
-    let g = |k: usize| cell(s.mean[k], s.sd[k], s.runs);
-    let sc = &setup.scenario;
-    let mut rows: Vec<[String; 6]> = PAPER
-        .iter()
-        .map(|r| [r.0, r.1, r.2, r.3, r.4, r.5].map(String::from))
-        .collect();
-    rows.push([
-        format!("Simulated tracker (L_wp {} m)", sc.tracker.look_ahead_m),
-        g(0),
-        g(1),
-        g(2),
-        g(3),
-        g(4),
+/// The two header rows; the inspection heading spans its three columns.
+const HEADER: [[&str; 6]; 2] = [
+    [
+        "Dive",
+        "Inspection efficiency (%)",
+        "",
+        "",
+        "Distance",
+        "Survey",
+    ],
+    [
+        "",
+        "Initial",
+        "Follow-up",
+        "Combined",
+        "efficiency (%)",
+        "efficiency (%)",
+    ],
+];
+
+/// The efficiency table: header, the paper's rows, then ours, all cells centred.
+fn efficiency_table(setup: &Setup, s: &Summary) -> String {
+    let m = &s.metrics;
+    let cell = |stat: Stat| stat.cell(s.runs);
+    let mut b = Builder::default();
+    for row in HEADER.into_iter().chain(PAPER) {
+        b.push_record(row);
+    }
+    b.push_record([
+        format!(
+            "Simulated tracker (L_wp {} m)",
+            setup.scenario.tracker.look_ahead_m
+        ),
+        cell(m.inspection_initial),
+        cell(m.inspection_followup),
+        cell(m.inspection_combined),
+        cell(m.distance_efficiency),
+        cell(m.survey_efficiency),
     ]);
-    rows.push([
+    b.push_record([
         "Simulated lawnmower".into(),
-        g(7),
+        cell(m.lawnmower_inspection),
         "-".into(),
         "-".into(),
-        g(8),
-        g(9),
+        cell(m.lawnmower_distance_efficiency),
+        cell(m.lawnmower_survey_efficiency),
     ]);
-    let heads = [
-        [
-            "Dive",
-            "Inspection efficiency (%)",
-            "",
-            "",
-            "Distance",
-            "Survey",
-        ],
-        [
-            "",
-            "Initial",
-            "Follow-up",
-            "Combined",
-            "efficiency (%)",
-            "efficiency (%)",
-        ],
-    ];
-    let mut w = [0usize; 6];
-    // The second header row sets the column widths; the first one's spanning cell is
-    // fitted below.
-    let first = heads[0].map(|c| c.chars().count());
-    let widths_first = [first[0], 0, 0, 0, first[4], first[5]];
-    for r in rows
-        .iter()
-        .map(|r| r.each_ref().map(|c| c.chars().count()))
-        .chain([heads[1].map(|c| c.chars().count()), widths_first])
-    {
-        for (a, b) in w.iter_mut().zip(r) {
-            *a = (*a).max(b);
-        }
-    }
-    // The spanning header needs the three inspection columns together to be wide enough.
-    let span = w[1] + w[2] + w[3] + 6;
-    let need = "Inspection efficiency (%)".chars().count();
-    if span < need {
-        w[3] += need - span;
-    }
-    let line = |cells: [&str; 6]| -> String {
-        let mut l = String::from("|");
-        for (c, width) in cells.iter().zip(w) {
-            let _ = write!(l, " {c:^width$} |");
-        }
-        l
-    };
-    let rule = {
-        let mut l = String::from("+");
-        for width in w {
-            l.push_str(&"-".repeat(width + 2));
-            l.push('+');
-        }
-        l
-    };
+    let rule = HorizontalLine::full('-', '+', '+', '+');
+    let mut table = b.build();
+    table
+        .with(
+            Style::ascii()
+                .remove_horizontal()
+                .horizontals([(HEADER.len(), rule), (HEADER.len() + PAPER.len(), rule)]),
+        )
+        .with(Alignment::center())
+        .modify((0, 1), Span::column(3));
+    table.to_string()
+}
+
+/// The results table with its notes.
+pub fn table(setup: &Setup, s: &Summary) -> String {
+    let sc = &setup.scenario;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -255,28 +256,7 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
             ""
         }
     );
-    let _ = writeln!(out, "{rule}");
-    let span_w = w[1] + w[2] + w[3] + 6;
-    let _ = writeln!(
-        out,
-        "| {:^w0$} | {:^span_w$} | {:^w4$} | {:^w5$} |",
-        heads[0][0],
-        heads[0][1],
-        heads[0][4],
-        heads[0][5],
-        w0 = w[0],
-        w4 = w[4],
-        w5 = w[5]
-    );
-    let _ = writeln!(out, "{}", line(heads[1]));
-    let _ = writeln!(out, "{rule}");
-    for (i, r) in rows.iter().enumerate() {
-        if i == PAPER.len() {
-            let _ = writeln!(out, "{rule}");
-        }
-        let _ = writeln!(out, "{}", line(r.each_ref().map(String::as_str)));
-    }
-    let _ = writeln!(out, "{rule}");
+    let _ = writeln!(out, "{}", efficiency_table(setup, s));
     let follow = sc.survey.follow_up;
     let _ = writeln!(
         out,
@@ -286,8 +266,8 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
         } else {
             "those of the initial survey (no follow-up in this scenario)"
         },
-        g(5),
-        g(6)
+        s.metrics.distance_efficiency_initial.cell(s.runs),
+        s.metrics.survey_efficiency_initial.cell(s.runs)
     );
     let _ = writeln!(
         out,
@@ -342,25 +322,10 @@ pub fn rates(setup: &Setup) -> String {
     out
 }
 
-/// The JSON summary: each headline metric's mean in percent, plus runs and seed.
-pub fn json(setup: &Setup, s: &Summary) -> serde_json::Value {
-    let mut map = serde_json::Map::new();
-    for (k, name) in FIELDS.iter().enumerate() {
-        let v = s.mean.get(k).copied().unwrap_or(f64::NAN);
-        map.insert(
-            (*name).into(),
-            serde_json::json!(v.is_finite().then_some(v)),
-        );
-        let sd = s.sd.get(k).copied().unwrap_or(f64::NAN);
-        map.insert(
-            format!("{name}_sd"),
-            serde_json::json!(sd.is_finite().then_some(sd)),
-        );
-    }
-    map.insert("runs".into(), serde_json::json!(s.runs));
-    map.insert("seed".into(), serde_json::json!(s.seed));
-    map.insert("scenario".into(), serde_json::json!(setup.scenario.name));
-    map.insert("timed_out".into(), serde_json::json!(s.timed_out));
-    map.insert("wall_s_per_run".into(), serde_json::json!(s.wall_s));
-    serde_json::Value::Object(map)
+/// The JSON summary (keys in alphabetical order).
+///
+/// # Errors
+/// If serde_json cannot represent the summary.
+pub fn json(s: &Summary) -> serde_json::Result<serde_json::Value> {
+    serde_json::to_value(s)
 }

@@ -16,7 +16,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::autopilot::{Autopilot, Frame, PilotInput, RouteRow};
 use crate::camera::CameraModel;
 use crate::detector::{self, DerivedRates};
-use crate::metrics::{Coverage, distance_efficiency};
+use crate::metrics::Coverage;
 use crate::scenario::{Direction, Scenario};
 use crate::vehicle::Vehicle;
 use crate::world::World;
@@ -325,31 +325,6 @@ pub fn prior_normal_at(setup: &Setup, along_m: f64) -> f64 {
     }
 }
 
-/// The paper's headline figures of one trial, as fractions.
-#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
-pub struct Metrics {
-    /// Tracker, initial survey inspection.
-    pub inspection_initial: f64,
-    /// Tracker, follow-up survey inspection (NaN without a follow-up).
-    pub inspection_followup: f64,
-    /// Tracker, either survey.
-    pub inspection_combined: f64,
-    /// Tracker distance efficiency (of the combined surveys when there is a follow-up).
-    pub distance_efficiency: f64,
-    /// Tracker survey efficiency (combined).
-    pub survey_efficiency: f64,
-    /// Tracker, initial survey alone: distance efficiency.
-    pub distance_efficiency_initial: f64,
-    /// Tracker, initial survey alone: survey efficiency.
-    pub survey_efficiency_initial: f64,
-    /// Lawnmower inspection.
-    pub lawnmower_inspection: f64,
-    /// Lawnmower distance efficiency.
-    pub lawnmower_distance_efficiency: f64,
-    /// Lawnmower survey efficiency.
-    pub lawnmower_survey_efficiency: f64,
-}
-
 /// The surveys of one seed.
 #[derive(Clone, Debug)]
 pub struct Trial {
@@ -363,46 +338,4 @@ pub struct Trial {
     pub lawnmower: Option<SurveyOutcome>,
     /// Wall time, s.
     pub wall_s: f64,
-}
-
-impl Trial {
-    /// The headline metrics (NaN where a survey did not run).
-    pub fn metrics(&self, setup: &Setup) -> Metrics {
-        let len = setup.world.cable.length_m();
-        let nan = f64::NAN;
-        let mut m = Metrics {
-            inspection_initial: nan,
-            inspection_followup: nan,
-            inspection_combined: nan,
-            distance_efficiency: nan,
-            survey_efficiency: nan,
-            distance_efficiency_initial: nan,
-            survey_efficiency_initial: nan,
-            lawnmower_inspection: nan,
-            lawnmower_distance_efficiency: nan,
-            lawnmower_survey_efficiency: nan,
-        };
-        if let Some(i) = &self.initial {
-            m.inspection_initial = i.inspection();
-            m.distance_efficiency_initial = distance_efficiency(len, i.distance_m);
-            m.survey_efficiency_initial = m.inspection_initial * m.distance_efficiency_initial;
-            let (cov, dist) = match &self.follow_up {
-                Some(f) => {
-                    m.inspection_followup = f.inspection();
-                    (i.coverage.union(&f.coverage), i.distance_m + f.distance_m)
-                }
-                None => (i.coverage.clone(), i.distance_m),
-            };
-            m.inspection_combined = cov.inspection_efficiency();
-            m.distance_efficiency = distance_efficiency(len, dist);
-            m.survey_efficiency = m.inspection_combined * m.distance_efficiency;
-        }
-        if let Some(l) = &self.lawnmower {
-            m.lawnmower_inspection = l.inspection();
-            m.lawnmower_distance_efficiency = distance_efficiency(len, l.distance_m);
-            m.lawnmower_survey_efficiency =
-                m.lawnmower_inspection * m.lawnmower_distance_efficiency;
-        }
-        m
-    }
 }
