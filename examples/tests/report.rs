@@ -1,0 +1,95 @@
+//! The summary over seeds: its JSON form (flat `name` / `name_sd` keys, percent values) and
+//! the printed table's layout.
+
+use cable_survey::report::{json, summarise, table};
+use cable_survey::run::{Setup, Trial};
+use cable_survey::scenario::Scenario;
+use cable_survey::trial::run_trial;
+
+/// The keys `--json` has always printed, in serde_json's (alphabetical) order.
+const KEYS: [&str; 25] = [
+    "distance_efficiency",
+    "distance_efficiency_initial",
+    "distance_efficiency_initial_sd",
+    "distance_efficiency_sd",
+    "inspection_combined",
+    "inspection_combined_sd",
+    "inspection_followup",
+    "inspection_followup_sd",
+    "inspection_initial",
+    "inspection_initial_sd",
+    "lawnmower_distance_efficiency",
+    "lawnmower_distance_efficiency_sd",
+    "lawnmower_inspection",
+    "lawnmower_inspection_sd",
+    "lawnmower_survey_efficiency",
+    "lawnmower_survey_efficiency_sd",
+    "runs",
+    "scenario",
+    "seed",
+    "survey_efficiency",
+    "survey_efficiency_initial",
+    "survey_efficiency_initial_sd",
+    "survey_efficiency_sd",
+    "timed_out",
+    "wall_s_per_run",
+];
+
+fn two_trials() -> (Setup, Vec<Trial>) {
+    let setup = Setup::new(Scenario::field_trial().unwrap()).unwrap();
+    let trials = (1..=2).map(|s| run_trial(&setup, s).unwrap()).collect();
+    (setup, trials)
+}
+
+#[test]
+fn json_summary_is_flat_in_percent() {
+    let (setup, trials) = two_trials();
+    let summary = summarise(&setup, &trials, 1);
+    let v = json(&summary).unwrap();
+    let obj = v.as_object().unwrap();
+    let keys: Vec<&str> = obj.keys().map(String::as_str).collect();
+    assert_eq!(keys, KEYS);
+    assert_eq!(obj["runs"], 2);
+    assert_eq!(obj["seed"], 1);
+    assert_eq!(obj["scenario"], "field-trial");
+    let [a, b] = [0, 1].map(|k| trials[k].metrics(&setup).inspection_combined);
+    let mean = obj["inspection_combined"].as_f64().unwrap();
+    let sd = obj["inspection_combined_sd"].as_f64().unwrap();
+    assert!((mean - 50.0 * (a + b)).abs() < 1e-9, "{mean} vs {a}, {b}");
+    assert!(
+        (sd - 100.0 * (a - b).abs() / 2f64.sqrt()).abs() < 1e-9,
+        "{sd}"
+    );
+}
+
+#[test]
+fn a_metric_no_run_has_is_null() {
+    let (setup, mut trials) = two_trials();
+    for t in &mut trials {
+        t.follow_up = None;
+    }
+    let v = json(&summarise(&setup, &trials, 1)).unwrap();
+    assert!(v["inspection_followup"].is_null());
+    assert!(v["inspection_followup_sd"].is_null());
+    assert!(v["inspection_initial"].is_f64());
+}
+
+#[test]
+fn table_rows_line_up() {
+    let (setup, trials) = two_trials();
+    let text = table(&setup, &summarise(&setup, &trials, 1));
+    let grid: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with('+') || l.starts_with('|'))
+        .collect();
+    // Top, under the header, between the paper's rows and ours, bottom.
+    assert_eq!(grid.iter().filter(|l| l.starts_with('+')).count(), 4);
+    assert_eq!(grid.len(), 4 + 2 + 4 + 2);
+    let width = grid[0].chars().count();
+    assert!(grid.iter().all(|l| l.chars().count() == width), "{text}");
+    // The inspection heading spans three columns: two fewer separators on its row.
+    let bars = |l: &str| l.matches('|').count();
+    assert_eq!(bars(grid[1]) + 2, bars(grid[2]), "{text}");
+    assert!(grid[1].contains("Inspection efficiency (%)"));
+    assert!(text.contains(" ± "), "two runs show mean ± sd: {text}");
+}
