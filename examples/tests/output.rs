@@ -1,5 +1,5 @@
-//! The per-run files: headers present even when a table has no rows, and rows for a real
-//! trial.
+//! The per-run files: headers present even when a table has no rows, rows for a real
+//! trial, and plots that show the scenario's seabed.
 
 use cable_survey::output::write_trial;
 use cable_survey::run::{Setup, Trial};
@@ -100,6 +100,19 @@ fn a_trial_writes_rows_with_fixed_decimals() {
             text.starts_with("<svg") && text.ends_with("</svg>\n"),
             "{svg}"
         );
+        // The seabed layers: every substrate and linear feature of the scenario has its
+        // legend entry, and each substrate region is drawn.
+        for s in &setup.world.substrates {
+            assert!(text.contains(&format!(">{}", s.name)), "{svg}: {}", s.name);
+        }
+        for f in &setup.world.features {
+            assert!(text.contains(&format!(">{}<", f.name)), "{svg}: {}", f.name);
+        }
+        let regions = text
+            .lines()
+            .filter(|l| l.starts_with("<polygon") && l.contains(r#"stroke-dasharray="5,3""#))
+            .count();
+        assert_eq!(regions, setup.world.substrates.len() - 1, "{svg}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
