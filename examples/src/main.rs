@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use anyhow::Context as _;
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -12,30 +13,27 @@ use cable_survey::run::Setup;
 use cable_survey::scenario::Scenario;
 use cable_survey::{output, report, trial};
 
-fn load(cli: &Cli) -> Result<Scenario, String> {
+fn load(cli: &Cli) -> anyhow::Result<Scenario> {
     match &cli.scenario {
-        None => Scenario::field_trial().map_err(|e| format!("embedded field trial: {e}")),
+        None => Scenario::field_trial().context("embedded field trial"),
         Some(p) => {
             let text = std::fs::read_to_string(p)
-                .map_err(|e| format!("cannot read {}: {e}", p.display()))?;
-            Scenario::from_toml(&text).map_err(|e| format!("{}: {e}", p.display()))
+                .with_context(|| format!("cannot read {}", p.display()))?;
+            Scenario::from_toml(&text).with_context(|| p.display().to_string())
         }
     }
 }
 
-fn real_main() -> Result<(), String> {
+fn real_main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     let scenario = load(&cli)?;
     let seed = cli.seed.unwrap_or(scenario.seed);
-    let setup = Setup::new(scenario)?;
+    let setup = Setup::new(scenario).map_err(anyhow::Error::msg)?;
     let runs = cli.runs;
     let bar = ProgressBar::new(runs);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs ({eta})",
-        )
-        .map_err(|e| e.to_string())?,
-    );
+    bar.set_style(ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs ({eta})",
+    )?);
     let trials: Result<Vec<_>, String> = (0..runs)
         .into_par_iter()
         .map(|k| {
@@ -45,7 +43,7 @@ fn real_main() -> Result<(), String> {
         })
         .collect();
     bar.finish_and_clear();
-    let trials = trials?;
+    let trials = trials.map_err(anyhow::Error::msg)?;
     let dir = cli
         .out
         .clone()
@@ -60,7 +58,7 @@ fn real_main() -> Result<(), String> {
     }
     let summary = report::summarise(&setup, &trials, seed);
     if cli.json {
-        println!("{}", report::json(&summary).map_err(|e| e.to_string())?);
+        println!("{}", report::json(&summary)?);
     } else {
         print!("{}", report::rates(&setup));
         println!();
@@ -78,7 +76,8 @@ fn main() -> ExitCode {
     match real_main() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // `:#` prints the context chain on one line: "cannot read x.toml: No such file".
+            eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
     }

@@ -4,6 +4,7 @@
 use std::fs;
 use std::path::Path;
 
+use anyhow::Context as _;
 use cable_frame::CableFrame;
 use serde::{Serialize, Serializer};
 
@@ -140,38 +141,38 @@ fn write_csv<R: Serialize + Default>(
     dir: &Path,
     name: &str,
     rows: impl IntoIterator<Item = R>,
-) -> Result<(), String> {
+) -> anyhow::Result<()> {
     let p = dir.join(name);
-    let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", p.display());
-    let mut w = csv::Writer::from_path(&p).map_err(|e| err(&e))?;
+    let context = || format!("cannot write {}", p.display());
+    let mut w = csv::Writer::from_path(&p).with_context(context)?;
     let mut empty = true;
     for r in rows {
-        w.serialize(r).map_err(|e| err(&e))?;
+        w.serialize(r).with_context(context)?;
         empty = false;
     }
-    w.flush().map_err(|e| err(&e))?;
+    w.flush().with_context(context)?;
     if empty {
         // csv writes the header with the first record: take it from a default one.
         let mut probe = csv::Writer::from_writer(Vec::new());
-        probe.serialize(R::default()).map_err(|e| err(&e))?;
-        let bytes = probe.into_inner().map_err(|e| err(&e.error()))?;
+        probe.serialize(R::default()).with_context(context)?;
+        let bytes = probe.into_inner().map_err(|e| e.into_error())?;
         let header = bytes.split_inclusive(|b| *b == b'\n').next().unwrap_or(&[]);
-        fs::write(&p, header).map_err(|e| err(&e))?;
+        fs::write(&p, header).with_context(context)?;
     }
     Ok(())
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
+fn write(dir: &Path, name: &str, text: &str) -> anyhow::Result<()> {
     let p = dir.join(name);
-    fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))
+    fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))
 }
 
 /// Writes one trial's files into `dir` (created if needed).
 ///
 /// # Errors
-/// A message naming the file that could not be written.
-pub fn write_trial(setup: &Setup, trial: &Trial, dir: &Path) -> Result<(), String> {
-    fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+/// An I/O error, with the file that could not be written as context.
+pub fn write_trial(setup: &Setup, trial: &Trial, dir: &Path) -> anyhow::Result<()> {
+    fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let f = &setup.frame;
     let surveys = surveys(trial);
     write_csv(
