@@ -145,9 +145,11 @@ impl Coverage {
 
     /// Explicit points (tests).
     pub fn from_points(world: &World, points: Vec<Point2<f64>>, visible: Vec<bool>) -> Self {
-        let mut idx: Vec<usize> = (0..points.len()).collect();
         let along: Vec<f64> = points.iter().map(|p| world.site.to_site(p).0).collect();
-        idx.sort_by(|&a, &b| along[a].total_cmp(&along[b]));
+        // The points in order of `along` (a stable sort: ties keep their given order).
+        let mut order: Vec<(f64, usize)> = along.iter().copied().zip(0..).collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let idx: Vec<usize> = order.into_iter().map(|(_, i)| i).collect();
         let n = points.len();
         Self {
             points: pick(&idx, &points),
