@@ -13,7 +13,7 @@ use crate::run::{Setup, Trial};
 
 /// Mean and sample standard deviation of one metric over the runs, in percent; NaN when
 /// no run has the metric (a survey that did not run).
-#[derive(Clone, Copy, Debug, serde::Serialize)]
+#[derive(Clone, Copy, Debug)]
 pub struct Stat {
     /// Mean, percent.
     pub mean: f64,

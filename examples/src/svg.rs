@@ -446,7 +446,8 @@ fn paths(c: &mut Canvas, surveys: &[Shown<'_>], paths: &[Vec<CablePoint>]) {
     }
 }
 
-/// The observations; larger where they re-solved the route.
+/// The observations, larger where they re-solved the route (no legend entry without any:
+/// the lawnmower makes none).
 fn observations(c: &mut Canvas, setup: &Setup, surveys: &[Shown<'_>]) {
     for (_, sv, _) in surveys {
         for o in &sv.observations {
@@ -457,6 +458,9 @@ fn observations(c: &mut Canvas, setup: &Setup, surveys: &[Shown<'_>]) {
                 r##"fill="#9b59b6" fill-opacity="0.8""##,
             );
         }
+    }
+    if surveys.iter().all(|(_, sv, _)| sv.observations.is_empty()) {
+        return;
     }
     c.key(
         "observations (large: route re-solved)",
