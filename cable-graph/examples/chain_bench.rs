@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release -p cable-graph --example chain_bench -- \
-//!     --n N --variant linear|robust [--repeats R] [--solution FILE]
+//!     --n N --variant linear|robust [--repeats R] [--general] [--solution FILE]
 //! ```
 //!
 //! Prints one line `n=N variant=V iterations=K cost=F median_s=T`: `T` is the median wall time
@@ -11,6 +11,10 @@
 //! timed region; the solve itself checks the node estimates (in its first sweep) and solves
 //! them in place, and that is timed. `F` is the final cost `½ Σ eᵀ W e` (with `½ ρ(s)` for the robust
 //! observation factors). With `--solution FILE` the solution is written as CSV `i,x,y`.
+//!
+//! `--general` gives every shape factor's information a correlation of 0.2 between `x` and
+//! `y` (`Ω₁₂ = Ω₂₁ = 0.2 Ω₁₁`, still positive definite), so that the problem is no longer
+//! diagonal ([`ChainProblem::is_diagonal`]) and the solver takes its general 2×2 block path.
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -21,12 +25,13 @@ use cable_graph::{Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unar
 use nalgebra::Vector2;
 
 const USAGE: &str =
-    "usage: chain_bench --n N --variant linear|robust [--repeats R] [--solution FILE]";
+    "usage: chain_bench --n N --variant linear|robust [--repeats R] [--general] [--solution FILE]";
 
 struct Args {
     n: usize,
     variant: Variant,
     repeats: usize,
+    general: bool,
     solution: Option<String>,
 }
 
@@ -34,6 +39,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
     let mut n = None;
     let mut variant = None;
     let mut repeats = 20;
+    let mut general = false;
     let mut solution = None;
     while let Some(flag) = args.next() {
         let mut value = |name: &str| args.next().ok_or_else(|| format!("{name} needs a value"));
@@ -63,6 +69,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
                     .filter(|&r: &usize| r >= 1)
                     .ok_or_else(|| format!("--repeats: '{v}' is not a positive integer"))?;
             }
+            "--general" => general = true,
             "--solution" => solution = Some(value("--solution")?),
             "-h" | "--help" => return Err(String::new()),
             other => return Err(format!("unknown argument '{other}'")),
@@ -72,6 +79,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
         n: n.ok_or("--n is required")?,
         variant: variant.ok_or("--variant is required")?,
         repeats,
+        general,
         solution,
     })
 }
@@ -103,6 +111,13 @@ fn run(args: &Args) -> Result<(), String> {
     let mut unary = vec![Unary::isotropic(0, Vector2::zeros(), 1.0); bench_problem::unary_len(n)];
     bench_problem::build(args.variant, &mut x0, &mut between, &mut unary)
         .map_err(|e| format!("building the problem: {e}"))?;
+    if args.general {
+        for f in &mut between {
+            let off = 0.2 * f.information.m11;
+            f.information.m12 = off;
+            f.information.m21 = off;
+        }
+    }
     let problem = ChainProblem::try_new(n, &between, &unary).map_err(|e| e.to_string())?;
     let solver = Solver::try_new(SolverConfig::default()).map_err(|e| e.to_string())?;
     let mut storage = vec![NodeScratch::ZERO; n];
@@ -136,8 +151,13 @@ fn run(args: &Args) -> Result<(), String> {
     // Recomputed independently of the solver's own bookkeeping.
     let cost = problem.cost(&nodes).map_err(|e| e.to_string())?;
     println!(
-        "n={n} variant={} iterations={} cost={cost:.12e} median_s={median:.6e}",
+        "n={n} variant={}{} iterations={} cost={cost:.12e} median_s={median:.6e}",
         args.variant.name(),
+        if problem.is_diagonal() {
+            ""
+        } else {
+            " general"
+        },
         report.iterations
     );
     if let Some(path) = &args.solution {
