@@ -74,16 +74,13 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+use crate::algebra::Sym2;
 use crate::error::{Error, Input};
 use crate::kernel::RobustHessian;
 use crate::problem::ChainProblem;
+use crate::sweep::full::Full2;
 use crate::sweep::{Elimination, eliminate_sweep, stored_inverse};
-use crate::sym2::Sym2;
 use crate::workspace::Workspace;
-
-/// A pivot block `Dᵢ` was not positive definite.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct NotPositiveDefinite;
 
 /// Per-node marginal covariances `Σᵢ = (H⁻¹)ᵢᵢ` (m², 2×2) at the estimate `nodes`, in O(n).
 ///
@@ -129,9 +126,9 @@ pub fn marginal_covariances(
         reuse: false,
     };
     let lin = if problem.is_robust() {
-        eliminate_sweep::<true, true>(problem, nodes, ws, &cfg)
+        eliminate_sweep::<Full2, true, true>(problem, nodes, ws, &cfg)
     } else {
-        eliminate_sweep::<true, false>(problem, nodes, ws, &cfg)
+        eliminate_sweep::<Full2, true, false>(problem, nodes, ws, &cfg)
     };
     if !lin.cost.is_finite() || lin.factorised.is_err() {
         return Err(Error::SingularHessian);

@@ -15,8 +15,8 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+use crate::algebra::Sym2;
 use crate::kernel::Kernel;
-use crate::sym2::Sym2;
 
 /// A quadratic relative ("shape") factor between consecutive nodes `i` and `i + 1`.
 ///

@@ -18,20 +18,17 @@
 //! * [`bench_problem`]: the standard benchmark chain.
 //! * [`error`]: the crate's error type.
 
+mod algebra;
 pub mod bench_problem;
 pub mod block_tridiagonal;
-mod diagonal;
-mod eliminate;
 pub mod error;
 pub mod factors;
 pub mod kernel;
-mod lanes;
 pub mod problem;
 pub mod report;
 pub mod route;
 pub mod solver;
 pub mod sweep;
-mod sym2;
 pub mod workspace;
 
 pub use block_tridiagonal::marginal_covariances;

@@ -31,10 +31,10 @@
 
 use nalgebra::Vector2;
 
+use crate::algebra::Sym2;
 use crate::error::{Error, Input};
 use crate::factors::{Between, InformationFault, Unary, check_information, is_finite_vec};
 use crate::kernel::Kernel;
-use crate::sym2::Sym2;
 
 /// A chain of `n` nodes with its factors, validated once.
 ///

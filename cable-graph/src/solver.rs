@@ -23,12 +23,14 @@
 //! largest step component is below `step_tolerance_m`, after `max_iterations` linear solves,
 //! or when the damped Hessian cannot be factorised with `λ ≤ lambda_max`.
 //!
-//! Problems whose information matrices are all diagonal (and whose unary factors are sorted)
-//! run the decoupled scalar sweeps (the private `diagonal` module) with the same loop; with
-//! robust kernels their back substitution returns only the factor-by-factor cost change
-//! `ΔF`, and the trial cost is `F(x) + ΔF` with `F(x)` the cost of the accepted estimate.
-//! Their back substitution moves the estimate to the trial point in place; a rejected step
-//! (or an unusable one) is undone from the copy it keeps.
+//! The iteration is written once, over the block arithmetic of the sweeps: problems whose
+//! information matrices are all diagonal (and whose unary factors are sorted) run it with
+//! diagonal blocks, `x` and `y` as two decoupled lanes ([`ChainProblem::is_diagonal`]), all
+//! others with symmetric 2×2 blocks; the choice is made once, at the top of the solve. The
+//! back substitution moves the estimate to the trial point in place; a rejected step (or an
+//! unusable one) is undone from the copy it keeps. With robust kernels the trial cost is
+//! `F(x) + ΔF`, with `F(x)` the cost of the accepted estimate and `ΔF` summed factor by
+//! factor ([`sweep`](crate::sweep)).
 //!
 //! A linear problem takes one iteration (two sweeps): the Gauss-Newton step is exact, and the
 //! gradient at the trial point, computed in sweep 2 at no extra cost, passes the test. With Huber or Cauchy
@@ -45,13 +47,14 @@
 
 use nalgebra::Vector2;
 
-use crate::diagonal;
 use crate::error::{Error, Input};
 use crate::factors::is_finite_vec;
 use crate::kernel::RobustHessian;
 use crate::problem::ChainProblem;
 use crate::report::{Criterion, Report, Termination};
-use crate::sweep::{Elimination, back_sweep, eliminate_sweep, fold_step};
+use crate::sweep::diag::Diag2;
+use crate::sweep::full::Full2;
+use crate::sweep::{Block, Elimination, back_sweep, eliminate_sweep, restore};
 use crate::workspace::{NodeScratch, Workspace};
 
 /// The optimisation method.
@@ -189,39 +192,45 @@ impl Solver {
             });
         }
         let ws = workspace.nodes_mut(n)?;
-        // Diagonal informations decouple x and y: the scalar sweeps of the private `diagonal`
-        // module (sorted unary factors only; the general path scatters unsorted ones).
-        let decoupled = problem.is_diagonal() && problem.is_sorted();
-        let (report, pending) = match (problem.is_robust(), decoupled) {
-            (true, true) => self.iterate::<true, true>(problem, nodes, ws)?,
-            (true, false) => self.iterate::<true, false>(problem, nodes, ws)?,
-            (false, true) => self.iterate::<false, true>(problem, nodes, ws)?,
-            (false, false) => self.iterate::<false, false>(problem, nodes, ws)?,
-        };
-        if pending {
-            // The best accepted estimate is `x + dx`: the last accepted step has not been
-            // folded into `x` yet.
-            fold_step(nodes, ws);
+        // Diagonal informations decouple x and y: diagonal blocks (sorted unary factors only;
+        // the general blocks scatter unsorted ones).
+        if problem.is_diagonal() && problem.is_sorted() {
+            self.iterate_robust_or_not::<Diag2>(problem, nodes, ws)
+        } else {
+            self.iterate_robust_or_not::<Full2>(problem, nodes, ws)
         }
-        Ok(report)
     }
 
-    /// The iteration proper, in place on `nodes` (the estimate `x`), with `ws.len() == n`.
-    /// Returns the report and whether the final estimate is `x + dx` (true) or `x` (false).
-    /// `ROBUST` must be `problem.is_robust()`; `DIAGONAL` (the decoupled sweeps) requires
-    /// `problem.is_diagonal() && problem.is_sorted()`.
+    /// [`iterate`](Self::iterate) with `ROBUST = problem.is_robust()`.
+    fn iterate_robust_or_not<B: Block>(
+        &self,
+        problem: &ChainProblem<'_>,
+        nodes: &mut [Vector2<f64>],
+        ws: &mut [NodeScratch],
+    ) -> Result<Report, Error> {
+        if problem.is_robust() {
+            self.iterate::<B, true>(problem, nodes, ws)
+        } else {
+            self.iterate::<B, false>(problem, nodes, ws)
+        }
+    }
+
+    /// The iteration proper, in place on `nodes` (the estimate `x`, the best accepted one on
+    /// return), with `ws.len() == n`. `ROBUST` must be `problem.is_robust()`; the block type
+    /// `B` must suit the problem ([`Diag2`] requires `problem.is_diagonal() &&
+    /// problem.is_sorted()`).
     ///
     /// The nodes are validated by the first elimination sweep, which only reads them: every
     /// node is in at least one between factor (`n ≥ 2`), whose `rᵀΩr` enters the cost through
     /// `+`, `−` and `×` only, so a NaN or infinite coordinate always makes the cost non-finite
     /// (`∞ · 0` and `∞ − ∞` are NaN). Only then is a search for the offending node needed; a
     /// finite cost proves all nodes finite, so no separate validation pass is made.
-    fn iterate<const ROBUST: bool, const DIAGONAL: bool>(
+    fn iterate<B: Block, const ROBUST: bool>(
         &self,
         problem: &ChainProblem<'_>,
         nodes: &mut [Vector2<f64>],
         ws: &mut [NodeScratch],
-    ) -> Result<(Report, bool), Error> {
+    ) -> Result<Report, Error> {
         let cfg = &self.config;
         let damped = cfg.method == Method::LevenbergMarquardt;
         let robust = ROBUST;
@@ -236,8 +245,6 @@ impl Solver {
             hessian: preferred,
             reuse: false,
         };
-        // The accepted estimate is `x + Δx` rather than `x`.
-        let mut pending = false;
         let mut report = Report {
             iterations: 0,
             initial_cost: f64::NAN,
@@ -249,16 +256,7 @@ impl Solver {
 
         let termination = loop {
             // Sweep 1 at the current estimate: cost, gradient, and the factorisation.
-            if pending {
-                // Move to the accepted trial point.
-                fold_step(nodes, ws);
-                pending = false;
-            }
-            let lin = if DIAGONAL {
-                diagonal::eliminate_sweep::<ROBUST>(problem, nodes, ws, &elimination)
-            } else {
-                eliminate_sweep::<false, ROBUST>(problem, nodes, ws, &elimination)
-            };
+            let lin = eliminate_sweep::<B, false, ROBUST>(problem, nodes, ws, &elimination);
             // Whatever happens next, the parked terms are consumed (or overwritten).
             elimination.reuse = false;
             if report.iterations == 0 && report.initial_cost.is_nan() {
@@ -305,25 +303,11 @@ impl Solver {
                 }
             }
 
-            // Sweep 2: the step, folded-in previous step, and the trial point's cost/gradient.
-            let mut trial = if DIAGONAL {
-                diagonal::back_sweep::<ROBUST>(problem, nodes, ws, preferred)
-            } else {
-                back_sweep::<ROBUST>(problem, nodes, ws, preferred)
-            };
-            if DIAGONAL && ROBUST {
-                // The decoupled robust sweep sums only the cost change (no logarithm per
-                // robust factor): F(x + Δx) = F(x) + ΔF, with F(x) = `final_cost`, the cost
-                // at the accepted estimate. ΔF is summed factor by factor, so this is as
-                // accurate as summing F itself, and non-finite whenever that would be.
-                trial.cost = report.final_cost + trial.delta;
-            }
+            // Sweep 2: the step, x moved to the trial point, its cost and gradient there.
+            let trial = back_sweep::<B, ROBUST>(problem, nodes, ws, preferred, report.final_cost);
             if !trial.max_step.is_finite() {
-                // The previous accepted estimate is now in x (the decoupled sweep moved x to
-                // the trial point: move it back); the step is unusable.
-                if DIAGONAL {
-                    diagonal::restore(nodes, ws);
-                }
+                // The step is unusable: back to the accepted estimate.
+                restore(nodes, ws);
                 break Termination::NumericalFailure;
             }
             // `delta` is the cost change summed factor by factor, accurate where the
@@ -334,8 +318,7 @@ impl Solver {
                 && trial.max_gradient.is_finite()
                 && (!robust || trial.delta <= 0.0);
             if accept {
-                // The decoupled sweep has already moved x to the trial point.
-                pending = !DIAGONAL;
+                // The sweep has already moved x to the trial point.
                 elimination.hessian = preferred;
                 // With robust kernels, sweep 2 parked the unary terms at the accepted point,
                 // with this Hessian.
@@ -357,9 +340,7 @@ impl Solver {
             } else {
                 // Back at x; the next sweep 1 re-linearises there, with the IRLS Hessian,
                 // whose full step cannot increase the cost (kernel docs).
-                if DIAGONAL {
-                    diagonal::restore(nodes, ws);
-                }
+                restore(nodes, ws);
                 let rejected = elimination.hessian;
                 elimination.hessian = RobustHessian::Irls;
                 if trial.max_step < cfg.step_tolerance_m {
@@ -379,7 +360,7 @@ impl Solver {
         };
         report.lambda = elimination.lambda;
         report.termination = termination;
-        Ok((report, pending))
+        Ok(report)
     }
 
     /// The next, larger damping, or `None` past `lambda_max`.

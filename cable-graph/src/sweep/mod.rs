@@ -1,0 +1,211 @@
+//! The two fused sweeps that make up one solver iteration.
+//!
+//! Each iteration touches every node exactly twice:
+//!
+//! 1. **Eliminate** (ends → middle, in the private `eliminate` module with its step
+//!    equations): at each node, evaluate its unary factors and the between factor towards the
+//!    middle, form `gᵢ` and `Aᵢ` in registers (the contribution of the between factor on the
+//!    outer side arrives as a carry from the previous step), and eliminate the node at once
+//!    (see [`block_tridiagonal`](crate::block_tridiagonal) for the recursion). Nothing but the
+//!    elimination results `Gᵢ`, `uᵢ` is stored: `A` and `g` never reach memory.
+//! 2. **Back-substitute** (middle → ends, the private `back` module): compute `Δxᵢ`, move the
+//!    estimate to the trial point `x + Δx` in place, and evaluate it on the fly: the cost
+//!    change factor by factor, the gradient (each node's gradient being complete one step
+//!    after its step is known) and, without robust kernels, the cost.
+//!
+//! The estimate `x` is the caller's node slice itself; the workspace holds only `G` and `u`
+//! per node, and the estimate before the step. The elimination only reads `x` (so the first
+//! sweep can double as the check that the caller's nodes are finite, see
+//! [`Solver::solve`](crate::Solver::solve)). The back substitution keeps each node's old
+//! estimate in its `dx` slot as it moves it, so an accepted step needs no separate pass, and
+//! the solver undoes a rejected one with `restore`, which puts the old estimate back bit for
+//! bit.
+//!
+//! # The trial cost
+//!
+//! With robust kernels the back substitution sums only the cost change `ΔF`, factor by
+//! factor, not the cost itself: the trial cost is `F(x + Δx) = F(x) + ΔF` with `F(x)` the
+//! cost of the accepted estimate, which saves the logarithm of `ρ(s)` per robust factor. `ΔF`
+//! is summed factor by factor, so this is as accurate as summing `F` itself (and non-finite
+//! whenever that would be); it is also what the step test needs, accurate where
+//! `F(x + Δx) − F(x)` would be rounding noise. Without robust kernels the cost is a sum of
+//! squares that the sweep has at hand, and is summed directly.
+//!
+//! # One sweep, two block types
+//!
+//! Both sweeps are written once, over a block type (the private `block` module): a general
+//! symmetric 2×2 block (`full`), and a diagonal one (`diag`), where every information matrix
+//! is diagonal ([`ChainProblem::is_diagonal`]) and `x` and `y` decouple into the two lanes of
+//! the same operations. The solver picks the block type once per solve.
+//!
+//! Fusing linearisation with elimination needs each node's unary factors at hand when the
+//! sweep reaches it, which is why [`ChainProblem`] prefers unary factors sorted by node: the
+//! sweeps then walk the unary slice with a cursor from each end. Unsorted factors are
+//! supported (general block only) by scattering their terms in extra passes (the private
+//! `unsorted` module: one before the elimination, into the slots the elimination reads its
+//! parked terms from; one after the back substitution, followed by a gradient assembly pass).
+//! That was the first design for all inputs: it touches each node's memory four times per
+//! iteration instead of two, and is about 1.5–2× slower on the benchmark chain.
+//!
+//! Both sweeps are generic over `ROBUST`: without robust kernels (`!problem.is_robust()`)
+//! every unary factor is quadratic, so the kernel dispatch, the factor-by-factor cost change
+//! and the parking of unary terms for the next sweep are compiled out.
+
+mod back;
+pub(crate) mod block;
+pub(crate) mod diag;
+mod eliminate;
+pub(crate) mod full;
+#[cfg(test)]
+mod tests;
+mod unsorted;
+
+use nalgebra::Vector2;
+
+pub(crate) use back::back_sweep;
+pub(crate) use block::Block;
+pub(crate) use eliminate::{eliminate_sweep, stored_inverse};
+
+use crate::algebra::V2;
+use crate::factors::{Between, Unary};
+use crate::kernel::RobustHessian;
+use crate::problem::ChainProblem;
+use crate::workspace::NodeScratch;
+use block::Terms;
+
+/// A pivot block `Dᵢ` was not positive definite.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct NotPositiveDefinite;
+
+/// Settings of one elimination sweep.
+#[derive(Clone, Copy)]
+pub(crate) struct Elimination {
+    /// Levenberg-Marquardt damping `λ`.
+    pub lambda: f64,
+    /// Hessian of robust factors.
+    pub hessian: RobustHessian,
+    /// The unary terms at the linearisation point were parked in the nodes' slots by the
+    /// previous [`back_sweep`] (which evaluated them at its trial point, with the same Hessian
+    /// type): read them instead of evaluating the factors a second time.
+    pub reuse: bool,
+}
+
+/// What an elimination sweep found at the linearisation point.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Linearised {
+    /// `F` at the linearisation point, and `max |g|` there; only without `reuse` (then NaN),
+    /// which the solver needs only for the first sweep.
+    pub cost: f64,
+    pub max_gradient: f64,
+    /// `Err` if a pivot was not positive definite (then `G`, `u` are meaningless, but `cost`
+    /// and `max_gradient` are still right: the sweep goes on evaluating).
+    pub factorised: Result<(), NotPositiveDefinite>,
+}
+
+/// What a back-substitution sweep found at the trial point.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Trial {
+    /// `F(x + Δx)` (module docs).
+    pub cost: f64,
+    /// `F(x + Δx) − F(x)` summed factor by factor (only with `ROBUST`, else 0).
+    pub delta: f64,
+    pub max_gradient: f64,
+    /// Largest step component, metres (NaN if any is NaN).
+    pub max_step: f64,
+}
+
+/// The chain split for the twisted order: lower nodes `0..m` (swept upwards towards `m`),
+/// the middle node `m`, upper nodes `m+1..n` (swept downwards), with their between factors
+/// (`between[0..m]` and `between[m..n−1]`) and their unary factors.
+pub(crate) struct Halves<'w, 'p> {
+    pub m: usize,
+    pub lower: &'w mut [NodeScratch],
+    pub middle: &'w mut NodeScratch,
+    pub upper: &'w mut [NodeScratch],
+    pub lower_between: &'p [Between],
+    pub upper_between: &'p [Between],
+    pub lower_unary: &'p [Unary],
+    pub middle_unary: &'p [Unary],
+    pub upper_unary: &'p [Unary],
+}
+
+/// `None` only if `ws` and the problem disagree in length, which the callers exclude.
+pub(crate) fn halves<'w, 'p>(
+    ws: &'w mut [NodeScratch],
+    problem: &ChainProblem<'p>,
+) -> Option<Halves<'w, 'p>> {
+    let m = ws.len() / 2;
+    let (lower, rest) = ws.split_at_mut(m);
+    let (middle, upper) = rest.split_first_mut()?;
+    let between = problem.between();
+    // Unsorted factors are scattered in separate passes instead; the sweeps then see none.
+    let unary = if problem.is_sorted() {
+        problem.unary()
+    } else {
+        &[]
+    };
+    let lo_end = unary.partition_point(|f| f.node < m);
+    let mid_end = unary.partition_point(|f| f.node <= m);
+    let (lower_unary, rest) = unary.split_at_checked(lo_end)?;
+    let (middle_unary, upper_unary) = rest.split_at_checked(mid_end.checked_sub(lo_end)?)?;
+    Some(Halves {
+        m,
+        lower,
+        middle,
+        upper,
+        lower_between: between.get(..m)?,
+        upper_between: between.get(m..)?,
+        lower_unary,
+        middle_unary,
+        upper_unary,
+    })
+}
+
+/// The unary terms of `node`, whose factors are next at the front (`front`) or back of the
+/// sorted cursor; advances the cursor past them.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // an inlined part of one loop, not an API
+pub(crate) fn node_unary<B: Block, const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
+    cursor: &mut &[Unary],
+    front: bool,
+    node: usize,
+    p: V2,
+    x_old: V2,
+    dx: V2,
+    newton: bool,
+) -> Terms<B::Sym> {
+    let mut t = Terms {
+        g: V2::ZERO,
+        a: B::ZERO,
+        rho: V2::ZERO,
+        delta: V2::ZERO,
+    };
+    loop {
+        let next = if front {
+            cursor.split_first()
+        } else {
+            cursor.split_last()
+        };
+        let Some((f, rest)) = next else { break };
+        if f.node != node {
+            break;
+        }
+        *cursor = rest;
+        B::add_unary::<ROBUST, HESSIAN, DELTA>(&mut t, f, p, x_old, dx, newton);
+    }
+    t
+}
+
+/// Keep a node's estimate before the step in its `dx` slot (see [`restore`]).
+#[inline(always)]
+pub(crate) fn save_estimate(node: &mut NodeScratch, x: V2) {
+    node.dx = x.to_vector();
+}
+
+/// Undo a [`back_sweep`]'s move to the trial point: `x ← x_old`, bit for bit (the solver calls
+/// it for a step it does not accept; the next elimination does not read the saved copies).
+pub(crate) fn restore(x: &mut [Vector2<f64>], ws: &[NodeScratch]) {
+    for (x, s) in x.iter_mut().zip(ws) {
+        *x = s.dx;
+    }
+}
