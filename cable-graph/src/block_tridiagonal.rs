@@ -125,6 +125,8 @@ pub fn marginal_covariances(
         hessian: RobustHessian::Irls,
         reuse: false,
     };
+    // Always with full blocks: their `Gᵢ` fills the whole `gain` slot, which the recursion
+    // below reads as a matrix (a diagonal problem has diagonal blocks there, exactly).
     let lin = if problem.is_robust() {
         eliminate_sweep::<Full2, true, true>(problem, nodes, ws, &cfg)
     } else {

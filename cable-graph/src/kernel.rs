@@ -39,7 +39,7 @@
 //!   tried and rejected: on the benchmark even the inliers sit just beyond `√s = c`, and the
 //!   clamp there slowed convergence to linear again (10 iterations). For Huber the exact
 //!   radial curvature beyond `c` is exactly zero, so both views agree.
-//! * On the decoupled path for diagonal informations (see
+//! * With diagonal blocks, for diagonal informations (see
 //!   [`ChainProblem::is_diagonal`](crate::ChainProblem::is_diagonal)), **Newton** keeps only the
 //!   diagonal of the second-order term, `ρ'(s) W + 2 ρ''(s) diag((We)ₓ², (We)_y²)`, so that the
 //!   `x` and `y` systems stay decoupled: a quasi-Newton step, with the same fallback. On the

@@ -158,9 +158,10 @@ impl<'a> ChainProblem<'a> {
 
     /// Whether every information matrix (between `Ω` and unary `W`) is diagonal: both
     /// off-diagonal entries exactly `0.0`. Then the `x` and `y` components of the normal
-    /// equations decouple, and a solve of a sorted problem takes the faster decoupled path
-    /// (the private `diagonal` module's docs have the equations; with robust kernels it changes
-    /// the Newton Hessian, see [`RobustHessian`](crate::RobustHessian)).
+    /// equations decouple, and a solve of a sorted problem runs its sweeps with diagonal
+    /// blocks, `x` and `y` as two lanes, which is faster (the private `sweep::diag` module's
+    /// docs have the equations; with robust kernels it changes the Newton Hessian, see
+    /// [`RobustHessian`](crate::RobustHessian)).
     ///
     /// ```
     /// use cable_graph::{Between, ChainProblem, Unary};

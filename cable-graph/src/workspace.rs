@@ -19,11 +19,12 @@ use nalgebra::{Matrix2, Vector2};
 /// to the caller. 64 bytes per node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeScratch {
-    /// Last computed step; the trial point is `x + dx`.
+    /// The estimate before the last back substitution moved it (to undo a rejected step).
     pub(crate) dx: Vector2<f64>,
-    /// `Gᵢ = Dᵢ⁻¹ Ωᵢ` from the forward elimination.
+    /// `Gᵢ = Dᵢ⁻¹ Ωᵢ` from the forward elimination (all of it, or its first column for a
+    /// diagonal block), then the unary terms parked for the next elimination.
     pub(crate) gain: Matrix2<f64>,
-    /// `uᵢ = Dᵢ⁻¹ yᵢ` from the forward elimination.
+    /// `uᵢ = Dᵢ⁻¹ yᵢ` from the forward elimination, then the parked unary gradient.
     pub(crate) u: Vector2<f64>,
 }
 
