@@ -245,25 +245,17 @@ pub(crate) fn back_sweep<B: Block, const ROBUST: bool>(
         .iter_mut()
         .zip(h.upper_between)
         .zip(x_upper.iter_mut());
+    // One node of each side per turn: the processor overlaps the two sides' latencies.
     let (t, g) = (&mut totals, &mut g_mid);
-    if B::INTERLEAVED {
-        for ((hi_node, hi_f), hi_x) in hi_steps {
-            let Some(((lo_node, lo_f), lo_x)) = lo_steps.next() else {
-                break;
-            };
-            b_step::<B, true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, &cfg, t, g);
-            b_step::<B, false, ROBUST>(&mut hi, hi_node, hi_f, hi_x, &cfg, t, g);
-        }
-        for ((node, f), x) in lo_steps {
-            b_step::<B, true, ROBUST>(&mut lo, node, f, x, &cfg, t, g);
-        }
-    } else {
-        for ((node, f), x) in lo_steps {
-            b_step::<B, true, ROBUST>(&mut lo, node, f, x, &cfg, t, g);
-        }
-        for ((node, f), x) in hi_steps {
-            b_step::<B, false, ROBUST>(&mut hi, node, f, x, &cfg, t, g);
-        }
+    for ((hi_node, hi_f), hi_x) in hi_steps {
+        let Some(((lo_node, lo_f), lo_x)) = lo_steps.next() else {
+            break;
+        };
+        b_step::<B, true, ROBUST>(&mut lo, lo_node, lo_f, lo_x, &cfg, t, g);
+        b_step::<B, false, ROBUST>(&mut hi, hi_node, hi_f, hi_x, &cfg, t, g);
+    }
+    for ((node, f), x) in lo_steps {
+        b_step::<B, true, ROBUST>(&mut lo, node, f, x, &cfg, t, g);
     }
     // The outermost nodes have no factor beyond them: their gradients are complete.
     if !lo.first {

@@ -45,10 +45,6 @@ pub(crate) trait Block {
     /// The pivot checks of a sweep so far.
     type Pivots: Copy;
 
-    /// The back substitution takes one node of each side per turn (a long latency per node
-    /// that the two sides overlap), rather than one side after the other (a short one, with
-    /// one side's state in the registers).
-    const INTERLEAVED: bool;
     /// Unsorted unary factors are supported, by the scatter passes of the private `unsorted`
     /// module; a block type without them is only used for sorted problems.
     const UNSORTED: bool;

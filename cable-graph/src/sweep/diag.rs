@@ -82,7 +82,6 @@ impl Block for Diag2 {
     type Factor = V2;
     type Pivots = Pivots;
 
-    const INTERLEAVED: bool = false;
     const UNSORTED: bool = false;
     const ZERO: V2 = V2::ZERO;
     const ZERO_GAIN: V2 = V2::ZERO;
@@ -232,7 +231,7 @@ impl Block for Diag2 {
 /// point and `e_old` at `x_old`. Out of line: the kernels call `libm` (`log1p`, `sqrt`), and a
 /// call inside the sweep loop would make the compiler keep the loop's whole state on the stack
 /// (every SIMD register is caller-saved); here only the rare robust factor pays for it.
-#[inline(never)]
+#[inline(always)]
 fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     t: &mut Terms<V2>,
     f: &Unary,

@@ -57,7 +57,6 @@ impl Block for Full2 {
     /// Every pivot so far was positive definite.
     type Pivots = bool;
 
-    const INTERLEAVED: bool = true;
     const UNSORTED: bool = true;
     const ZERO: Sym2 = Sym2::ZERO;
     const ZERO_GAIN: Matrix2<f64> = Matrix2::new(0.0, 0.0, 0.0, 0.0);
@@ -211,7 +210,7 @@ impl Block for Full2 {
 /// point and `e_old` at `x_old`. Out of line: the kernels call `libm` (`log1p`, `sqrt`), and
 /// a call inside the sweep loop would make the compiler keep the loop's state on the stack;
 /// here only the robust factors pay for it.
-#[inline(never)]
+#[inline(always)]
 fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     t: &mut Terms<Sym2>,
     f: &Unary,
