@@ -41,8 +41,8 @@
 //! `2ρ''(s) diag((We)ₓ², (We)_y²)` and drops its off-diagonal entry, so that the system stays
 //! decoupled (see [`kernel`](crate::kernel)). The step is then a quasi-Newton step; the
 //! solver's safeguards are unchanged (a step that increases the cost, or a pivot that fails,
-//! falls back to IRLS from the same point). The robust factors' kernel evaluation is an
-//! out-of-line call (`robust_unary`), made for the rare robust factor only.
+//! falls back to IRLS from the same point). The robust factors' kernel evaluation
+//! (`robust_unary`) is reached only by factors with a robust kernel.
 //!
 //! # Slots
 //!
@@ -228,9 +228,9 @@ impl Block for Diag2 {
 }
 
 /// The robust-kernel part of [`Diag2::add_unary`], for a factor with residual `e` at the trial
-/// point and `e_old` at `x_old`. Out of line: the kernels call `libm` (`log1p`, `sqrt`), and a
-/// call inside the sweep loop would make the compiler keep the loop's whole state on the stack
-/// (every SIMD register is caller-saved); here only the rare robust factor pays for it.
+/// point and `e_old` at `x_old`. Inlined like the rest of the sweep: an out-of-line call
+/// (meant to keep the kernels' `libm` calls from making the loop spill its state, every SIMD
+/// register being caller-saved) measured slower.
 #[inline(always)]
 fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     t: &mut Terms<V2>,

@@ -21,8 +21,8 @@
 //! # Unary factors
 //!
 //! The Newton Hessian of a robust factor is `ρ' W + 2ρ'' (W e)(W e)ᵀ` in full (see
-//! [`kernel`](crate::kernel)). The robust factors' kernel evaluation is an out-of-line call
-//! (`robust_unary`), made for the robust factors only.
+//! [`kernel`](crate::kernel)). The robust factors' kernel evaluation (`robust_unary`) is
+//! reached only by factors with a robust kernel; a quadratic one takes the short path.
 //!
 //! # Slots
 //!
@@ -207,9 +207,9 @@ impl Block for Full2 {
 }
 
 /// The robust-kernel part of [`Full2::add_unary`], for a factor with residual `e` at the trial
-/// point and `e_old` at `x_old`. Out of line: the kernels call `libm` (`log1p`, `sqrt`), and
-/// a call inside the sweep loop would make the compiler keep the loop's state on the stack;
-/// here only the robust factors pay for it.
+/// point and `e_old` at `x_old`. Inlined like the rest of the sweep: an out-of-line call
+/// (meant to keep the kernels' `libm` calls from making the loop spill its state) measured
+/// slower.
 #[inline(always)]
 fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     t: &mut Terms<Sym2>,
