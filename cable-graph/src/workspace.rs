@@ -19,7 +19,8 @@ use nalgebra::{Matrix2, Vector2};
 /// to the caller. 64 bytes per node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeScratch {
-    /// The estimate before the last back substitution moved it (to undo a rejected step).
+    /// The estimate before the last back substitution moved it (to undo a rejected step);
+    /// part of `Dᵢ⁻¹` during a marginal computation.
     pub(crate) dx: Vector2<f64>,
     /// `Gᵢ = Dᵢ⁻¹ Ωᵢ` from the forward elimination (all of it, or its first column for a
     /// diagonal block), then the unary terms parked for the next elimination.

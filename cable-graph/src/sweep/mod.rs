@@ -45,7 +45,7 @@
 //! `unsorted` module: one before the elimination, into the slots the elimination reads its
 //! parked terms from; one after the back substitution, followed by a gradient assembly pass).
 //! That was the first design for all inputs: it touches each node's memory four times per
-//! iteration instead of two, and is about 1.5–2× slower on the benchmark chain.
+//! iteration instead of two.
 //!
 //! Both sweeps are generic over `ROBUST`: without robust kernels (`!problem.is_robust()`)
 //! every unary factor is quadratic, so the kernel dispatch, the factor-by-factor cost change
