@@ -31,10 +31,10 @@
 
 use nalgebra::Vector2;
 
+use crate::algebra::Sym2;
 use crate::error::{Error, Input};
 use crate::factors::{Between, InformationFault, Unary, check_information, is_finite_vec};
 use crate::kernel::Kernel;
-use crate::sym2::Sym2;
 
 /// A chain of `n` nodes with its factors, validated once.
 ///
@@ -158,9 +158,10 @@ impl<'a> ChainProblem<'a> {
 
     /// Whether every information matrix (between `Ω` and unary `W`) is diagonal: both
     /// off-diagonal entries exactly `0.0`. Then the `x` and `y` components of the normal
-    /// equations decouple, and a solve of a sorted problem takes the faster decoupled path
-    /// (the private `diagonal` module's docs have the equations; with robust kernels it changes
-    /// the Newton Hessian, see [`RobustHessian`](crate::RobustHessian)).
+    /// equations decouple, and a solve of a sorted problem runs its sweeps with diagonal
+    /// blocks, `x` and `y` as two lanes, which is faster (the private `sweep::diag` module's
+    /// docs have the equations; with robust kernels it changes the Newton Hessian, see
+    /// [`RobustHessian`](crate::RobustHessian)).
     ///
     /// ```
     /// use cable_graph::{Between, ChainProblem, Unary};
