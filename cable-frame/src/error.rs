@@ -2,7 +2,7 @@
 
 use core::fmt;
 
-/// Why a pose, an offset, a prior route or a resampling request was rejected.
+/// Why a pose, an offset, a prior route, a resampling request or a geodetic input was rejected.
 ///
 /// Every fallible function of this crate returns this type and leaves its inputs and any
 /// caller storage as they were when it fails.
@@ -38,6 +38,20 @@ pub enum Error {
     EmptyInterval,
     /// The survey interval reaches beyond the first or last prior point along `x_c`.
     IntervalOutsidePrior,
+    /// A geodetic latitude lies beyond +/-90 degrees.
+    LatitudeOutOfRange,
+    /// A geodetic longitude lies beyond +/-180 degrees (longitudes are rejected, not wrapped).
+    LongitudeOutOfRange,
+    /// A point lies outside the domain where a map projection keeps its stated accuracy
+    /// (more than [`TransverseMercator::MAX_EASTING_M`](crate::geodesy::TransverseMercator::MAX_EASTING_M)
+    /// from the central meridian).
+    OutsideProjection,
+    /// A projection's scale factor lies outside the accepted range.
+    ScaleOutOfRange,
+    /// A route is too wide for one projection: its worst point scale error would exceed
+    /// [`RouteProjection::MAX_SCALE_ERROR`](crate::geodesy::RouteProjection::MAX_SCALE_ERROR).
+    /// Split it into sections, each with its own projection.
+    RouteTooWide,
 }
 
 impl fmt::Display for Error {
@@ -62,6 +76,15 @@ impl fmt::Display for Error {
             Self::EmptyInterval => f.write_str("the survey interval's end is not beyond its start"),
             Self::IntervalOutsidePrior => {
                 f.write_str("the survey interval reaches beyond the prior route")
+            }
+            Self::LatitudeOutOfRange => f.write_str("a latitude lies beyond +/-90 degrees"),
+            Self::LongitudeOutOfRange => f.write_str("a longitude lies beyond +/-180 degrees"),
+            Self::OutsideProjection => {
+                f.write_str("a point lies outside the projection's domain of stated accuracy")
+            }
+            Self::ScaleOutOfRange => f.write_str("a projection scale factor is out of range"),
+            Self::RouteTooWide => {
+                f.write_str("the route is too wide for one projection's scale error bound")
             }
         }
     }

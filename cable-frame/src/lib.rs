@@ -5,6 +5,7 @@
 mod angle;
 mod error;
 mod frame;
+pub mod geodesy;
 mod pose;
 mod resample;
 #[cfg(feature = "serde")]
