@@ -9,6 +9,7 @@ pub mod metrics;
 pub mod mower;
 pub mod output;
 pub mod report;
+pub mod route_file;
 pub mod run;
 pub mod scenario;
 pub mod svg;
