@@ -44,6 +44,7 @@ fn horizontal_gap_m(a: &Geodetic, b: &Geodetic) -> f64 {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: hundreds of reference rows
 fn ecef_forward_matches_proj() {
     let mut worst = 0.0_f64;
     for r in rows(ECEF) {
@@ -58,6 +59,7 @@ fn ecef_forward_matches_proj() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: hundreds of reference rows
 fn ecef_inverse_matches_proj() {
     let (mut worst_h, mut worst_v) = (0.0_f64, 0.0_f64);
     let (mut trip_h, mut trip_v) = (0.0_f64, 0.0_f64);
@@ -84,6 +86,7 @@ fn ecef_inverse_matches_proj() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: hundreds of reference rows
 fn ned_matches_proj_topocentric() {
     let (mut worst_fwd, mut worst_inv) = (0.0_f64, 0.0_f64);
     for r in rows(NED) {
@@ -106,6 +109,7 @@ fn ned_matches_proj_topocentric() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: hundreds of reference rows
 fn transverse_mercator_matches_proj() {
     let (mut worst_xy, mut worst_inv, mut worst_k, mut worst_gamma) =
         (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
@@ -156,6 +160,7 @@ fn routes() -> Vec<(String, Vec<Geodetic>, Vec<f64>)> {
 /// route's plane is within 1e-4 of its geodesic length on the ellipsoid (GeographicLib),
 /// and so is the whole route's length.
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: hundreds of reference rows
 fn route_projection_metric_distortion_is_bounded() {
     let all = routes();
     assert_eq!(all.len(), 13);
@@ -196,6 +201,7 @@ fn route_projection_metric_distortion_is_bounded() {
 /// A single tangent plane at the route's middle misses the bound on an east-west route:
 /// the reason the route gets a projection (a positive control for the test above).
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: hundreds of reference rows
 fn a_tangent_plane_alone_exceeds_the_bound() {
     let all = routes();
     let (_, points, lengths) = all.iter().find(|(n, _, _)| n == "ew0").unwrap();

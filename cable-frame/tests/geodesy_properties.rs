@@ -22,7 +22,7 @@ fn near_surface() -> impl Strategy<Value = Geodetic> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 2000 }))]
 
     #[test]
     fn geodetic_ecef_round_trip(p in near_surface()) {
