@@ -39,6 +39,7 @@ impl Ecef {
     /// assert!(Ecef::try_new(f64::INFINITY, 0.0, 0.0).is_err());
     /// # Ok::<(), cable_frame::Error>(())
     /// ```
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn try_new(x_m: f64, y_m: f64, z_m: f64) -> Result<Self, Error> {
         Self::try_from_vector(Vector3::new(x_m, y_m, z_m))
     }
@@ -75,6 +76,7 @@ impl Ecef {
     ///
     /// [`Error::NonFinite`] if the point is so far out (beyond about `1e150` m) that the
     /// intermediate squares overflow.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn to_geodetic(&self) -> Result<Geodetic, Error> {
         let (lat_rad, lon_rad, height_m) = geodetic_of(self.0.x, self.0.y, self.0.z);
         Geodetic::try_new(lat_rad, lon_rad, height_m)
@@ -93,6 +95,7 @@ impl Geodetic {
     /// assert!((pole.as_vector().z - 6_356_752.314_245_179).abs() < 1e-8);
     /// # Ok::<(), cable_frame::Error>(())
     /// ```
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     #[must_use]
     pub fn to_ecef(&self) -> Ecef {
         let (sphi, cphi) = libm::sincos(self.lat_rad());
@@ -141,7 +144,7 @@ fn geodetic_of(x: f64, y: f64, z: f64) -> (f64, f64, f64) {
         } else {
             libm::sqrt(disc)
         };
-        let t = libm::cbrt(t3);
+        let t = cbrt(t3);
         u += t + if t == 0.0 { 0.0 } else { r2 / t };
     } else {
         let ang = libm::atan2(libm::sqrt(-disc), -(s + r3));
@@ -157,4 +160,15 @@ fn geodetic_of(x: f64, y: f64, z: f64) -> (f64, f64, f64) {
     let lat = libm::atan2((z / k) / hh, (r / k2) / hh);
     let h = (1.0 - e2m / k) * libm::hypot(d, z);
     (lat, lon, h)
+}
+
+/// The real cube root, to within an ulp or so: an `exp`/`log` estimate polished by one
+/// Newton step. (`libm::cbrt` would do as well, but its table lookups are not proven
+/// panic-free, and this function is under the `no-panic` proof.)
+fn cbrt(x: f64) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let y = libm::copysign(libm::exp(libm::log(x.abs()) / 3.0), x);
+    y - (y * y * y - x) / (3.0 * y * y)
 }

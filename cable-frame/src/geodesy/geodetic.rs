@@ -33,6 +33,7 @@ impl Geodetic {
     /// assert!(Geodetic::try_new(1.6, 0.0, 0.0).is_err());
     /// # Ok::<(), cable_frame::Error>(())
     /// ```
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn try_new(lat_rad: f64, lon_rad: f64, height_m: f64) -> Result<Self, Error> {
         check(lat_rad, lon_rad, height_m, FRAC_PI_2, PI)?;
         Ok(Self {
@@ -56,6 +57,7 @@ impl Geodetic {
     /// assert!(Geodetic::from_degrees(f64::NAN, 0.0, 0.0).is_err());
     /// # Ok::<(), cable_frame::Error>(())
     /// ```
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn from_degrees(lat_deg: f64, lon_deg: f64, height_m: f64) -> Result<Self, Error> {
         check(lat_deg, lon_deg, height_m, 90.0, 180.0)?;
         // to_radians may round 90 degrees a hair beyond FRAC_PI_2; keep the invariant.

@@ -42,6 +42,7 @@ impl LocalNed {
     /// assert!((back.lat_deg() - 50.001).abs() < 1e-12);
     /// # Ok::<(), cable_frame::Error>(())
     /// ```
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     #[must_use]
     pub fn new(origin: Geodetic) -> Self {
         let (sphi, cphi) = libm::sincos(origin.lat_rad());
@@ -70,6 +71,7 @@ impl LocalNed {
     /// Error budget: a few units in the last place of the ECEF coordinates, below `3e-9` m
     /// for points within 200 km of an origin near the surface (tested against PROJ's
     /// `topocentric` conversion, `tests/geodesy.rs`).
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     #[must_use]
     pub fn ned_of_ecef(&self, p: &Ecef) -> Vector3<f64> {
         self.r_ne * (p.as_vector() - self.origin_ecef)
@@ -81,6 +83,7 @@ impl LocalNed {
     /// # Errors
     ///
     /// [`Error::NonFinite`] if a component is NaN or infinite (or the result overflows).
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn ecef_of_ned(&self, ned: &Vector3<f64>) -> Result<Ecef, Error> {
         if !ned.iter().all(|c| c.is_finite()) {
             return Err(Error::NonFinite);
@@ -90,6 +93,7 @@ impl LocalNed {
 
     /// The NED vector from the origin to a geodetic position (through ECEF). Error budget as
     /// [`LocalNed::ned_of_ecef`] plus [`Geodetic::to_ecef`].
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     #[must_use]
     pub fn ned_of(&self, p: &Geodetic) -> Vector3<f64> {
         self.ned_of_ecef(&p.to_ecef())
@@ -102,6 +106,7 @@ impl LocalNed {
     /// # Errors
     ///
     /// [`Error::NonFinite`] if a component is NaN or infinite.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn geodetic_of(&self, ned: &Vector3<f64>) -> Result<Geodetic, Error> {
         self.ecef_of_ned(ned)?.to_geodetic()
     }

@@ -64,6 +64,7 @@ impl RouteProjection {
     /// assert!((back.lat_deg() - 50.5).abs() < 1e-12 && (back.lon_deg() + 2.0).abs() < 1e-12);
     /// # Ok::<(), cable_frame::Error>(())
     /// ```
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn for_route(route: &[Geodetic]) -> Result<Self, Error> {
         let first = match route {
             [first, _, ..] => *first,
@@ -127,6 +128,7 @@ impl RouteProjection {
     /// # Errors
     ///
     /// As [`TransverseMercator::forward`].
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn to_local(&self, p: &Geodetic) -> Result<Point2<f64>, Error> {
         Ok(self.tm.forward(p)? - self.origin)
     }
@@ -137,6 +139,7 @@ impl RouteProjection {
     /// # Errors
     ///
     /// As [`TransverseMercator::inverse`].
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn to_geodetic(&self, p: &Point2<f64>) -> Result<Geodetic, Error> {
         if !(p.x.is_finite() && p.y.is_finite()) {
             return Err(Error::NonFinite);
@@ -153,6 +156,7 @@ impl RouteProjection {
     /// # Errors
     ///
     /// As [`TransverseMercator::forward`].
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn factors(&self, p: &Geodetic) -> Result<GridFactors, Error> {
         self.tm.factors(p)
     }
@@ -173,6 +177,7 @@ impl RouteProjection {
     ///
     /// [`Error::NonFinite`] for a NaN or infinite heading; otherwise as
     /// [`TransverseMercator::forward`].
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn grid_heading_rad(&self, p: &Geodetic, true_heading_rad: f64) -> Result<f64, Error> {
         if !true_heading_rad.is_finite() {
             return Err(Error::NonFinite);

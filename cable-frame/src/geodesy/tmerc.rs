@@ -180,6 +180,7 @@ impl TransverseMercator {
     ///
     /// [`Error::OutsideProjection`] if the point lies more than
     /// [`TransverseMercator::MAX_EASTING_M`] from the central meridian.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn forward(&self, p: &Geodetic) -> Result<Point2<f64>, Error> {
         let f = self.forward_all(p)?;
         Ok(Point2::new(f.north_m, f.east_m))
@@ -194,6 +195,7 @@ impl TransverseMercator {
     /// # Errors
     ///
     /// As [`TransverseMercator::forward`].
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn factors(&self, p: &Geodetic) -> Result<GridFactors, Error> {
         Ok(self.forward_all(p)?.factors)
     }
@@ -280,6 +282,7 @@ impl TransverseMercator {
     /// [`Error::NonFinite`] for a NaN or infinite coordinate, [`Error::OutsideProjection`]
     /// if `|y|` exceeds [`TransverseMercator::MAX_EASTING_M`] or `|x|` exceeds the length of
     /// a meridian from pole to pole.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn inverse(&self, p: &Point2<f64>) -> Result<Geodetic, Error> {
         if !(p.x.is_finite() && p.y.is_finite()) {
             return Err(Error::NonFinite);
