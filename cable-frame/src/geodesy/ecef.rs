@@ -49,6 +49,14 @@ impl Ecef {
     /// # Errors
     ///
     /// [`Error::NonFinite`] if any coordinate is NaN or infinite.
+    ///
+    /// ```
+    /// use cable_frame::geodesy::Ecef;
+    /// use cable_frame::nalgebra::Vector3;
+    /// let p = Ecef::try_from_vector(Vector3::new(0.0, 6_378_137.0, 0.0))?;
+    /// assert!((p.to_geodetic()?.lon_deg() - 90.0).abs() < 1e-12);
+    /// # Ok::<(), cable_frame::Error>(())
+    /// ```
     pub fn try_from_vector(v: Vector3<f64>) -> Result<Self, Error> {
         if v.iter().all(|c| c.is_finite()) {
             Ok(Self(v))

@@ -103,6 +103,13 @@ impl Geodetic {
     /// # Errors
     ///
     /// [`Error::NonFinite`] if `height_m` is NaN or infinite.
+    ///
+    /// ```
+    /// use cable_frame::geodesy::Geodetic;
+    /// let seabed = Geodetic::from_degrees(50.3, -4.2, 0.0)?.with_height(-85.0)?;
+    /// assert_eq!(seabed.height_m(), -85.0);
+    /// # Ok::<(), cable_frame::Error>(())
+    /// ```
     pub fn with_height(&self, height_m: f64) -> Result<Self, Error> {
         if !height_m.is_finite() {
             return Err(Error::NonFinite);

@@ -27,6 +27,13 @@ pub fn read_geojson(path: &Path) -> Result<Route, RouteFileError> {
 /// it holds exactly one line geometry, [`RouteFileError::BadCell`] for a position with
 /// fewer than two numbers, [`RouteFileError::Coordinate`] for one out of range,
 /// [`RouteFileError::RepeatedPoint`] and [`RouteFileError::TooFewPoints`].
+///
+/// ```
+/// use cable_survey::route_file::parse_geojson;
+/// let route = parse_geojson(r#"{"type": "LineString", "coordinates": [[-4.2, 50.3], [-4.1, 50.3]]}"#)?;
+/// assert_eq!((route.points[0].lat_deg, route.points[0].lon_deg), (50.3, -4.2));
+/// # Ok::<(), cable_survey::route_file::RouteFileError>(())
+/// ```
 pub fn parse_geojson(text: &str) -> Result<Route, RouteFileError> {
     let geojson: GeoJson = text
         .parse()

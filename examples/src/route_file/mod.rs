@@ -61,6 +61,12 @@ pub struct RoutePoint {
 
 impl RoutePoint {
     /// A point with a position only.
+    ///
+    /// ```
+    /// use cable_survey::route_file::RoutePoint;
+    /// let p = RoutePoint::at(50.3, -4.2);
+    /// assert!(p.kp_km.is_none() && p.geodetic().is_ok());
+    /// ```
     #[must_use]
     pub fn at(lat_deg: f64, lon_deg: f64) -> Self {
         Self {

@@ -75,6 +75,20 @@ pub fn read_rpl(path: &Path) -> Result<Route, RouteFileError> {
 /// unreadable cell, [`RouteFileError::Coordinate`] for a coordinate out of range,
 /// [`RouteFileError::RepeatedPoint`], [`RouteFileError::KpDecreases`] and
 /// [`RouteFileError::TooFewPoints`].
+///
+/// ```
+/// use cable_survey::route_file::parse_rpl;
+/// let csv = "event,lat,lon,kp_km,course_deg\n\
+///            start,50 20.000 N,4 10.000 W,0.000,90.0\n\
+///            end,50 20.000 N,4 08.000 W,2.370,\n";
+/// let route = parse_rpl(csv.as_bytes())?;
+/// assert_eq!(route.points.len(), 2);
+/// assert_eq!(route.points[1].lon_deg, -(4.0 + 8.0 / 60.0));
+/// assert_eq!(route.points[1].course_deg, None);
+/// let (_projection, local) = route.to_local()?;
+/// assert!((local[1].y - 2370.0).abs() < 10.0); // metres east of the first point
+/// # Ok::<(), cable_survey::route_file::RouteFileError>(())
+/// ```
 pub fn parse_rpl<R: io::Read>(reader: R) -> Result<Route, RouteFileError> {
     let mut csv = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
