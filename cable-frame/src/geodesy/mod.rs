@@ -43,8 +43,9 @@
 //!
 //! The measured worst distortion on 200 km geodesic test routes (north-south, east-west and
 //! diagonal at latitudes 0, 50 and 70 degrees, across the antimeridian, at 85 degrees and
-//! over the North Pole) is recorded in `tests/geodesy.rs` and checked there against
-//! geodesic lengths from GeographicLib.
+//! over the North Pole) is printed by `tests/geodesy.rs`, which checks it against geodesic
+//! lengths from GeographicLib: on every such route it equals the bound this projection
+//! states for itself ([`RouteProjection::max_scale_error`]), at most 6.2e-5.
 //!
 //! Two things the plane does not remove, and a caller must handle:
 //!
