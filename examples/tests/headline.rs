@@ -1,7 +1,8 @@
 //! The seeded headline test: the default scenario (the paper's field trial), mean over a
-//! few seeds, must land in bands set by the paper's own figures and by the lawnmower's
-//! geometry, so that a regression in any crate (detector, frame, route map, guidance,
-//! tracker) shows up here.
+//! few seeds, must land in bands a few points wide about the improved tracker's own seeded
+//! values, and the lawnmower within its plan's geometry, so that a regression in any crate
+//! (detector, frame, route map, guidance, tracker) shows up here. The paper's figures are
+//! quoted for comparison only; they set none of the bands.
 
 use cable_survey::run::Setup;
 use cable_survey::scenario::Scenario;
