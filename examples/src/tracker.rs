@@ -106,15 +106,6 @@ pub struct TrackerPilot<'a> {
     frame: cable_frame::CableFrame,
 }
 
-fn mode_label(m: Mode) -> &'static str {
-    match m {
-        Mode::Search => "search",
-        Mode::Follow => "follow",
-        Mode::Return => "return",
-        Mode::Done => "done",
-    }
-}
-
 impl Autopilot for TrackerPilot<'_> {
     fn step(&mut self, input: &PilotInput<'_>) -> Result<PilotOutput, String> {
         let step = StepInput {
@@ -132,7 +123,7 @@ impl Autopilot for TrackerPilot<'_> {
         Ok(PilotOutput {
             heading_rad: report.command.heading_rad,
             done: matches!(report.command.mode, Mode::Done),
-            mode: mode_label(report.command.mode),
+            mode: report.command.mode.as_str(),
             observation: report
                 .observation
                 .map(|o| self.frame.cable_to_world(&o.position())),

@@ -26,6 +26,40 @@ pub trait Corridor {
     fn half_width_m(&self, along_m: f64) -> f64;
     /// The first and last `x_c` of the corridor, m.
     fn along_range(&self) -> (f64, f64);
+
+    /// The route's angle `theta` relative to `+x_c` at `x_c = along_m`, rad, in
+    /// `(-pi/2, pi/2)`: a central difference of the centre over `baseline_m`, one-sided
+    /// near the ends of the range,
+    ///
+    /// ```text
+    /// x_lo = max(x - b/2, first),  x_hi = min(x + b/2, last)
+    /// theta = atan((centre(x_hi) - centre(x_lo)) / (x_hi - x_lo))
+    /// ```
+    ///
+    /// `None` when `x_hi <= x_lo` (outside the range, NaN, a baseline that is not
+    /// positive), when the centre is missing at either end, or when the slope is not finite.
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use search::{Corridor, SampledCorridor};
+    /// let nodes = [CablePoint::new(0.0, 0.0), CablePoint::new(10.0, 10.0)];
+    /// let c = SampledCorridor::try_new(&nodes, &[3.0, 3.0])?;
+    /// let theta = c.tangent_rad(5.0, 2.0).ok_or(search::Error::InvalidCorridor)?;
+    /// assert!((theta - core::f64::consts::FRAC_PI_4).abs() < 1e-12);
+    /// assert_eq!(c.tangent_rad(11.0, 2.0), None);
+    /// # Ok::<(), search::Error>(())
+    /// ```
+    fn tangent_rad(&self, along_m: f64, baseline_m: f64) -> Option<f64> {
+        let (first, last) = self.along_range();
+        let half = 0.5 * baseline_m;
+        let lo = (along_m - half).max(first);
+        let hi = (along_m + half).min(last);
+        if hi.is_nan() || lo.is_nan() || hi <= lo {
+            return None;
+        }
+        let slope = (self.centre_m(hi)? - self.centre_m(lo)?) / (hi - lo);
+        slope.is_finite().then(|| libm::atan(slope))
+    }
 }
 
 /// A straight corridor: constant centre `y_c` and constant half width over an along range.

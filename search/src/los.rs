@@ -179,6 +179,22 @@ impl PathSegment {
             cross_track_m: -dx * self.sin + dy * self.cos,
         }
     }
+
+    /// `length - s`: the along-track distance from `position` still to go to `p_{k+1}`, m
+    /// (negative once past it); the [`LosOutput::remaining_m`] of a steering call, without
+    /// steering.
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use search::PathSegment;
+    /// let path = PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(10.0, 0.0))?;
+    /// assert_eq!(path.remaining_m(CablePoint::new(4.0, 3.0)), 6.0);
+    /// # Ok::<(), search::Error>(())
+    /// ```
+    #[must_use]
+    pub fn remaining_m(&self, position: CablePoint) -> f64 {
+        self.length_m - self.track_errors(position).along_track_m
+    }
 }
 
 /// The vehicle's position relative to a [`PathSegment`].

@@ -190,7 +190,7 @@ impl ReturnToRoute {
         if !vehicle.is_finite() {
             return Err(Error::NonFinite);
         }
-        let (first, last) = checked_range(corridor)?;
+        checked_range(corridor)?;
         let (centre, sigma) = sample(corridor, vehicle.along_m)?;
         let offset = vehicle.normal_m - centre;
         let distance = libm::fabs(offset);
@@ -203,13 +203,11 @@ impl ReturnToRoute {
             self.active = false;
             return Ok(None);
         }
-        let half = 0.5 * self.config.tangent_baseline_m;
-        let x_lo = (vehicle.along_m - half).max(first);
-        let x_hi = (vehicle.along_m + half).min(last);
-        let (c_lo, _) = sample(corridor, x_lo)?;
-        let (c_hi, _) = sample(corridor, x_hi)?;
-        // x_hi > x_lo always: the range is non-empty and the vehicle lies inside it.
-        let theta = libm::atan((c_hi - c_lo) / (x_hi - x_lo));
+        // Defined: the range is non-empty, the vehicle lies inside it and the baseline is
+        // positive; only a corridor that breaks its contract fails here.
+        let theta = corridor
+            .tangent_rad(vehicle.along_m, self.config.tangent_baseline_m)
+            .ok_or(Error::InvalidCorridor)?;
         let (sin_t, cos_t) = (libm::sin(theta), libm::cos(theta));
         let sign = if offset > 0.0 { 1.0 } else { -1.0 };
         let heading_rad = libm::atan2(-sign * cos_t, sign * sin_t);

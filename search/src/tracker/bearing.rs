@@ -41,24 +41,14 @@ const TANGENT_BASELINE_M: f64 = 2.0;
 const MIN_SPREAD_M2: f64 = 1e-6;
 
 /// The route's direction at `along_m`, resolved along `direction`, rad from `+x_c`
-/// (`None` outside the corridor's range).
+/// (`None` outside the corridor's range): [`Corridor::tangent_rad`] over
+/// [`TANGENT_BASELINE_M`].
 pub(crate) fn route_direction_rad(
     corridor: &impl Corridor,
     along_m: f64,
     direction: SurveyDirection,
 ) -> Option<f64> {
-    let (first, last) = corridor.along_range();
-    let half = 0.5 * TANGENT_BASELINE_M;
-    let lo = (along_m - half).max(first);
-    let hi = (along_m + half).min(last);
-    if hi.is_nan() || lo.is_nan() || hi <= lo {
-        return None;
-    }
-    let slope = (corridor.centre_m(hi)? - corridor.centre_m(lo)?) / (hi - lo);
-    if !slope.is_finite() {
-        return None;
-    }
-    let theta = libm::atan(slope);
+    let theta = corridor.tangent_rad(along_m, TANGENT_BASELINE_M)?;
     Some(match direction {
         SurveyDirection::Increasing => theta,
         SurveyDirection::Decreasing => wrap_angle_rad(theta + PI),

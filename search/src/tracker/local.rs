@@ -30,7 +30,7 @@
 use cable_frame::CablePoint;
 use catenary::Envelope;
 
-use super::corridor::RouteCorridor;
+use super::route_corridor::RouteCorridor;
 use crate::Corridor;
 
 /// The local corridor (module docs) over a route corridor.

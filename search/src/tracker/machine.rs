@@ -1,7 +1,8 @@
-//! The tracker's mode machine (see the [module docs](super)).
+//! The tracker's mode machine (see the [module docs](super) and the rule table in
+//! [`phase`](super::phase)).
 
-use cable_frame::{CableFrame, CablePoint, SurveyInterval};
-use cable_graph::{RouteMap, RouteStorage};
+use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval, wrap_angle_rad};
+use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
 use catenary::Envelope;
 use detect_tiles::{CableObservation, Detection, SurveyDirection};
 
@@ -9,12 +10,12 @@ use super::bearing::{
     fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad, waypoint,
 };
 use super::config::TrackerConfig;
-use super::corridor::RouteCorridor;
 use super::error::TrackerError;
-use super::local::LocalCorridor;
+use super::phase::{Facts, Next, Phase, decide};
+use super::route_corridor::RouteCorridor;
+use super::search::Context;
 use super::types::{Command, Mode, StepInput, StepReport};
-use crate::clamp::clamp_f64;
-use crate::{Corridor, Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
+use crate::{Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
 
 /// Relative tolerance when checking that the survey interval lies within the route.
 const INTERVAL_TOLERANCE: f64 = 1e-9;
@@ -30,21 +31,34 @@ pub struct Tracker<'a, const N: usize, const E: usize> {
     interval: SurveyInterval,
     direction: SurveyDirection,
     route: RouteMap<'a, E>,
-    mode: Mode,
-    /// The segment being followed: look-ahead (Follow), zig-zag leg or approach (Search).
-    segment: Option<PathSegment>,
-    ilos: Ilos,
-    zigzag: ZigZag,
-    ret: ReturnToRoute,
+    state: State,
     last_time_s: f64,
-    /// The last observation that steered (the local search's anchor), if still trusted.
-    anchor: Option<CablePoint>,
-    /// Classified frames without a line since the last line (while following).
-    misses: u32,
+}
+
+/// The guidance state: the phase, the controllers it drives, and the survey-level facts.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct State {
+    /// The mode and its data; only [`State::transition`] changes the mode.
+    pub(super) phase: Phase,
+    pub(super) ilos: Ilos,
+    pub(super) zigzag: ZigZag,
+    pub(super) ret: ReturnToRoute,
+    /// The last confirmed observation that steered (the local search's anchor), if still
+    /// trusted.
+    pub(super) anchor: Option<CablePoint>,
     /// Acquisition legs still to complete in this survey (change 6 of the module docs).
-    acquisition_left: u32,
-    /// Whether the current segment is an acquisition leg (it counts once completed).
-    acquisition_leg: bool,
+    pub(super) acquisition_left: u32,
+}
+
+/// What the route map must do once the step's command is made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum RouteAction {
+    /// Nothing.
+    Keep,
+    /// End the consecutive filter's run (a follow ended).
+    EndRun,
+    /// The final solve of a survey, then end the run.
+    FinalSolve,
 }
 
 /// The largest distance from the cable frame's origin, along or across, that a step accepts,
@@ -112,16 +126,15 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             interval,
             direction,
             route,
-            mode: Mode::Search,
-            segment: None,
-            ilos,
-            zigzag: ZigZag::new(config.zigzag()),
-            ret: ReturnToRoute::new(config.ret()),
+            state: State {
+                phase: Phase::SEARCH,
+                ilos,
+                zigzag: ZigZag::new(config.zigzag()),
+                ret: ReturnToRoute::new(config.ret()),
+                anchor: None,
+                acquisition_left: config.acquisition().1,
+            },
             last_time_s: f64::NEG_INFINITY,
-            anchor: None,
-            misses: 0,
-            acquisition_left: config.acquisition().1,
-            acquisition_leg: false,
         })
     }
 
@@ -138,124 +151,72 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// tracker is unchanged on error; finite input within range never errors.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn step(&mut self, input: &StepInput<N>) -> Result<StepReport, TrackerError> {
-        if !input.time_s.is_finite() {
-            return Err(TrackerError::NonFinite);
-        }
-        if input.time_s < self.last_time_s {
-            return Err(TrackerError::TimeReversed);
-        }
-        let vehicle = self.frame.pose_to_cable(&input.pose);
-        let in_range = vehicle.position.along_m.abs() <= MAX_RANGE_M
-            && vehicle.position.normal_m.abs() <= MAX_RANGE_M;
-        if !(in_range && vehicle.heading_rad.is_finite()) {
-            return Err(TrackerError::NonFinite);
-        }
+        let position = self.validate(input)?;
         let seen = self.observe(input)?;
+        // Validated: nothing below fails.
         let dt_s = if self.last_time_s.is_finite() {
             input.time_s - self.last_time_s
         } else {
             0.0
         };
-        // Validated: nothing below fails.
         self.last_time_s = input.time_s;
-        if seen.is_some() {
-            self.misses = 0;
-        } else if input.frame.is_some() {
-            self.misses = self.misses.saturating_add(1);
-        }
-        let mut report = StepReport {
-            command: self.hold(&input.pose, vehicle.position),
-            observation: seen.map(|(o, _)| o),
-            route_updated: false,
-            filter: None,
-            route_error: None,
-        };
-        if self.mode == Mode::Done {
-            return Ok(report);
-        }
-        let position = vehicle.position;
-
-        if let Some((observation, waypoint)) = seen {
-            match self
-                .route
-                .add_observation(observation.position(), input.time_s)
-            {
-                Ok(outcome) => {
-                    report.route_updated = outcome.is_accepted();
-                    report.filter = Some(outcome);
-                }
-                Err(e) => report.route_error = Some(e),
+        let mut facts = Facts::default();
+        let mut recorded = None;
+        // Done holds: the map is final until a follow-up starts (rule 1), so a detection is
+        // not recorded either.
+        if self.state.phase != Phase::Done {
+            self.state
+                .count_frame(seen.is_some(), input.frame.is_some());
+            if let Some((observation, waypoint)) = seen {
+                recorded = Some(self.record(&observation, input.time_s, &mut facts));
+                facts.detection = PathSegment::try_new(observation.position(), waypoint).ok();
             }
-            if let Ok(segment) = PathSegment::try_new(observation.position(), waypoint) {
-                self.enter(Mode::Follow);
-                self.segment = Some(segment);
-                self.acquisition_leg = false;
-                // Only an observation that continues a run (a second one within d_obs)
-                // anchors the local search: isolated false positives, frequent at a fast
-                // classifier rate, would otherwise pin the search to where no cable is.
-                if self.route.current_run().0 >= 2 {
-                    self.anchor = Some(observation.position());
-                }
-            }
+            facts.passed_end = self.passed_end(position);
         }
-
-        if self.passed_end(position) {
-            match self.route.solve() {
-                Ok(_) => report.route_updated = true,
-                Err(e) => report.route_error = Some(e),
-            }
-            self.route.end_run();
-            self.mode = Mode::Done;
-            self.segment = None;
-            report.command = self.hold(&input.pose, position);
-            return Ok(report);
-        }
-
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
-        // Outside the corridor's along range there is no route to return to: no return.
-        if let Ok(Some(back)) = self.ret.update(&corridor, position) {
-            if self.mode == Mode::Follow {
+        if self.state.phase != Phase::Done && !facts.passed_end {
+            // Outside the corridor's along range there is no route to return to: no return.
+            facts.back = self.state.ret.update(&corridor, position).ok().flatten();
+            facts.follow_holds =
+                self.state
+                    .follow_holds(facts.detection, position, dt_s, &self.config);
+        }
+        let next = decide(&self.state.phase, &facts);
+        let action = self.state.transition(next, &facts);
+        let context = Context {
+            corridor: &corridor,
+            envelope: self.route.envelope(),
+            accepted: self.route.accepted_count(),
+            config: &self.config,
+            frame: &self.frame,
+            direction: self.direction,
+        };
+        let command = self.state.command(&context, &input.pose, position, dt_s);
+        let (filter, mut route_error) = match recorded {
+            Some(Ok(outcome)) => (Some(outcome), None),
+            Some(Err(e)) => (None, Some(e)),
+            None => (None, None),
+        };
+        let mut route_updated = filter.is_some_and(|o| o.is_accepted());
+        match action {
+            RouteAction::Keep => {}
+            RouteAction::EndRun => self.route.end_run(),
+            RouteAction::FinalSolve => {
+                match self.route.solve() {
+                    Ok(_) => route_updated = true,
+                    Err(e) => route_error = Some(e),
+                }
                 self.route.end_run();
             }
-            self.enter(Mode::Return);
-            self.segment = None;
-            self.acquisition_leg = false;
-            // Far beyond where the cable can be: the last observation was not the cable.
-            self.anchor = None;
-            report.command = Command {
-                mode: Mode::Return,
-                heading_rad: self.frame.heading_to_world_rad(back.heading_rad),
-                segment_start: position,
-                target: back.target,
-                cross_track_m: back.offset_m,
-            };
-            return Ok(report);
         }
-        if self.mode == Mode::Return {
-            // Back inside the envelope: search again, first leg across the route.
-            self.enter(Mode::Search);
-            self.segment = None;
-        }
-
-        if self.mode == Mode::Follow {
-            if let Some(segment) = self.segment
-                && let Ok(out) = self.ilos.steer(&segment, position, dt_s)
-                && out.remaining_m >= 0.0
-                && self.misses < self.config.follow_miss_frames()
-            {
-                report.command = self.steer_command(Mode::Follow, &segment, &out);
-                return Ok(report);
-            }
-            // The look-ahead segment is used up without a new detection: tracking is lost.
-            // Accepted observations were solved for as they came; the run just ends.
-            self.route.end_run();
-            self.enter(Mode::Search);
-            self.segment = None;
-        }
-
-        report.command = self.search(position, dt_s);
-        Ok(report)
+        Ok(StepReport {
+            command,
+            observation: seen.map(|(o, _)| o),
+            route_updated,
+            filter,
+            route_error,
+        })
     }
 
     /// Starts a follow-up survey in the opposite direction from the updated route and
@@ -266,30 +227,27 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// [`TrackerError::NotDone`] in any other mode (nothing changes),
     /// [`TrackerError::Route`] if the route map cannot recompute its marginals (not expected).
     pub fn start_follow_up(&mut self) -> Result<(), TrackerError> {
-        if self.mode != Mode::Done {
+        if self.state.phase != Phase::Done {
             return Err(TrackerError::NotDone);
         }
         self.route.start_follow_up()?;
         self.direction = self.direction.reversed();
-        self.mode = Mode::Search;
-        self.segment = None;
-        self.zigzag.reset();
-        self.ret.reset();
-        self.ilos.reset();
-        self.anchor = None;
-        self.acquisition_left = if self.route.accepted_count() == 0 {
+        // A new survey: the search from scratch, and none of the last survey's facts.
+        self.state.transition(Next::Search, &Facts::default());
+        self.state.ret.reset();
+        self.state.anchor = None;
+        self.state.acquisition_left = if self.route.accepted_count() == 0 {
             self.config.acquisition().1
         } else {
             0
         };
-        self.acquisition_leg = false;
         Ok(())
     }
 
     /// The current mode.
     #[must_use]
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.state.phase.mode()
     }
 
     /// The route map.
@@ -322,10 +280,27 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         &self.config
     }
 
-    /// The segment being followed, if any.
+    /// The segment being followed (Follow) or flown (Search), if any.
     #[must_use]
     pub fn segment(&self) -> Option<PathSegment> {
-        self.segment
+        self.state.phase.segment()
+    }
+
+    /// The vehicle's cable-frame position, once the time and the pose are checked.
+    fn validate(&self, input: &StepInput<N>) -> Result<CablePoint, TrackerError> {
+        if !input.time_s.is_finite() {
+            return Err(TrackerError::NonFinite);
+        }
+        if input.time_s < self.last_time_s {
+            return Err(TrackerError::TimeReversed);
+        }
+        let vehicle = self.frame.pose_to_cable(&input.pose);
+        let in_range = vehicle.position.along_m.abs() <= MAX_RANGE_M
+            && vehicle.position.normal_m.abs() <= MAX_RANGE_M;
+        if !(in_range && vehicle.heading_rad.is_finite()) {
+            return Err(TrackerError::NonFinite);
+        }
+        Ok(vehicle.position)
     }
 
     /// The frame result as a cable-frame observation and its look-ahead waypoint, if it is
@@ -345,7 +320,8 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         if !(observation.position().is_finite() && observation.bearing_rad().is_finite()) {
             return Err(TrackerError::NonFinite);
         }
-        // The observed bearing fused with the route's direction (module `bearing`).
+        // The observed bearing fused with the route's direction (module `bearing`), over the
+        // route as it was before this observation.
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
         let at = observation.position().along_m;
@@ -361,134 +337,22 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         Ok(Some((observation, waypoint)))
     }
 
-    /// Zig-zag inside the envelope: follow the current leg, plan the next when it is used
-    /// up. Outside the corridor's along range (before its start, or in the last micrometre
-    /// of it) no leg can be planned; the vehicle then heads for the route `L_wp` ahead.
-    fn search(&mut self, position: CablePoint, dt_s: f64) -> Command {
-        let current = self.segment.and_then(|segment| {
-            let out = self.ilos.steer(&segment, position, dt_s).ok()?;
-            (out.remaining_m >= 0.0).then_some((segment, out))
-        });
-        let (segment, out) = match current {
-            Some(active) => active,
-            None => {
-                if self.acquisition_leg {
-                    // Completed, not interrupted by a detection or a return: it counts.
-                    self.acquisition_left = self.acquisition_left.saturating_sub(1);
-                }
-                let planned = self.plan_leg(position);
-                self.segment = planned;
-                let steered = planned.and_then(|segment| {
-                    let out = self.ilos.steer(&segment, position, dt_s).ok()?;
-                    Some((segment, out))
-                });
-                match steered {
-                    Some(active) => active,
-                    // Only for positions so large that no segment can be formed about them.
-                    None => {
-                        let d = self.direction.sign();
-                        let ahead = CablePoint::new(position.along_m + d, position.normal_m);
-                        return self.direct(position, ahead);
-                    }
-                }
-            }
-        };
-        self.steer_command(Mode::Search, &segment, &out)
-    }
-
-    fn plan_leg(&mut self, position: CablePoint) -> Option<PathSegment> {
-        self.acquisition_leg = false;
-        let corridor =
-            RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
-        let (first, last) = corridor.along_range();
-        // A vehicle just outside the range (a survey starts at its first node, navigation
-        // noise puts it a little before; a follow-up starts past the end) zig-zags at once:
-        // the leg is planned from the nearest point of the range and flown from the vehicle.
-        let from = CablePoint::new(clamp_f64(position.along_m, first, last), position.normal_m);
-        let trust = self.config.local_search_m();
-        let local = self
-            .anchor
-            .filter(|_| trust > 0.0)
-            .and_then(|a| LocalCorridor::new(&corridor, self.route.envelope(), a, trust))
-            .filter(|l| l.applies_at(from.along_m));
-        if let Some(l) = &local
-            && let Ok(leg) = self.zigzag.next_leg(l, from, self.direction)
-            && let Ok(segment) = PathSegment::try_new(position, leg.end)
-        {
-            return Some(segment);
+    /// Hands the observation to the route map's consecutive filter (an accepted run
+    /// re-solves the map), and notes whether it continues a run.
+    fn record(
+        &mut self,
+        observation: &CableObservation,
+        time_s: f64,
+        facts: &mut Facts,
+    ) -> Result<FilterOutcome, RouteError> {
+        let outcome = self.route.add_observation(observation.position(), time_s);
+        // Only an observation that continues a run (a second one within d_obs) anchors the
+        // local search: isolated false positives, frequent at a fast classifier rate, would
+        // otherwise pin the search to where no cable is.
+        if self.route.current_run().0 >= 2 {
+            facts.confirmed = Some(observation.position());
         }
-        // Past the trusted distance: the tentative centre is dropped for good.
-        self.anchor = None;
-        // Acquisition: nothing seen yet, so the cable the vehicle passes before finding it
-        // is lost to this pass; the first legs cross the envelope steeply.
-        if let Some(beta) = self.config.acquisition().0
-            && self.acquisition_left > 0
-            && self.route.accepted_count() == 0
-            && let Ok(leg) = self
-                .zigzag
-                .next_leg_at_angle(&corridor, from, self.direction, beta)
-            && let Ok(segment) = PathSegment::try_new(position, leg.end)
-        {
-            self.acquisition_leg = true;
-            return Some(segment);
-        }
-        if let Ok(leg) = self.zigzag.next_leg(&corridor, from, self.direction)
-            && let Ok(segment) = PathSegment::try_new(position, leg.end)
-        {
-            return Some(segment);
-        }
-        let d = self.direction.sign();
-        let along = clamp_f64(
-            position.along_m + d * self.config.look_ahead_m(),
-            first,
-            last,
-        );
-        let normal = corridor.centre_m(along).unwrap_or(position.normal_m);
-        let target = CablePoint::new(along, normal);
-        PathSegment::try_new(position, target)
-            .or_else(|_| {
-                let ahead = CablePoint::new(
-                    position.along_m + d * self.config.look_ahead_m(),
-                    position.normal_m,
-                );
-                PathSegment::try_new(position, ahead)
-            })
-            .ok()
-    }
-
-    fn steer_command(&self, mode: Mode, segment: &PathSegment, out: &LosOutput) -> Command {
-        Command {
-            mode,
-            heading_rad: self.frame.heading_to_world_rad(out.desired_rad),
-            segment_start: segment.start(),
-            target: segment.end(),
-            cross_track_m: out.cross_track_m,
-        }
-    }
-
-    /// Straight at `target` (only if LOS itself could not steer).
-    fn direct(&self, position: CablePoint, target: CablePoint) -> Command {
-        let heading = libm::atan2(
-            target.normal_m - position.normal_m,
-            target.along_m - position.along_m,
-        );
-        Command {
-            mode: self.mode,
-            heading_rad: self.frame.heading_to_world_rad(heading),
-            segment_start: position,
-            target,
-            cross_track_m: 0.0,
-        }
-    }
-
-    fn hold(&self, pose: &cable_frame::Pose2, position: CablePoint) -> Command {
-        Command {
-            mode: Mode::Done,
-            heading_rad: cable_frame::wrap_angle_rad(pose.heading_rad()),
-            segment_start: position,
-            target: position,
-            cross_track_m: 0.0,
-        }
+        outcome
     }
 
     fn passed_end(&self, position: CablePoint) -> bool {
@@ -497,16 +361,163 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             SurveyDirection::Decreasing => position.along_m <= self.interval.start_m(),
         }
     }
+}
 
-    /// Switches mode; a change of mode restarts the ILOS integral and, into Search, the
-    /// zig-zag sides.
-    fn enter(&mut self, mode: Mode) {
-        if self.mode != mode {
-            self.ilos.reset();
-            if mode == Mode::Search {
-                self.zigzag.reset();
+impl State {
+    /// Counts a classified frame for the follow's miss budget (change 4).
+    fn count_frame(&mut self, line: bool, classified: bool) {
+        if let Phase::Follow { misses, .. } = &mut self.phase {
+            if line {
+                *misses = 0;
+            } else if classified {
+                *misses = misses.saturating_add(1);
             }
         }
-        self.mode = mode;
+    }
+
+    /// Whether the follow (a new detection's segment, else the current follow's) holds:
+    /// the vehicle has not passed the segment's end and the miss budget is not spent.
+    fn follow_holds(
+        &self,
+        detection: Option<PathSegment>,
+        position: CablePoint,
+        dt_s: f64,
+        config: &TrackerConfig,
+    ) -> bool {
+        let follow = match (detection, self.phase) {
+            (Some(segment), _) => Some((segment, 0)),
+            (None, Phase::Follow { segment, misses }) => Some((segment, misses)),
+            (None, _) => None,
+        };
+        // A finite time step: what ILOS needs to steer along the segment.
+        follow.is_some_and(|(segment, misses)| {
+            dt_s.is_finite()
+                && segment.remaining_m(position) >= 0.0
+                && misses < config.follow_miss_frames()
+        })
+    }
+
+    /// The only place the mode changes, and the resets that go with it (rule table of
+    /// [`phase`](super::phase)); returns what the route map must do.
+    fn transition(&mut self, next: Next, facts: &Facts) -> RouteAction {
+        // A follow ends with this step: one under way, or one that this step's detection
+        // began and that does not hold.
+        let following = facts.detection.is_some() || matches!(self.phase, Phase::Follow { .. });
+        if let Next::Return(_) = next {
+            // Far beyond where the cable can be: the last observation was not the cable.
+            self.anchor = None;
+        } else if let Some(anchor) = facts.confirmed {
+            self.anchor = Some(anchor);
+        }
+        let (phase, action) = match next {
+            Next::Stay => return RouteAction::Keep,
+            Next::Done => (Phase::Done, RouteAction::FinalSolve),
+            Next::Return(command) => (Phase::Return { command }, end_run_if(following)),
+            Next::Follow(segment) => (Phase::Follow { segment, misses: 0 }, RouteAction::Keep),
+            Next::Search => {
+                // A search (re)starts from scratch, even from a search that a detection
+                // interrupted for no more than this step.
+                self.zigzag.reset();
+                self.ilos.reset();
+                (Phase::SEARCH, end_run_if(following))
+            }
+        };
+        if phase.mode() != self.phase.mode() {
+            self.ilos.reset();
+        }
+        self.phase = phase;
+        action
+    }
+
+    /// The command of the phase the step ended in.
+    fn command<const E: usize>(
+        &mut self,
+        context: &Context<'_, '_, '_, E>,
+        pose: &Pose2,
+        position: CablePoint,
+        dt_s: f64,
+    ) -> Command {
+        match self.phase {
+            Phase::Done => hold(pose, position),
+            Phase::Return { command } => Command {
+                mode: Mode::Return,
+                heading_rad: context.frame.heading_to_world_rad(command.heading_rad),
+                segment_start: position,
+                target: command.target,
+                cross_track_m: command.offset_m,
+            },
+            Phase::Follow { segment, .. } => match self.ilos.steer(&segment, position, dt_s) {
+                Ok(out) => steer_command(context.frame, Mode::Follow, &segment, &out),
+                // Not reached: the follow holds only for a finite time step.
+                Err(_) => direct(context.frame, Mode::Follow, position, segment.end()),
+            },
+            Phase::Search {
+                segment,
+                acquisition_leg,
+            } => {
+                let (command, segment, acquisition_leg) =
+                    self.search(context, segment, acquisition_leg, position, dt_s);
+                self.phase = Phase::Search {
+                    segment,
+                    acquisition_leg,
+                };
+                command
+            }
+        }
+    }
+}
+
+fn end_run_if(following: bool) -> RouteAction {
+    if following {
+        RouteAction::EndRun
+    } else {
+        RouteAction::Keep
+    }
+}
+
+/// The command along `segment` from a LOS output.
+pub(super) fn steer_command(
+    frame: &CableFrame,
+    mode: Mode,
+    segment: &PathSegment,
+    out: &LosOutput,
+) -> Command {
+    Command {
+        mode,
+        heading_rad: frame.heading_to_world_rad(out.desired_rad),
+        segment_start: segment.start(),
+        target: segment.end(),
+        cross_track_m: out.cross_track_m,
+    }
+}
+
+/// Straight at `target` (only if LOS itself could not steer).
+pub(super) fn direct(
+    frame: &CableFrame,
+    mode: Mode,
+    position: CablePoint,
+    target: CablePoint,
+) -> Command {
+    let heading = libm::atan2(
+        target.normal_m - position.normal_m,
+        target.along_m - position.along_m,
+    );
+    Command {
+        mode,
+        heading_rad: frame.heading_to_world_rad(heading),
+        segment_start: position,
+        target,
+        cross_track_m: 0.0,
+    }
+}
+
+/// Done's command: the heading kept, the target the vehicle itself.
+fn hold(pose: &Pose2, position: CablePoint) -> Command {
+    Command {
+        mode: Mode::Done,
+        heading_rad: wrap_angle_rad(pose.heading_rad()),
+        segment_start: position,
+        target: position,
+        cross_track_m: 0.0,
     }
 }

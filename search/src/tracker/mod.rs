@@ -33,6 +33,35 @@
 //! at once: the leg is planned from the nearest point of the range and flown from the
 //! vehicle. Only if no leg can be planned does the vehicle head for the route `L_wp` ahead.
 //!
+//! # The rules, in priority order
+//!
+//! Each step first gathers its facts (a line detection and its look-ahead segment, the end
+//! of the interval, the return-to-route hysteresis, whether the follow still holds), then
+//! one `match` decides the next phase; the first rule that applies wins. "Item" is the
+//! frame walk above, "change" the list below.
+//!
+//! | # | phase | fact | next | rule |
+//! |---|---|---|---|---|
+//! | 1 | Done | any | stay (hold) | item 6 |
+//! | 2 | any | past the interval's end | Done, after a final solve | item 6 |
+//! | 3 | any | beyond the envelope by the return threshold | Return | paper's return to route; item 5 |
+//! | 4 | any | a detection whose follow holds | Follow its segment | paper's cable following; item 2 |
+//! | 5 | any | a detection whose follow does not hold | Search, restarted | item 4 |
+//! | 6 | Return | back inside the envelope | Search, restarted | item 5 |
+//! | 7 | Follow | the follow holds | stay | paper's cable following; item 4 |
+//! | 8 | Follow | segment used up, or the miss budget spent | Search, restarted | paper; item 4, change 4 |
+//! | 9 | Search | none of the above | stay (the next leg once this one is used up) | paper's search |
+//!
+//! A follow *holds* while the vehicle has not passed its segment's end and fewer than
+//! [`TrackerConfig::follow_miss_frames`] classified frames in a row showed no line
+//! (change 4). Detections while returning (rule 3 before rule 4) reach the route map's
+//! filter but do not steer: the vehicle is where the cable cannot physically be.
+//!
+//! One transition function is the only place the mode changes, and it does the resets: a
+//! change of mode restarts the ILOS integral, a (re)started search also the zig-zag sides,
+//! entering Return drops the local search's anchor, and a follow that ends (one under way,
+//! or one that this step's detection began) ends the route map's run.
+//!
 //! # Beyond the paper (measured, 20 seeds from 1; `TrackerConfig::paper_method` turns all
 //! # of it off)
 //!
@@ -100,14 +129,16 @@
 
 mod bearing;
 mod config;
-mod corridor;
 mod error;
 mod local;
 mod machine;
+mod phase;
+mod route_corridor;
+mod search;
 mod types;
 
 pub use config::TrackerConfig;
-pub use corridor::RouteCorridor;
 pub use error::TrackerError;
 pub use machine::{MAX_RANGE_M, Tracker};
+pub use route_corridor::RouteCorridor;
 pub use types::{Command, FrameResult, Mode, StepInput, StepReport};

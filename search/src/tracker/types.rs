@@ -1,5 +1,7 @@
 //! What goes into and comes out of a tracker step.
 
+use core::fmt;
+
 use cable_frame::{CablePoint, Pose2};
 use cable_graph::{FilterOutcome, RouteError};
 use detect_tiles::{CableObservation, TileGrid};
@@ -16,6 +18,31 @@ pub enum Mode {
     Return,
     /// The survey passed the end of its interval: hold until a follow-up is requested.
     Done,
+}
+
+impl Mode {
+    /// The mode's name in lower case: `"search"`, `"follow"`, `"return"`, `"done"`.
+    ///
+    /// ```
+    /// use search::Mode;
+    /// assert_eq!(Mode::Follow.as_str(), "follow");
+    /// assert_eq!(format!("{}", Mode::Return), "return");
+    /// ```
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Search => "search",
+            Self::Follow => "follow",
+            Self::Return => "return",
+            Self::Done => "done",
+        }
+    }
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// One image's classifier result, which arrives one processing period after the image was

@@ -1,0 +1,145 @@
+//! The tracker's phase (its mode with the data that only that mode has), and the rule table
+//! of the [module docs](super) that decides the next one, as one `match`.
+
+use cable_frame::CablePoint;
+
+use super::types::Mode;
+use crate::{PathSegment, ReturnCommand};
+
+/// The tracker's mode with the data that only that mode has.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Phase {
+    /// Zig-zag inside the envelope.
+    Search {
+        /// The leg being flown (a zig-zag leg or the approach to the route); `None` plans
+        /// one at the next step.
+        segment: Option<PathSegment>,
+        /// Whether `segment` is an acquisition leg (change 6; it counts once completed).
+        acquisition_leg: bool,
+    },
+    /// Follow the look-ahead segment from the last observation.
+    Follow {
+        /// The look-ahead segment, from the observation to the waypoint `L_wp` ahead.
+        segment: PathSegment,
+        /// Classified frames without a line since the last line (change 4).
+        misses: u32,
+    },
+    /// Head back normal to the route.
+    Return {
+        /// This step's return-to-route command.
+        command: ReturnCommand,
+    },
+    /// Past the end of the interval: hold until a follow-up survey is started.
+    Done,
+}
+
+impl Phase {
+    /// A search from scratch: no leg yet.
+    pub(super) const SEARCH: Self = Self::Search {
+        segment: None,
+        acquisition_leg: false,
+    };
+
+    /// The public mode.
+    pub(super) fn mode(&self) -> Mode {
+        match self {
+            Self::Search { .. } => Mode::Search,
+            Self::Follow { .. } => Mode::Follow,
+            Self::Return { .. } => Mode::Return,
+            Self::Done => Mode::Done,
+        }
+    }
+
+    /// The segment being flown: the look-ahead (Follow), the leg (Search).
+    pub(super) fn segment(&self) -> Option<PathSegment> {
+        match self {
+            Self::Search { segment, .. } => *segment,
+            Self::Follow { segment, .. } => Some(*segment),
+            Self::Return { .. } | Self::Done => None,
+        }
+    }
+}
+
+/// What a step found out before deciding (module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Facts {
+    /// A line detection's look-ahead segment, from the observation to its waypoint.
+    pub detection: Option<PathSegment>,
+    /// The detection's observation when it continues a run (the local search's anchor).
+    pub confirmed: Option<CablePoint>,
+    /// The vehicle is past the end of the interval in the survey direction.
+    pub passed_end: bool,
+    /// The return-to-route command, while beyond the envelope (hysteresis included).
+    pub back: Option<ReturnCommand>,
+    /// Whether the follow (the detection's segment, else the current one) still holds.
+    pub follow_holds: bool,
+}
+
+/// The decision: the phase to go to.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Next {
+    /// Keep the phase (and its data).
+    Stay,
+    /// The final solve, then hold.
+    Done,
+    /// Return to the route with this command.
+    Return(ReturnCommand),
+    /// Follow this new look-ahead segment.
+    Follow(PathSegment),
+    /// (Re)start the search from scratch.
+    Search,
+}
+
+/// The rule table of the module docs: one arm per rule, in priority order.
+pub(super) fn decide(phase: &Phase, facts: &Facts) -> Next {
+    match (phase, facts) {
+        // 1. Done holds until `start_follow_up` (item 6).
+        (Phase::Done, _) => Next::Stay,
+        // 2. Past the end of the interval in the survey direction: a final solve, then Done.
+        (
+            _,
+            Facts {
+                passed_end: true, ..
+            },
+        ) => Next::Done,
+        // 3. Beyond the envelope by more than the threshold, in any mode but Done: return
+        //    normal to the route (paper; item 5). A detection does not steer here.
+        (
+            _,
+            Facts {
+                back: Some(back), ..
+            },
+        ) => Next::Return(*back),
+        // 4. A line detection switches to Follow along its look-ahead segment (paper; item 2).
+        (
+            _,
+            Facts {
+                detection: Some(segment),
+                follow_holds: true,
+                ..
+            },
+        ) => Next::Follow(*segment),
+        // 5. A detection whose look-ahead is already used up (the vehicle is past its
+        //    waypoint): tracking is lost at once, as in rule 8.
+        (
+            _,
+            Facts {
+                detection: Some(_), ..
+            },
+        ) => Next::Search,
+        // 6. Back inside the envelope: search again, first leg across the route (item 5).
+        (Phase::Return { .. }, _) => Next::Search,
+        // 7. The look-ahead segment still ahead, the miss budget not spent: keep following.
+        (
+            Phase::Follow { .. },
+            Facts {
+                follow_holds: true, ..
+            },
+        ) => Next::Stay,
+        // 8. Segment used up without a new detection (paper), or the miss budget spent
+        //    (change 4): tracking is lost, search.
+        (Phase::Follow { .. }, _) => Next::Search,
+        // 9. Searching: fly the leg, the next when it is used up (paper's zig-zag).
+        (Phase::Search { .. }, _) => Next::Stay,
+    }
+}
