@@ -35,7 +35,7 @@ use catenary::CableParams;
 use cortex_m_rt::entry;
 use detect_tiles::{Camera, SurveyDirection, TileGrid};
 use nalgebra::Point2;
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 /// Grid size of the classifier (the paper's 3 x 3 tiles).
 const TILES: usize = 3;
@@ -118,9 +118,10 @@ fn setup(
     slot: &'static mut Option<Tracker<'static, TILES, ENVELOPE>>,
 ) -> Option<&'static mut Tracker<'static, TILES, ENVELOPE>> {
     let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).ok()?;
-    let config = TrackerConfig::paper_trial(camera)
-        .with_cable(CableParams::PAPER_TRIAL, ENVELOPE_STEP_M)
-        .ok()?;
+    let mut settings = TrackerSettings::paper_trial(camera);
+    settings.cable = CableParams::PAPER_TRIAL;
+    settings.envelope_step_m = ENVELOPE_STEP_M;
+    let config = settings.build().ok()?;
     let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).ok()?;
     let mut prior = [CablePoint::default(); NODES];
     for (i, p) in prior.iter_mut().enumerate() {

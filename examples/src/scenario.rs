@@ -8,6 +8,9 @@
 
 use serde::Deserialize;
 
+use crate::camera::CameraModel;
+use crate::tracker;
+
 /// The embedded default scenario: the paper's field trial.
 pub const FIELD_TRIAL_TOML: &str = include_str!("../scenarios/field-trial.toml");
 
@@ -282,11 +285,11 @@ pub struct TrackerParams {
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum TrackerMethod {
-    /// `TrackerConfig::paper_trial`: the paper's parameters with the `search` crate's
+    /// `TrackerSettings::paper_trial`: the paper's parameters with the `search` crate's
     /// improvements (its tracker module docs).
     #[default]
     Improved,
-    /// `TrackerConfig::paper_method`: the paper's rules alone.
+    /// `TrackerSettings::paper_method`: the paper's rules alone.
     Paper,
 }
 
@@ -439,15 +442,6 @@ impl Scenario {
             )?;
         }
         check(
-            pos(c.wet_weight_n_per_m)
-                && pos(c.mu_normal)
-                && c.mu_axial.is_finite()
-                && c.mu_axial >= 0.0
-                && pos(c.lay_tension_n)
-                && pos(c.mbl_n),
-            "cable: wet_weight_n_per_m, mu_normal, lay_tension_n, mbl_n > 0; mu_axial >= 0",
-        )?;
-        check(
             self.prior.lateral_offset_m.is_finite() && self.prior.rotation_deg.is_finite(),
             "prior.lateral_offset_m and prior.rotation_deg must be finite",
         )?;
@@ -568,24 +562,6 @@ impl Scenario {
             d.cable_recall_per_image.is_none_or(is_prob) && d.cable_fn_per_tile.is_none_or(is_prob),
             "detector: rates must be in [0, 1]",
         )?;
-        let t = &self.tracker;
-        check(pos(t.look_ahead_m), "tracker.look_ahead_m must be > 0")?;
-        check(
-            t.beta_min_deg > 0.0 && t.beta_min_deg <= t.beta_max_deg && t.beta_max_deg < 90.0,
-            "tracker: 0 < beta_min_deg <= beta_max_deg < 90",
-        )?;
-        check(
-            t.return_threshold_m.is_finite() && t.return_threshold_m >= 0.0,
-            "tracker.return_threshold_m must be >= 0",
-        )?;
-        check(
-            pos(t.sigma_min_m) && t.sigma_min_m <= t.sigma_max_m && t.sigma_max_m.is_finite(),
-            "tracker: 0 < sigma_min_m <= sigma_max_m",
-        )?;
-        check(
-            pos(t.observation_sigma_m) && pos(t.d_obs_m) && t.n_obs >= 1,
-            "tracker: observation_sigma_m, d_obs_m > 0, n_obs >= 1",
-        )?;
         check(
             pos(self.lawnmower.swath_fraction) && self.lawnmower.swath_fraction <= 2.0,
             "lawnmower.swath_fraction must be in (0, 2]",
@@ -598,6 +574,14 @@ impl Scenario {
             pos(self.output.trajectory_period_s),
             "output.trajectory_period_s must be > 0",
         )?;
+        // The cable and the tracker are checked by the libraries that use them, once: the
+        // settings they are built into name the field they refuse.
+        let camera = CameraModel::new(cam.hfov_deg, cam.vfov_deg, v.altitude_m)
+            .map_err(|e| ScenarioError::Invalid(format!("camera: {e}")))?;
+        tracker::settings(self, camera.camera)
+            .map_err(ScenarioError::Invalid)?
+            .build()
+            .map_err(|e| ScenarioError::Invalid(format!("tracker: {e}")))?;
         Ok(())
     }
 }

@@ -5,17 +5,16 @@
 
 use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
-use cable_graph::{
-    FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteMapConfig, RouteSlices, RouteStorage,
-};
+use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
 use catenary::{CableParams, SigmaLimits};
+use detect_tiles::Camera;
 use nalgebra::{Matrix2, Vector2};
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerSettings};
 
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput, RouteRow};
 use crate::camera::N;
 use crate::run::{Setup, Streams, SurveyOutcome, fly, start_vehicle};
-use crate::scenario::TrackerMethod;
+use crate::scenario::{Scenario, TrackerMethod};
 use crate::trial::direction;
 
 /// Envelope table capacity: 0.1 m steps; the trial catenary reaches `sigma_max` within
@@ -24,19 +23,29 @@ pub const ENVELOPE: usize = 2048;
 /// Envelope table step, metres.
 pub const ENVELOPE_STEP_M: f64 = 0.1;
 
-/// The tracker configuration of a scenario (the paper's, with the scenario's values).
+/// The library's tracker settings of a scenario: the paper's (or the paper's method alone),
+/// with the scenario's values. Nothing is checked here but what the libraries check when
+/// the values are built into their types.
 ///
 /// # Errors
-/// A message naming what the libraries rejected.
-pub fn config(setup: &Setup) -> Result<TrackerConfig, String> {
-    let sc = &setup.scenario;
-    let t = &sc.tracker;
-    let c = &sc.cable;
-    let limits = SigmaLimits::try_new(t.sigma_min_m, t.sigma_max_m)
+/// A message with the library's error for a cable or for sigma limits it refuses.
+pub fn settings(scenario: &Scenario, camera: Camera) -> Result<TrackerSettings, String> {
+    let t = &scenario.tracker;
+    let c = &scenario.cable;
+    let mut settings = match t.method {
+        TrackerMethod::Improved => TrackerSettings::paper_trial(camera),
+        TrackerMethod::Paper => TrackerSettings::paper_method(camera),
+    };
+    settings.guidance.waypoint_distance_m = t.look_ahead_m;
+    settings.guidance.zigzag.beta_min_rad = t.beta_min_deg.to_radians();
+    settings.guidance.zigzag.beta_max_rad = t.beta_max_deg.to_radians();
+    settings.guidance.ret.threshold_m = t.return_threshold_m;
+    settings.route.limits = SigmaLimits::try_new(t.sigma_min_m, t.sigma_max_m)
         .map_err(|e| format!("tracker sigma limits: {e}"))?;
-    let route = RouteMapConfig::try_new(t.observation_sigma_m, t.d_obs_m, t.n_obs, limits)
-        .map_err(|e| format!("tracker route config: {e}"))?;
-    let cable = CableParams::try_new(
+    settings.route.observation_sigma_m = t.observation_sigma_m;
+    settings.route.d_obs_m = t.d_obs_m;
+    settings.route.n_obs = t.n_obs;
+    settings.cable = CableParams::try_new(
         c.wet_weight_n_per_m,
         c.mu_normal,
         c.mu_axial,
@@ -44,19 +53,18 @@ pub fn config(setup: &Setup) -> Result<TrackerConfig, String> {
         c.mbl_n,
     )
     .map_err(|e| format!("cable parameters: {e}"))?;
-    let start = match t.method {
-        TrackerMethod::Improved => TrackerConfig::paper_trial(setup.camera.camera),
-        TrackerMethod::Paper => TrackerConfig::paper_method(setup.camera.camera),
-    };
-    start
-        .with_route(route)
-        .and_then(|x| x.with_cable(cable, ENVELOPE_STEP_M))
-        .and_then(|x| x.with_look_ahead_m(t.look_ahead_m))
-        .and_then(|x| {
-            x.with_zigzag_angles(t.beta_min_deg.to_radians(), t.beta_max_deg.to_radians())
-        })
-        .and_then(|x| x.with_return_threshold_m(t.return_threshold_m))
-        .map_err(|e| format!("tracker config: {e}"))
+    settings.envelope_step_m = ENVELOPE_STEP_M;
+    Ok(settings)
+}
+
+/// The validated tracker configuration of a scenario ([`settings`], built).
+///
+/// # Errors
+/// A message with the library's error, which names the field it refuses.
+pub fn config(setup: &Setup) -> Result<TrackerConfig, String> {
+    settings(&setup.scenario, setup.camera.camera)?
+        .build()
+        .map_err(|e| format!("tracker: {e}"))
 }
 
 /// Heap storage for a route map.

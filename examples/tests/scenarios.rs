@@ -98,7 +98,6 @@ fn out_of_range_values_are_named() {
         ("dt_s = 0.2", "dt_s = 0.0", "dt_s"),
         ("fp_per_image = 0.0078", "fp_per_image = 1.5", "sediment"),
         ("nodes = 100", "nodes = 1", "prior.nodes"),
-        ("beta_max_deg = 50.0", "beta_max_deg = 20.0", "beta_min_deg"),
         ("speed_m_s = 0.03", "speed_m_s = 0.5", "current"),
     ] {
         let bad = FIELD_TRIAL_TOML.replace(from, to);
@@ -127,4 +126,55 @@ fn the_tracker_method_defaults_to_improved_and_names_a_bad_value() {
     let bad = FIELD_TRIAL_TOML.replace("n_obs = 3", "n_obs = 3\nmethod = \"papper\"");
     let msg = parse_err(&bad);
     assert!(msg.contains("method") || msg.contains("papper"), "{msg}");
+}
+
+/// Tracker and cable values are checked by the libraries, once: a bad one gives the
+/// library's error, which names the field (the library's name for it).
+#[test]
+fn tracker_and_cable_values_are_refused_by_the_libraries_naming_the_field() {
+    for (from, to, field) in [
+        (
+            "look_ahead_m = 12.0",
+            "look_ahead_m = 0.0",
+            "guidance.waypoint_distance_m",
+        ),
+        (
+            "beta_max_deg = 50.0",
+            "beta_max_deg = 20.0",
+            "guidance.zigzag.beta_min_rad",
+        ),
+        (
+            "beta_max_deg = 50.0",
+            "beta_max_deg = 90.0",
+            "guidance.zigzag.beta_max_rad",
+        ),
+        (
+            "return_threshold_m = 10.0",
+            "return_threshold_m = -1.0",
+            "guidance.ret.threshold_m",
+        ),
+        // The route map needs two observations in a run: one is refused by the route map
+        // itself, not by a looser check of the simulator's.
+        ("n_obs = 3", "n_obs = 1", "N_obs"),
+        ("d_obs_m = 2.0", "d_obs_m = 0.0", "d_obs"),
+        (
+            "observation_sigma_m = 3.0",
+            "observation_sigma_m = -3.0",
+            "observation sigma",
+        ),
+        ("sigma_min_m = 3.0", "sigma_min_m = -3.0", "sigma_min"),
+        ("mbl_n = 200000.0", "mbl_n = 0.0", "minimum breaking load"),
+        (
+            "wet_weight_n_per_m = 12.7",
+            "wet_weight_n_per_m = -1.0",
+            "wet weight",
+        ),
+    ] {
+        let bad = FIELD_TRIAL_TOML.replace(from, to);
+        assert_ne!(bad, FIELD_TRIAL_TOML, "{from} not in the file");
+        let err = Scenario::from_toml(&bad).err();
+        assert!(matches!(err, Some(ScenarioError::Invalid(_))), "{from}");
+        let msg = err.map(|e| e.to_string()).unwrap_or_default();
+        assert!(msg.contains(field), "{to}: {msg}");
+    }
 }

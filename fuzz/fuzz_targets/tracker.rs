@@ -17,7 +17,9 @@ use fuzz_inputs::route::check;
 use fuzz_inputs::{Real, physical};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Point2;
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerError};
+use search::{
+    Field, FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerError, TrackerSettings,
+};
 
 /// Largest route fed in.
 const NODES: usize = 48;
@@ -31,7 +33,7 @@ const MAX_STEPS: usize = 96;
 #[derive(Arbitrary, Debug)]
 struct Settings {
     camera: Option<(Real, Real, Real)>,
-    look_ahead: Option<Real>,
+    waypoint_distance: Option<Real>,
     zigzag: Option<(Real, Real)>,
     return_threshold: Option<Real>,
     los: Option<(Real, Real)>,
@@ -242,23 +244,36 @@ fn config(settings: &Settings) -> Option<TrackerConfig> {
         None => Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).ok()?,
         Some((h, v, alt)) => Camera::try_new(h.get_f32(), v.get_f32(), alt.get_f32()).ok()?,
     };
-    let mut config = TrackerConfig::paper_trial(camera);
-    if let Some(l) = settings.look_ahead {
+    let mut s = TrackerSettings::paper_trial(camera);
+    if let Some(l) = settings.waypoint_distance {
         let l = l.get();
-        let result = config.with_look_ahead_m(l);
+        s.guidance.waypoint_distance_m = l;
+        let result = s.build();
         assert_eq!(result.is_ok(), l.is_finite() && l > 0.0);
-        config = result.ok()?;
+        if let Err(e) = result {
+            assert_eq!(e, TrackerError::InvalidConfig(Field::WaypointDistance));
+            return None;
+        }
     }
     if let Some((lo, hi)) = settings.zigzag {
-        config = config.with_zigzag_angles(lo.get(), hi.get()).ok()?;
+        s.guidance.zigzag.beta_min_rad = lo.get();
+        s.guidance.zigzag.beta_max_rad = hi.get();
     }
     if let Some(r) = settings.return_threshold {
-        config = config.with_return_threshold_m(r.get()).ok()?;
+        s.guidance.ret.threshold_m = r.get();
     }
     if let Some((delta, kappa)) = settings.los {
-        config = config.with_los(delta.get(), kappa.get()).ok()?;
+        s.guidance.los.lookahead_m = delta.get();
+        s.guidance.los.kappa_mps = kappa.get();
     }
-    Some(config)
+    match s.build() {
+        Ok(config) => Some(config),
+        Err(e) => {
+            // A refusal names a settings field: nothing else can be wrong here.
+            assert!(matches!(e, TrackerError::InvalidConfig(_)), "{e:?}");
+            None
+        }
+    }
 }
 
 /// A world pose from the choice, and whether all its values are of physical size.

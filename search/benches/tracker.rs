@@ -12,7 +12,7 @@ use cable_graph::{
 use criterion::{Criterion, criterion_group, criterion_main};
 use detect_tiles::{Camera, SurveyDirection, TileGrid};
 use nalgebra::{Matrix2, Point2, Vector2};
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 struct Host {
     nodes: Vec<NodeSlot>,
@@ -65,7 +65,7 @@ fn tracker<'a>(n: usize, host: &'a mut Host) -> (Tracker<'a, N, E>, Pose2) {
         .collect();
     let last = 1.2 * (n - 1) as f64;
     let tracker = Tracker::try_new(
-        TrackerConfig::paper_trial(camera),
+        TrackerSettings::paper_trial(camera).build().unwrap(),
         frame,
         SurveyInterval::try_new(0.0, last).expect("interval"),
         SurveyDirection::Increasing,

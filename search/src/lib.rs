@@ -17,7 +17,8 @@ pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};
 pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
-    Command, FrameResult, MAX_RANGE_M, Mode, RouteCorridor, StepInput, StepReport, Tracker,
-    TrackerConfig, TrackerError,
+    Acquisition, Command, Field, FrameResult, GuidanceSettings, Improvements, LosSettings,
+    MAX_RANGE_M, Mode, ReturnSettings, RouteCorridor, StepInput, StepReport, Tracker,
+    TrackerConfig, TrackerError, TrackerSettings, ZigZagSettings,
 };
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

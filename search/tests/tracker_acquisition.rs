@@ -7,7 +7,7 @@ mod common;
 use cable_frame::{CablePoint, Pose2};
 use common::paper_tracker::{PaperBuffers, paper_tracker};
 use detect_tiles::TileGrid;
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 const DT_S: f64 = 0.5;
 const SPEED_MPS: f64 = 0.2;
@@ -63,9 +63,9 @@ fn angle_deg(leg: &(CablePoint, CablePoint)) -> f64 {
 fn the_first_two_legs_cross_steeply_then_the_paper_zigzag_follows() {
     let mut buffers = Box::new(PaperBuffers::new());
     let mut tracker = paper_tracker(&mut buffers);
-    let (beta, legs) = tracker.config().acquisition();
-    let beta_deg = beta.unwrap().to_degrees();
-    assert_eq!(legs, 2);
+    let sweep = tracker.config().acquisition().unwrap();
+    let beta_deg = sweep.beta_rad.to_degrees();
+    assert_eq!(sweep.legs, 2);
     let flown = search_legs(&mut tracker, 3, |_| None);
     assert_eq!(flown.len(), 3);
     for leg in &flown[..2] {
@@ -88,7 +88,7 @@ fn the_paper_method_zigzags_at_beta_max_from_the_start() {
     let route = tracker.route();
     let prior: Vec<CablePoint> = route.nodes().map(|n| n.prior).collect();
     let mut paper = Tracker::<3, 2048>::try_new(
-        TrackerConfig::paper_method(camera),
+        TrackerSettings::paper_method(camera).build().unwrap(),
         *tracker.frame(),
         tracker.interval(),
         tracker.direction(),

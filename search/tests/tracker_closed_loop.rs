@@ -5,7 +5,7 @@ use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval, wrap_angle_rad}
 use cable_graph::RouteBuffers;
 use detect_tiles::{Camera, SurveyDirection, TileGrid};
 use nalgebra::{Point2, Vector2};
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig};
+use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 const N: usize = 3;
 
@@ -49,7 +49,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
     let interval = SurveyInterval::try_new(0.0, 118.8).unwrap();
     let mut buffers = Box::new(RouteBuffers::<100, 512>::new());
     let mut tracker = Tracker::<N, 2048>::try_new(
-        TrackerConfig::paper_trial(camera()),
+        TrackerSettings::paper_trial(camera()).build().unwrap(),
         frame,
         interval,
         SurveyDirection::Increasing,

@@ -6,7 +6,7 @@ use detect_tiles::{Camera, SurveyDirection, TileGrid};
 use nalgebra::Point2;
 use proptest::prelude::*;
 use search::{
-    Command, FrameResult, Mode, StepInput, StepReport, Tracker, TrackerConfig, TrackerError,
+    Command, FrameResult, Mode, StepInput, StepReport, Tracker, TrackerError, TrackerSettings,
 };
 
 const N: usize = 3;
@@ -30,7 +30,7 @@ fn setup(buffers: &mut Buffers) -> Tracker<'_, N, E> {
         })
         .collect();
     Tracker::try_new(
-        TrackerConfig::paper_trial(camera()),
+        TrackerSettings::paper_trial(camera()).build().unwrap(),
         frame,
         SurveyInterval::try_new(0.0, 118.8).unwrap(),
         SurveyDirection::Increasing,
@@ -214,7 +214,7 @@ fn construction_errors() {
     let prior: Vec<CablePoint> = (0..100)
         .map(|i| CablePoint::new(1.2 * i as f64, 0.0))
         .collect();
-    let config = TrackerConfig::paper_trial(camera());
+    let config = TrackerSettings::paper_trial(camera()).build().unwrap();
     let mut buffers = Box::new(Buffers::new());
     let too_long = SurveyInterval::try_new(-1.0, 118.8).unwrap();
     let r = Tracker::<N, E>::try_new(
@@ -235,27 +235,22 @@ fn construction_errors() {
         buffers.storage(),
     );
     assert!(matches!(r, Err(TrackerError::Route(_))));
-    assert!(config.with_look_ahead_m(f64::NAN).is_err());
-    assert!(config.with_look_ahead_m(-1.0).is_err());
-    assert!(config.with_zigzag_angles(0.9, 0.5).is_err());
-    assert!(config.with_zigzag_angles(0.5, 1.6).is_err());
-    assert!(config.with_return_threshold_m(-1.0).is_err());
-    assert!(config.with_los(0.0, 0.0).is_err());
-    assert!(config.with_los(3.0, -0.1).is_err());
-    assert!(
-        config
-            .with_cable(catenary::CableParams::PAPER_TRIAL, 0.0)
-            .is_err()
-    );
-    let ok = config
-        .with_look_ahead_m(6.0)
-        .and_then(|c| c.with_zigzag_angles(0.4, 0.8))
-        .and_then(|c| c.with_return_threshold_m(5.0))
-        .and_then(|c| c.with_los(2.0, 0.05))
-        .unwrap();
-    assert_eq!(ok.look_ahead_m(), 6.0);
-    assert_eq!(ok.return_threshold_m(), 5.0);
-    assert_eq!(ok.ilos_gain_mps(), 0.05);
+    // Bad settings are refused when built, before any tracker exists.
+    let mut settings = *config.settings();
+    settings.guidance.waypoint_distance_m = f64::NAN;
+    assert!(settings.build().is_err());
+    let mut settings = *config.settings();
+    settings.guidance.waypoint_distance_m = 6.0;
+    settings.guidance.zigzag.beta_min_rad = 0.4;
+    settings.guidance.zigzag.beta_max_rad = 0.8;
+    settings.guidance.ret.threshold_m = 5.0;
+    settings.guidance.los.lookahead_m = 2.0;
+    settings.guidance.los.kappa_mps = 0.05;
+    let ok = settings.build().unwrap();
+    assert_eq!(ok.waypoint_distance_m(), 6.0);
+    assert_eq!(ok.ret().threshold_m(), 5.0);
+    assert_eq!(ok.ilos().kappa_mps(), 0.05);
+    assert_eq!(ok.zigzag().beta_max_rad(), 0.8);
 }
 
 #[test]

@@ -27,10 +27,110 @@ pub enum AnchorCorrelation {
     CatenaryLength,
 }
 
+/// The route map's settings as plain fields, built into a [`RouteMapConfig`] in one step
+/// ([`RouteMapSettings::build`], or `RouteMapConfig::try_from`), which checks every field
+/// and names the first bad one ([`RouteError::InvalidConfig`] with a [`ConfigField`]).
+///
+/// ```
+/// use cable_graph::route::{ConfigField, RouteError, RouteMapConfig, RouteMapSettings};
+/// let mut settings = RouteMapSettings::paper_trial();
+/// assert_eq!(settings.build()?, RouteMapConfig::paper_trial());
+/// settings.n_obs = 1;
+/// assert_eq!(settings.build(), Err(RouteError::InvalidConfig(ConfigField::NObs)));
+/// # Ok::<(), RouteError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RouteMapSettings {
+    /// Observation position standard deviation (both axes), m (finite, positive).
+    pub observation_sigma_m: f64,
+    /// `d_obs`: the largest distance between consecutive observations of one run, m
+    /// (finite, positive).
+    pub d_obs_m: f64,
+    /// `N_obs`: the number of consecutive observations that makes a run accepted (at least
+    /// 2: an isolated detection must never be accepted).
+    pub n_obs: usize,
+    /// The robust kernel on observation factors (a finite, positive scale).
+    pub kernel: Kernel,
+    /// The solver's iteration limit (at least 1).
+    pub max_iterations: u32,
+    /// The envelope limits `[sigma_min, sigma_max]` (`sigma_max` finite: it is the default
+    /// anchor).
+    pub limits: SigmaLimits,
+    /// The anchor standard deviation, m (finite, positive); `None` is `sigma_max`.
+    pub anchor_sigma_m: Option<f64>,
+    /// How the anchors share the anchor standard deviation.
+    pub anchor_correlation: AnchorCorrelation,
+    /// Along-track standard deviation of a shape factor, m (finite, positive).
+    pub along_sigma_m: f64,
+}
+
+impl RouteMapSettings {
+    /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`,
+    /// `sigma_min = 3 m`, `sigma_max = 14.14 m`, Cauchy scale 1 (whitened units), 50 solver
+    /// iterations, anchors of `sigma_max` shared over a catenary length, along-track shape
+    /// sigma 0.01 m.
+    #[must_use]
+    pub fn paper_trial() -> Self {
+        Self {
+            observation_sigma_m: 3.0,
+            d_obs_m: 2.0,
+            n_obs: 3,
+            kernel: Kernel::Cauchy { c: 1.0 },
+            max_iterations: 50,
+            limits: SigmaLimits::PAPER_TRIAL,
+            anchor_sigma_m: None,
+            anchor_correlation: AnchorCorrelation::CatenaryLength,
+            along_sigma_m: 0.01,
+        }
+    }
+
+    /// Checks every field once and builds the validated configuration.
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidConfig`] naming the first field out of its range.
+    pub fn build(&self) -> Result<RouteMapConfig, RouteError> {
+        RouteMapConfig::try_from(*self)
+    }
+}
+
+impl TryFrom<RouteMapSettings> for RouteMapConfig {
+    type Error = RouteError;
+
+    fn try_from(s: RouteMapSettings) -> Result<Self, RouteError> {
+        positive(s.observation_sigma_m, ConfigField::ObservationSigma)?;
+        positive(s.d_obs_m, ConfigField::DObs)?;
+        if s.n_obs < 2 {
+            return Err(RouteError::InvalidConfig(ConfigField::NObs));
+        }
+        if !s.kernel.is_valid() {
+            return Err(RouteError::InvalidConfig(ConfigField::KernelScale));
+        }
+        if s.max_iterations == 0 {
+            return Err(RouteError::InvalidConfig(ConfigField::MaxIterations));
+        }
+        positive(s.limits.max_m(), ConfigField::SigmaMax)?;
+        let anchor_sigma_m = s.anchor_sigma_m.unwrap_or(s.limits.max_m());
+        positive(anchor_sigma_m, ConfigField::AnchorSigma)?;
+        positive(s.along_sigma_m, ConfigField::AlongSigma)?;
+        Ok(Self {
+            observation_sigma_m: s.observation_sigma_m,
+            d_obs_m: s.d_obs_m,
+            n_obs: s.n_obs,
+            kernel: s.kernel,
+            max_iterations: s.max_iterations,
+            limits: s.limits,
+            anchor_sigma_m,
+            anchor_correlation: s.anchor_correlation,
+            along_sigma_m: s.along_sigma_m,
+        })
+    }
+}
+
 /// Validated settings of a [`RouteMap`](super::RouteMap).
 ///
-/// Build with [`RouteMapConfig::try_new`] (or [`RouteMapConfig::paper_trial`]) and refine with
-/// the `with_*` methods, each of which validates its argument.
+/// Build from [`RouteMapSettings`] (or with [`RouteMapConfig::try_new`] /
+/// [`RouteMapConfig::paper_trial`]) and refine with the `with_*` methods, each of which
+/// validates its argument.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RouteMapConfig {
     observation_sigma_m: f64,
@@ -68,23 +168,14 @@ impl RouteMapConfig {
         n_obs: usize,
         limits: SigmaLimits,
     ) -> Result<Self, RouteError> {
-        positive(observation_sigma_m, ConfigField::ObservationSigma)?;
-        positive(d_obs_m, ConfigField::DObs)?;
-        if n_obs < 2 {
-            return Err(RouteError::InvalidConfig(ConfigField::NObs));
-        }
-        positive(limits.max_m(), ConfigField::SigmaMax)?;
-        Ok(Self {
+        RouteMapSettings {
             observation_sigma_m,
             d_obs_m,
             n_obs,
-            kernel: Kernel::Cauchy { c: 1.0 },
-            max_iterations: 50,
             limits,
-            anchor_sigma_m: limits.max_m(),
-            anchor_correlation: AnchorCorrelation::CatenaryLength,
-            along_sigma_m: 0.01,
-        })
+            ..RouteMapSettings::paper_trial()
+        }
+        .build()
     }
 
     /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`,

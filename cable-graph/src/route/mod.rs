@@ -83,7 +83,7 @@ mod nearest;
 mod outcome;
 mod storage;
 
-pub use config::{AnchorCorrelation, RouteMapConfig};
+pub use config::{AnchorCorrelation, RouteMapConfig, RouteMapSettings};
 pub use error::{Capacity, ConfigField, RouteError};
 pub use map::RouteMap;
 pub use outcome::{FilterOutcome, RouteNode, SolveReport};

@@ -122,12 +122,12 @@ pub(crate) fn fused_bearing_rad(
 pub(crate) fn waypoint(
     start: CablePoint,
     bearing_rad: f64,
-    look_ahead_m: f64,
+    waypoint_distance_m: f64,
 ) -> Option<CablePoint> {
     let (sin, cos) = libm::sincos(bearing_rad);
     let p = CablePoint::new(
-        start.along_m + look_ahead_m * cos,
-        start.normal_m + look_ahead_m * sin,
+        start.along_m + waypoint_distance_m * cos,
+        start.normal_m + waypoint_distance_m * sin,
     );
     p.is_finite().then_some(p)
 }

@@ -1,12 +1,70 @@
 //! The tracker's error type.
 //!
-//! The guidance pieces of this crate have their own [`crate::Error`]; the tracker adds the
-//! failures of its own inputs and wraps the errors of the crates it builds on. A step that
-//! returns an error has changed nothing.
+//! The guidance pieces of this crate have their own [`crate::Error`]; the tracker names the
+//! settings field it refuses ([`Field`]), adds the failures of its own inputs and wraps the
+//! errors of the crates it builds on. A step that returns an error has changed nothing.
 
 use core::fmt;
 
-/// Why the tracker refused a configuration, a construction or a step.
+/// A [`TrackerSettings`](super::TrackerSettings) field, for [`TrackerError::InvalidConfig`]:
+/// its `Display` is the field's path in the settings and the range it must lie in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Field {
+    /// `guidance.waypoint_distance_m`, `L_wp`: finite and positive.
+    WaypointDistance,
+    /// `guidance.los.lookahead_m`, the LOS lookahead `Delta`: finite and positive.
+    LosLookahead,
+    /// `guidance.los.kappa_mps`, the ILOS gain `kappa`: finite and non-negative.
+    IlosGain,
+    /// `guidance.zigzag.beta_min_rad`: in `(0, pi/2)` and at most `beta_max_rad`.
+    BetaMin,
+    /// `guidance.zigzag.beta_max_rad`: in `(0, pi/2)`.
+    BetaMax,
+    /// `guidance.ret.threshold_m`: finite and non-negative.
+    ReturnThreshold,
+    /// `guidance.ret.tangent_baseline_m`: finite and positive.
+    TangentBaseline,
+    /// `improvements.route_bearing_sigma_rad`: positive (infinity allowed), not NaN.
+    RouteBearingSigma,
+    /// `improvements.local_search_m`, `D_trust`: finite and non-negative.
+    LocalSearch,
+    /// `improvements.follow_miss_frames`: at least 1.
+    FollowMissFrames,
+    /// `improvements.acquisition.beta_rad`: in `(0, pi/2)`.
+    AcquisitionAngle,
+    /// `envelope_step_m`: finite and positive.
+    EnvelopeStep,
+}
+
+impl fmt::Display for Field {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::WaypointDistance => {
+                "`guidance.waypoint_distance_m` (L_wp) must be finite and positive"
+            }
+            Self::LosLookahead => "`guidance.los.lookahead_m` (Delta) must be finite and positive",
+            Self::IlosGain => "`guidance.los.kappa_mps` (kappa) must be finite and non-negative",
+            Self::BetaMin => {
+                "`guidance.zigzag.beta_min_rad` must lie in (0, pi/2) and not exceed beta_max"
+            }
+            Self::BetaMax => "`guidance.zigzag.beta_max_rad` must lie in (0, pi/2)",
+            Self::ReturnThreshold => "`guidance.ret.threshold_m` must be finite and non-negative",
+            Self::TangentBaseline => {
+                "`guidance.ret.tangent_baseline_m` must be finite and positive"
+            }
+            Self::RouteBearingSigma => {
+                "`improvements.route_bearing_sigma_rad` must be positive (or infinite)"
+            }
+            Self::LocalSearch => "`improvements.local_search_m` must be finite and non-negative",
+            Self::FollowMissFrames => "`improvements.follow_miss_frames` must be at least 1",
+            Self::AcquisitionAngle => "`improvements.acquisition.beta_rad` must lie in (0, pi/2)",
+            Self::EnvelopeStep => "`envelope_step_m` must be finite and positive",
+        })
+    }
+}
+
+/// Why the tracker refused its settings, a construction or a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TrackerError {
     /// A time, pose or observation is NaN or infinite (or overflows in the cable frame).
@@ -17,17 +75,12 @@ pub enum TrackerError {
     NotDone,
     /// The planned survey interval reaches beyond the route's first or last node.
     IntervalOutsideRoute,
-    /// The look-ahead distance `L_wp` is not finite and positive.
-    InvalidLookAhead,
-    /// The envelope's step is not finite and positive.
-    InvalidEnvelopeStep,
-    /// The route-bearing standard deviation is NaN or not positive.
-    InvalidBearingSigma,
-    /// The local-search distance is not finite and non-negative.
-    InvalidLocalSearch,
-    /// A guidance parameter (LOS, zig-zag, return) was refused.
-    Guidance(crate::Error),
-    /// The route map refused its configuration, prior or storage.
+    /// A tracker setting is out of its range: the field says which, and its range.
+    InvalidConfig(Field),
+    /// The route map refused its settings (the [`RouteError::InvalidConfig`] field says
+    /// which), its prior or its storage.
+    ///
+    /// [`RouteError::InvalidConfig`]: cable_graph::RouteError::InvalidConfig
     Route(cable_graph::RouteError),
     /// The catenary refused the cable parameters or the envelope.
     Catenary(catenary::Error),
@@ -44,15 +97,7 @@ impl fmt::Display for TrackerError {
             Self::IntervalOutsideRoute => {
                 f.write_str("the survey interval reaches beyond the route's nodes")
             }
-            Self::InvalidLookAhead => f.write_str("the look-ahead distance is not positive"),
-            Self::InvalidEnvelopeStep => f.write_str("the envelope step is not positive"),
-            Self::InvalidBearingSigma => {
-                f.write_str("the route-bearing standard deviation is not positive")
-            }
-            Self::InvalidLocalSearch => {
-                f.write_str("the local-search distance is not finite and non-negative")
-            }
-            Self::Guidance(e) => write!(f, "guidance: {e}"),
+            Self::InvalidConfig(field) => write!(f, "tracker settings: {field}"),
             Self::Route(e) => write!(f, "route map: {e}"),
             Self::Catenary(e) => write!(f, "catenary: {e}"),
         }
@@ -60,12 +105,6 @@ impl fmt::Display for TrackerError {
 }
 
 impl core::error::Error for TrackerError {}
-
-impl From<crate::Error> for TrackerError {
-    fn from(e: crate::Error) -> Self {
-        Self::Guidance(e)
-    }
-}
 
 impl From<cable_graph::RouteError> for TrackerError {
     fn from(e: cable_graph::RouteError) -> Self {

@@ -22,7 +22,7 @@
 //! observation whose catenary band does not meet the route's envelope at all is physically
 //! implausible and is ignored (the route corridor is used). Because an observation that did
 //! not pass the filter may be a false positive, the tentative centre is trusted only over
-//! `D_trust` along the route from it ([`TrackerConfig::local_search_m`](super::TrackerConfig));
+//! `D_trust` along the route from it ([`Improvements::local_search_m`](super::Improvements));
 //! after that, or after a return to the route, the search falls back to the route map's
 //! corridor. An accepted observation has moved the route map there anyway, so the local
 //! corridor then nearly coincides with the route map's.

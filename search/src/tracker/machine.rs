@@ -76,13 +76,13 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// use cable_graph::RouteBuffers;
     /// use detect_tiles::{Camera, SurveyDirection};
     /// use nalgebra::Point2;
-    /// use search::{Mode, StepInput, Tracker, TrackerConfig};
+    /// use search::{Mode, StepInput, Tracker, TrackerSettings};
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
     /// let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0)?;
     /// let prior: Vec<CablePoint> = (0..100).map(|i| CablePoint::new(1.2 * i as f64, 7.5)).collect();
     /// let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
     /// let mut tracker = Tracker::<3, 2048>::try_new(
-    ///     TrackerConfig::paper_trial(camera),
+    ///     TrackerSettings::paper_trial(camera).build()?,
     ///     frame,
     ///     SurveyInterval::try_new(0.0, 118.8)?,
     ///     SurveyDirection::Increasing,
@@ -107,7 +107,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         prior: &[CablePoint],
         storage: RouteStorage<'a>,
     ) -> Result<Self, TrackerError> {
-        let ilos = Ilos::new(config.ilos()?);
+        let ilos = Ilos::new(config.ilos());
         let envelope =
             Envelope::<E>::try_new(config.cable(), config.limits(), config.envelope_step_m())?;
         let route = RouteMap::try_new(config.route(), envelope, prior, storage)?;
@@ -132,7 +132,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
                 zigzag: ZigZag::new(config.zigzag()),
                 ret: ReturnToRoute::new(config.ret()),
                 anchor: None,
-                acquisition_left: config.acquisition().1,
+                acquisition_left: config.acquisition().map_or(0, |a| a.legs),
             },
             last_time_s: f64::NEG_INFINITY,
         })
@@ -237,7 +237,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         self.state.ret.reset();
         self.state.anchor = None;
         self.state.acquisition_left = if self.route.accepted_count() == 0 {
-            self.config.acquisition().1
+            self.config.acquisition().map_or(0, |a| a.legs)
         } else {
             0
         };
@@ -332,8 +332,12 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             self.config.route_bearing_sigma_rad(),
         );
         // x_wp = x_obs + L_wp cos(beta), y_wp = y_obs + L_wp sin(beta).
-        let waypoint = waypoint(observation.position(), beta, self.config.look_ahead_m())
-            .ok_or(TrackerError::NonFinite)?;
+        let waypoint = waypoint(
+            observation.position(),
+            beta,
+            self.config.waypoint_distance_m(),
+        )
+        .ok_or(TrackerError::NonFinite)?;
         Ok(Some((observation, waypoint)))
     }
 

@@ -62,7 +62,7 @@
 //! entering Return drops the local search's anchor, and a follow that ends (one under way,
 //! or one that this step's detection began) ends the route map's run.
 //!
-//! # Beyond the paper (measured, 20 seeds from 1; `TrackerConfig::paper_method` turns all
+//! # Beyond the paper (measured, 20 seeds from 1; `TrackerSettings::paper_method` turns all
 //! # of it off)
 //!
 //! Each change is physically motivated; the figures are initial-survey inspection on
@@ -92,20 +92,20 @@
 //!    field trial the local search is worth about +8 points combined (67.7 % without,
 //!    75.7 % with); on sim-2fp-25fn it is neutral (79.1 % / 79.5 %).
 //! 4. **Miss budget**: a follow is also given up after
-//!    [`TrackerConfig::follow_miss_frames`] (20) consecutive classified frames without a
+//!    [`Improvements::follow_miss_frames`] (20) consecutive classified frames without a
 //!    line. At the paper's CPU rate (4.5 s, 0.9 m per frame) that is 18 m, beyond `L_wp`,
 //!    so the paper's rule is unchanged; at the GPU's 0.3 s it is 1.2 m of frames that each
 //!    looked at the followed line and saw nothing, which stops false positives (three per
 //!    12 m at that rate) from holding the vehicle on a parallel track indefinitely
 //!    (field-trial-gpu initial 23 % without, 50 % with, before the anchor rule of 3).
-//! 5. **Integral LOS** (`kappa` = [`TrackerConfig::DEFAULT_ILOS_GAIN_MPS`], 0.2 m/s, with
+//! 5. **Integral LOS** (`kappa` = [`Improvements::DEFAULT_ILOS_GAIN_MPS`], 0.2 m/s, with
 //!    `Delta = 3 m`): plain LOS holds a cross current at a steady offset of
 //!    `Delta V_c / sqrt(U^2 - V_c^2)`, 0.45 to 0.75 m in the trial's 0.03 +/- 0.02 m/s at
 //!    0.2 m/s; with half the footprint 1.15 m wide, the followed cable sat near the
 //!    footprint's edge and was lost at the next false negatives. The integral state
 //!    cancels the offset ([`Ilos`](crate::Ilos)); it restarts at every change of mode.
 //!    With change 6: 86.2 % / 73.7 % without, 91.6 % / 79.8 % with.
-//! 6. **Acquisition sweep** ([`TrackerConfig::with_acquisition`], 85 degrees, 2 legs):
+//! 6. **Acquisition sweep** ([`Improvements::acquisition`], 85 degrees, 2 legs):
 //!    a survey that starts with no accepted observation flies its first legs nearly
 //!    across the route, one to an edge and one across the whole envelope, and only then
 //!    the paper's zig-zag. In one pass the cable the vehicle passes before it first finds
@@ -119,7 +119,8 @@
 //!
 //! # Failure behaviour
 //!
-//! Configuration is validated once ([`TrackerConfig`], [`Tracker::try_new`]). A step checks
+//! Settings are validated once ([`TrackerSettings::build`] into a [`TrackerConfig`], naming
+//! the bad field; then [`Tracker::try_new`]). A step checks
 //! its input first (non-finite or reversed time, a pose or observation that overflows) and
 //! changes nothing on error; after that nothing fails: a route map refusal (an observation
 //! beyond the route ends, full storage) is reported in [`StepReport::route_error`] and
@@ -135,10 +136,15 @@ mod machine;
 mod phase;
 mod route_corridor;
 mod search;
+mod settings;
 mod types;
 
 pub use config::TrackerConfig;
-pub use error::TrackerError;
+pub use error::{Field, TrackerError};
 pub use machine::{MAX_RANGE_M, Tracker};
 pub use route_corridor::RouteCorridor;
+pub use settings::{
+    Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,
+    ZigZagSettings,
+};
 pub use types::{Command, FrameResult, Mode, StepInput, StepReport};

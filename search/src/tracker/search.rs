@@ -101,7 +101,7 @@ impl State {
         self.anchor = None;
         // Acquisition: nothing seen yet, so the cable the vehicle passes before finding it
         // is lost to this pass; the first legs cross the envelope steeply.
-        if let Some(beta) = config.acquisition().0
+        if let Some(beta) = config.acquisition().map(|a| a.beta_rad)
             && self.acquisition_left > 0
             && context.accepted == 0
             && let Ok(leg) = self
@@ -117,13 +117,17 @@ impl State {
             return (Some(segment), false);
         }
         let d = direction.sign();
-        let along = clamp_f64(position.along_m + d * config.look_ahead_m(), first, last);
+        let along = clamp_f64(
+            position.along_m + d * config.waypoint_distance_m(),
+            first,
+            last,
+        );
         let normal = corridor.centre_m(along).unwrap_or(position.normal_m);
         let target = CablePoint::new(along, normal);
         let approach = PathSegment::try_new(position, target)
             .or_else(|_| {
                 let ahead = CablePoint::new(
-                    position.along_m + d * config.look_ahead_m(),
+                    position.along_m + d * config.waypoint_distance_m(),
                     position.normal_m,
                 );
                 PathSegment::try_new(position, ahead)

@@ -5,7 +5,7 @@ use cable_frame::{CableFrame, CablePoint, SurveyInterval};
 use cable_graph::RouteBuffers;
 use detect_tiles::{Camera, SurveyDirection};
 use nalgebra::Point2;
-use search::{Tracker, TrackerConfig};
+use search::{Tracker, TrackerSettings};
 
 /// Route storage for [`paper_tracker`]; box it, it is large.
 pub type PaperBuffers = RouteBuffers<100, 256>;
@@ -18,7 +18,7 @@ pub fn paper_tracker(buffers: &mut PaperBuffers) -> Tracker<'_, 3, 2048> {
         .map(|i| CablePoint::new(1.2 * i as f64, 7.5))
         .collect();
     Tracker::try_new(
-        TrackerConfig::paper_trial(camera),
+        TrackerSettings::paper_trial(camera).build().unwrap(),
         frame,
         SurveyInterval::try_new(0.0, 118.8).unwrap(),
         SurveyDirection::Increasing,

@@ -1,0 +1,256 @@
+//! The tracker's settings: plain pub-field structs, grouped as the tracker uses them, built
+//! into the validated [`TrackerConfig`] in one step ([`TrackerSettings::build`]).
+//!
+//! The settings are the control plane (what a mission file or a ground station sets); the
+//! [`TrackerConfig`] they build is the data plane the tracker trusts at every step. Nothing
+//! is checked when a field is set; [`TrackerSettings::build`] checks every field once and
+//! names the first bad one ([`TrackerError::InvalidConfig`] with a [`Field`]).
+
+use cable_graph::route::RouteMapSettings;
+use catenary::CableParams;
+use detect_tiles::{Camera, DetectorConfig};
+
+use super::config::TrackerConfig;
+use super::error::{Field, TrackerError};
+use crate::ReturnConfig;
+
+/// Everything the tracker needs, as plain settings (module docs).
+///
+/// ```
+/// use detect_tiles::Camera;
+/// use search::{Field, TrackerError, TrackerSettings};
+/// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+/// let mut settings = TrackerSettings::paper_trial(camera);
+/// settings.guidance.waypoint_distance_m = 6.0;
+/// let config = settings.build()?;
+/// assert_eq!(config.waypoint_distance_m(), 6.0);
+/// settings.guidance.waypoint_distance_m = 0.0;
+/// assert_eq!(settings.build(), Err(TrackerError::InvalidConfig(Field::WaypointDistance)));
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackerSettings {
+    /// The paper's guidance: waypoint distance, LOS, zig-zag, return to route.
+    pub guidance: GuidanceSettings,
+    /// This crate's changes to the paper's method (module docs of the tracker); `None` is
+    /// the paper's method.
+    pub improvements: Option<Improvements>,
+    /// The route map (its `sigma` limits are the catenary envelope's).
+    pub route: RouteMapSettings,
+    /// The cable, for the catenary envelope.
+    pub cable: CableParams,
+    /// The catenary envelope table's step `h`, m (finite, positive).
+    pub envelope_step_m: f64,
+    /// The camera.
+    pub camera: Camera,
+    /// The line detector's thresholds (e.g. [`DetectorConfig::for_camera`] for the grid size
+    /// in use).
+    pub detector: DetectorConfig,
+}
+
+/// The paper's guidance settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GuidanceSettings {
+    /// `L_wp`: the distance from an observation to its cable-following waypoint along the
+    /// followed bearing, m (finite, positive).
+    pub waypoint_distance_m: f64,
+    /// The LOS / ILOS steering law along a segment.
+    pub los: LosSettings,
+    /// The zig-zag search's angles.
+    pub zigzag: ZigZagSettings,
+    /// The return to route.
+    pub ret: ReturnSettings,
+}
+
+/// LOS / ILOS steering settings ([`IlosConfig`](crate::IlosConfig)).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LosSettings {
+    /// `Delta`: the LOS lookahead distance along the segment, m (finite, positive).
+    pub lookahead_m: f64,
+    /// `kappa`: the ILOS integral gain, m/s (finite, non-negative; 0 is plain LOS used as a
+    /// heading law).
+    pub kappa_mps: f64,
+}
+
+/// Zig-zag angles ([`ZigZagConfig`](crate::ZigZagConfig)): `beta` grows from `beta_min` at
+/// `sigma_min` to `beta_max` at `sigma_max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZigZagSettings {
+    /// `beta_min`, rad, in `(0, pi/2)`, at most `beta_max`.
+    pub beta_min_rad: f64,
+    /// `beta_max`, rad, in `(0, pi/2)`.
+    pub beta_max_rad: f64,
+}
+
+/// Return-to-route settings ([`ReturnConfig`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReturnSettings {
+    /// Return when more than this far beyond the envelope, m (finite, non-negative).
+    pub threshold_m: f64,
+    /// The baseline of the route-direction estimate, m (finite, positive).
+    pub tangent_baseline_m: f64,
+}
+
+/// This crate's changes to the paper's method, each measured (module docs of the tracker,
+/// changes 2 to 4 and 6; change 5 is [`LosSettings::kappa_mps`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Improvements {
+    /// Change 2: the standard deviation of the cable's direction about the estimated
+    /// route's tangent, the prior of the bearing fusion, rad (positive, not NaN;
+    /// `f64::INFINITY` follows the observed bearing alone).
+    pub route_bearing_sigma_rad: f64,
+    /// Change 3: the local-search distance `D_trust` along the route from the last
+    /// confirmed observation, m (finite, non-negative; 0 is none).
+    pub local_search_m: f64,
+    /// Change 4: consecutive classified frames without a line after which a follow is given
+    /// up (at least 1; `u32::MAX` only at the segment's end).
+    pub follow_miss_frames: u32,
+    /// Change 6: the acquisition sweep of a survey that starts with no accepted observation;
+    /// `None` flies the paper's zig-zag from the start.
+    pub acquisition: Option<Acquisition>,
+}
+
+/// The acquisition sweep (change 6 of the tracker's module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Acquisition {
+    /// The fixed zig angle of the acquisition legs, rad, in `(0, pi/2)`.
+    pub beta_rad: f64,
+    /// How many completed legs the sweep lasts (0: none).
+    pub legs: u32,
+}
+
+impl TrackerSettings {
+    /// LOS lookahead distance `Delta` of the paper-trial settings, m: about one and a half
+    /// footprint lengths, so that a vehicle a footprint off the segment turns back at about
+    /// 35 degrees.
+    pub const PAPER_LOS_LOOKAHEAD_M: f64 = 3.0;
+
+    /// The paper's field trial: `L_wp = 12 m`, zig-zag 30 to 50 degrees, return threshold
+    /// 10 m (tangent baseline 2 m), LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`], the
+    /// route map's [`RouteMapSettings::paper_trial`], the trial cable, a 0.1 m envelope
+    /// step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
+    /// 3 x 3 tiles; with this crate's [`Improvements::DEFAULT`] and ILOS gain
+    /// [`Improvements::DEFAULT_ILOS_GAIN_MPS`], which [`Self::paper_method`] turns off.
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerSettings;
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let settings = TrackerSettings::paper_trial(camera);
+    /// assert_eq!(settings.guidance.waypoint_distance_m, 12.0);
+    /// assert_eq!(settings.guidance.ret.threshold_m, 10.0);
+    /// assert!(settings.build().is_ok());
+    /// # Ok::<(), detect_tiles::Error>(())
+    /// ```
+    #[must_use]
+    pub fn paper_trial(camera: Camera) -> Self {
+        Self {
+            guidance: GuidanceSettings {
+                waypoint_distance_m: 12.0,
+                los: LosSettings {
+                    lookahead_m: Self::PAPER_LOS_LOOKAHEAD_M,
+                    kappa_mps: Improvements::DEFAULT_ILOS_GAIN_MPS,
+                },
+                zigzag: ZigZagSettings {
+                    beta_min_rad: 30f64.to_radians(),
+                    beta_max_rad: 50f64.to_radians(),
+                },
+                ret: ReturnSettings {
+                    threshold_m: ReturnConfig::PAPER_THRESHOLD_M,
+                    tangent_baseline_m: ReturnConfig::DEFAULT_TANGENT_BASELINE_M,
+                },
+            },
+            improvements: Some(Improvements::DEFAULT),
+            route: RouteMapSettings::paper_trial(),
+            cable: CableParams::PAPER_TRIAL,
+            envelope_step_m: 0.1,
+            camera,
+            detector: DetectorConfig::for_camera::<3>(&camera),
+        }
+    }
+
+    /// The paper's method exactly: [`Self::paper_trial`] without this crate's improvements
+    /// (the observed bearing alone, the search always about the route map's corridor, the
+    /// paper's zig-zag from the start, follows given up only at the look-ahead's end, and
+    /// plain LOS).
+    ///
+    /// ```
+    /// use detect_tiles::Camera;
+    /// use search::TrackerSettings;
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let config = TrackerSettings::paper_method(camera).build()?;
+    /// assert!(config.route_bearing_sigma_rad().is_infinite());
+    /// assert_eq!(config.local_search_m(), 0.0);
+    /// assert_eq!((config.acquisition(), config.ilos().kappa_mps()), (None, 0.0));
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn paper_method(camera: Camera) -> Self {
+        let mut settings = Self::paper_trial(camera);
+        settings.improvements = None;
+        settings.guidance.los.kappa_mps = 0.0;
+        settings
+    }
+
+    /// Checks every field once and builds the validated configuration.
+    ///
+    /// # Errors
+    /// [`TrackerError::InvalidConfig`] naming the first field out of its range (the fields'
+    /// docs give the ranges), [`TrackerError::Route`] with the route map's
+    /// [`RouteError::InvalidConfig`](cable_graph::RouteError::InvalidConfig) for its
+    /// settings.
+    pub fn build(&self) -> Result<TrackerConfig, TrackerError> {
+        TrackerConfig::try_from(*self)
+    }
+}
+
+impl Improvements {
+    /// Default standard deviation of the cable's direction about the estimated route's
+    /// tangent, rad (8 degrees): the prior of the bearing fusion (change 2).
+    pub const DEFAULT_ROUTE_BEARING_SIGMA_RAD: f64 = 8.0 * core::f64::consts::PI / 180.0;
+
+    /// Default local-search distance `D_trust`, m (change 3).
+    pub const DEFAULT_LOCAL_SEARCH_M: f64 = 24.0;
+
+    /// Default miss budget of a follow, classified frames (change 4).
+    pub const DEFAULT_FOLLOW_MISS_FRAMES: u32 = 20;
+
+    /// Default ILOS integral gain `kappa`, m/s: the integral action that cancels the
+    /// cross-track offset a cross current holds against plain LOS (change 5; it is a
+    /// [`LosSettings`] field, 0 in the paper's method).
+    pub const DEFAULT_ILOS_GAIN_MPS: f64 = 0.2;
+
+    /// Default acquisition sweep: 85 degrees (nearly across the route), 2 legs (one sweep
+    /// to an edge and one across the whole envelope to the other; change 6).
+    pub const DEFAULT_ACQUISITION: Acquisition = Acquisition {
+        beta_rad: 85.0 * core::f64::consts::PI / 180.0,
+        legs: 2,
+    };
+
+    /// All of the changes at their defaults.
+    pub const DEFAULT: Self = Self {
+        route_bearing_sigma_rad: Self::DEFAULT_ROUTE_BEARING_SIGMA_RAD,
+        local_search_m: Self::DEFAULT_LOCAL_SEARCH_M,
+        follow_miss_frames: Self::DEFAULT_FOLLOW_MISS_FRAMES,
+        acquisition: Some(Self::DEFAULT_ACQUISITION),
+    };
+
+    /// The paper's rules in the same terms: the observed bearing alone, no local search,
+    /// follows given up only at the segment's end, no acquisition sweep. A tracker without
+    /// improvements (`None`) runs by these.
+    pub const PAPER: Self = Self {
+        route_bearing_sigma_rad: f64::INFINITY,
+        local_search_m: 0.0,
+        follow_miss_frames: u32::MAX,
+        acquisition: None,
+    };
+}
+
+/// Checks `ok` for `field`.
+pub(super) fn check(ok: bool, field: Field) -> Result<(), TrackerError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(TrackerError::InvalidConfig(field))
+    }
+}
