@@ -1,8 +1,9 @@
 //! The route map configuration refuses every out-of-range field, naming it.
 
+use cable_frame::CablePoint;
 use cable_graph::route::ConfigField;
-use cable_graph::{AnchorCorrelation, Kernel, RouteError, RouteMapConfig};
-use catenary::SigmaLimits;
+use cable_graph::{AnchorCorrelation, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig};
+use catenary::{CableParams, Envelope, SigmaLimits};
 
 const BAD_POSITIVE: [f64; 5] = [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
 
@@ -12,15 +13,14 @@ fn invalid(field: ConfigField) -> Result<RouteMapConfig, RouteError> {
 
 #[test]
 fn observation_sigma_and_d_obs_must_be_finite_and_positive() {
-    let limits = SigmaLimits::PAPER_TRIAL;
     for bad in BAD_POSITIVE {
         assert_eq!(
-            RouteMapConfig::try_new(bad, 2.0, 3, limits),
+            RouteMapConfig::try_new(bad, 2.0, 3),
             invalid(ConfigField::ObservationSigma),
             "{bad}"
         );
         assert_eq!(
-            RouteMapConfig::try_new(3.0, bad, 3, limits),
+            RouteMapConfig::try_new(3.0, bad, 3),
             invalid(ConfigField::DObs),
             "{bad}"
         );
@@ -31,25 +31,37 @@ fn observation_sigma_and_d_obs_must_be_finite_and_positive() {
 fn n_obs_below_two_is_refused() {
     for bad in [0, 1] {
         assert_eq!(
-            RouteMapConfig::try_new(3.0, 2.0, bad, SigmaLimits::PAPER_TRIAL),
+            RouteMapConfig::try_new(3.0, 2.0, bad),
             invalid(ConfigField::NObs)
         );
     }
-    assert!(RouteMapConfig::try_new(3.0, 2.0, 2, SigmaLimits::PAPER_TRIAL).is_ok());
+    assert!(RouteMapConfig::try_new(3.0, 2.0, 2).is_ok());
 }
 
 #[test]
-fn sigma_max_must_be_finite_and_positive() {
-    // Both are valid catenary limits, but sigma_max is also the default anchor sigma.
+fn sigma_max_must_be_finite_and_positive_as_the_default_anchor() {
+    // Both are valid catenary limits, but the envelope's sigma_max is also the default
+    // anchor sigma: the map refuses it when it is built, naming the field, even with an
+    // anchor sigma of its own.
+    let prior: Vec<CablePoint> = (0..10)
+        .map(|i| CablePoint::new(f64::from(i), 0.0))
+        .collect();
     for limits in [
         SigmaLimits::try_new(0.0, 0.0).unwrap(),
         SigmaLimits::try_new(3.0, f64::INFINITY).unwrap(),
     ] {
-        assert_eq!(
-            RouteMapConfig::try_new(3.0, 2.0, 3, limits),
-            invalid(ConfigField::SigmaMax),
-            "{limits:?}"
-        );
+        let envelope = Envelope::<64>::try_new(CableParams::PAPER_TRIAL, limits, 0.1).unwrap();
+        let mut buffers = Box::new(RouteBuffers::<10, 8>::new());
+        let own = RouteMapConfig::paper_trial()
+            .with_anchor(14.14, AnchorCorrelation::Independent)
+            .unwrap();
+        for config in [RouteMapConfig::paper_trial(), own] {
+            assert_eq!(
+                RouteMap::try_new(config, envelope.clone(), &prior, buffers.storage()).map(|_| ()),
+                Err(RouteError::InvalidConfig(ConfigField::SigmaMax)),
+                "{limits:?}"
+            );
+        }
     }
 }
 

@@ -182,7 +182,7 @@ proptest! {
         steps in proptest::collection::vec((0.0f64..1.99, -1.0f64..1.0), 2..12),
         n_obs in 2usize..5,
     ) {
-        let config = RouteMapConfig::try_new(3.0, 2.0, n_obs, SigmaLimits::PAPER_TRIAL).unwrap();
+        let config = RouteMapConfig::try_new(3.0, 2.0, n_obs).unwrap();
         let prior = straight(80, 1.2, 0.0, 0.0);
         let mut host = Host::new(80, 160, 64);
         let mut map = RouteMap::try_new(config, envelope(), &prior, host.storage()).unwrap();
@@ -397,7 +397,7 @@ fn one_run_pulls_the_route_smoothly() {
 fn strong_straight_run_is_interpolated_onto_the_nodes() {
     // A run along a sloped straight line with a tiny sigma and no kernel: the nodes in its
     // span go onto the line (checked against the line itself, not the implementation).
-    let config = RouteMapConfig::try_new(1e-3, 2.0, 3, SigmaLimits::PAPER_TRIAL)
+    let config = RouteMapConfig::try_new(1e-3, 2.0, 3)
         .unwrap()
         .with_kernel(Kernel::Quadratic)
         .unwrap();
@@ -560,22 +560,17 @@ fn construction_errors() {
         0.1,
     )
     .unwrap();
+    // The envelope owns the limits: the map takes them from it.
+    let map = RouteMap::try_new(config, other, &ok, host.storage()).unwrap();
+    assert_eq!(map.sigma_m(5.0), 10.0);
     assert_eq!(
-        RouteMap::try_new(config, other, &ok, host.storage()).map(|_| ()),
-        Err(RouteError::LimitsMismatch)
+        map.envelope().limits(),
+        SigmaLimits::try_new(1.0, 10.0).unwrap()
     );
-    assert!(RouteMapConfig::try_new(3.0, 2.0, 1, SigmaLimits::PAPER_TRIAL).is_err());
-    assert!(RouteMapConfig::try_new(f64::NAN, 2.0, 3, SigmaLimits::PAPER_TRIAL).is_err());
-    assert!(RouteMapConfig::try_new(3.0, -2.0, 3, SigmaLimits::PAPER_TRIAL).is_err());
-    assert!(
-        RouteMapConfig::try_new(
-            3.0,
-            2.0,
-            3,
-            SigmaLimits::try_new(3.0, f64::INFINITY).unwrap()
-        )
-        .is_err()
-    );
+    drop(map);
+    assert!(RouteMapConfig::try_new(3.0, 2.0, 1).is_err());
+    assert!(RouteMapConfig::try_new(f64::NAN, 2.0, 3).is_err());
+    assert!(RouteMapConfig::try_new(3.0, -2.0, 3).is_err());
     assert!(config.with_max_iterations(0).is_err());
     assert!(config.with_along_sigma_m(0.0).is_err());
     assert!(

@@ -40,7 +40,7 @@ pub fn settings(scenario: &Scenario, camera: Camera) -> Result<TrackerSettings, 
     settings.guidance.zigzag.beta_min_rad = t.beta_min_deg.to_radians();
     settings.guidance.zigzag.beta_max_rad = t.beta_max_deg.to_radians();
     settings.guidance.ret.threshold_m = t.return_threshold_m;
-    settings.route.limits = SigmaLimits::try_new(t.sigma_min_m, t.sigma_max_m)
+    settings.limits = SigmaLimits::try_new(t.sigma_min_m, t.sigma_max_m)
         .map_err(|e| format!("tracker sigma limits: {e}"))?;
     settings.route.observation_sigma_m = t.observation_sigma_m;
     settings.route.d_obs_m = t.d_obs_m;

@@ -11,6 +11,7 @@
 
 use arbitrary::Arbitrary;
 use cable_frame::CablePoint;
+use cable_graph::route::ConfigField;
 use cable_graph::{
     AnchorCorrelation, FilterOutcome, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig,
 };
@@ -89,21 +90,20 @@ enum Op {
 #[derive(Arbitrary, Debug)]
 struct Input {
     config: ConfigChoice,
-    /// Build the envelope for other limits than the configuration's (refused).
-    mismatched_limits: bool,
+    /// Widen the envelope's `sigma_max` by 1 m (the map takes its limits from the envelope).
+    wider_limits: bool,
     prior: PriorChoice,
     ops: Vec<Op>,
 }
 
 fuzz_target!(|input: Input| {
-    let Some(config) = config(&input.config) else {
+    let Some((config, limits)) = config(&input.config) else {
         return;
     };
-    let limits = if input.mismatched_limits {
-        SigmaLimits::try_new(config.limits().min_m(), config.limits().max_m() + 1.0)
-            .unwrap_or(SigmaLimits::PAPER_TRIAL)
+    let limits = if input.wider_limits {
+        SigmaLimits::try_new(limits.min_m(), limits.max_m() + 1.0).unwrap_or(limits)
     } else {
-        config.limits()
+        limits
     };
     let Ok(envelope) = Envelope::<E>::try_new(CableParams::PAPER_TRIAL, limits, 0.5) else {
         return;
@@ -113,8 +113,11 @@ fuzz_target!(|input: Input| {
     let mut map = match RouteMap::try_new(config, envelope, &prior, buffers.storage()) {
         Ok(map) => map,
         Err(e) => {
-            if input.mismatched_limits && limits != config.limits() && prior_ok(&prior) {
-                assert_eq!(e, RouteError::LimitsMismatch);
+            if prior_ok(&prior) {
+                // The only refusal left: the envelope's sigma_max (the default anchor).
+                let sigma_max = limits.max_m();
+                assert!(!(sigma_max.is_finite() && sigma_max > 0.0), "{e:?}");
+                assert_eq!(e, RouteError::InvalidConfig(ConfigField::SigmaMax));
             }
             if prior.len() < 2 {
                 assert_eq!(e, RouteError::TooFewNodes);
@@ -177,7 +180,7 @@ fuzz_target!(|input: Input| {
             Op::Query(x) => {
                 let x = x.get();
                 let sigma = map.sigma_m(x);
-                let limits = map.config().limits();
+                let limits = map.envelope().limits();
                 assert!(
                     sigma >= limits.min_m() && sigma <= limits.max_m(),
                     "sigma({x}) = {sigma}"
@@ -203,7 +206,7 @@ fuzz_target!(|input: Input| {
     }
 });
 
-fn config(choice: &ConfigChoice) -> Option<RouteMapConfig> {
+fn config(choice: &ConfigChoice) -> Option<(RouteMapConfig, SigmaLimits)> {
     let ConfigChoice::Any {
         observation_sigma,
         d_obs,
@@ -216,13 +219,13 @@ fn config(choice: &ConfigChoice) -> Option<RouteMapConfig> {
         along_sigma,
     } = choice
     else {
-        return Some(RouteMapConfig::paper_trial());
+        return Some((RouteMapConfig::paper_trial(), SigmaLimits::PAPER_TRIAL));
     };
     let limits = SigmaLimits::try_new(sigma_min.get(), sigma_max.get()).ok()?;
     let (sigma, d) = (observation_sigma.get(), d_obs.get());
-    let result = RouteMapConfig::try_new(sigma, d, usize::from(*n_obs), limits);
+    let result = RouteMapConfig::try_new(sigma, d, usize::from(*n_obs));
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    let valid = positive(sigma) && positive(d) && *n_obs >= 2 && positive(limits.max_m());
+    let valid = positive(sigma) && positive(d) && *n_obs >= 2;
     assert_eq!(result.is_ok(), valid, "RouteMapConfig::try_new: {result:?}");
     let mut config = result.ok()?;
     let kernel = match kernel {
@@ -256,7 +259,7 @@ fn config(choice: &ConfigChoice) -> Option<RouteMapConfig> {
         assert_eq!(result.is_ok(), positive(a.get()));
         config = result.ok()?;
     }
-    Some(config)
+    Some((config, limits))
 }
 
 fn prior(choice: &PriorChoice) -> Vec<CablePoint> {

@@ -110,7 +110,7 @@ pub mod route {
 
     /// The invariants after a successful operation. `marginals`: what the last solve reported.
     pub fn check<const N: usize>(map: &RouteMap<'_, N>, marginals: Option<bool>) {
-        let limits = map.config().limits();
+        let limits = map.envelope().limits();
         let mut count = 0;
         for node in map.nodes() {
             count += 1;

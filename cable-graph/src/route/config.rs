@@ -1,7 +1,5 @@
 //! The route map's validated configuration.
 
-use catenary::SigmaLimits;
-
 use super::error::{ConfigField, RouteError};
 use crate::Kernel;
 
@@ -53,10 +51,8 @@ pub struct RouteMapSettings {
     pub kernel: Kernel,
     /// The solver's iteration limit (at least 1).
     pub max_iterations: u32,
-    /// The envelope limits `[sigma_min, sigma_max]` (`sigma_max` finite: it is the default
-    /// anchor).
-    pub limits: SigmaLimits,
-    /// The anchor standard deviation, m (finite, positive); `None` is `sigma_max`.
+    /// The anchor standard deviation, m (finite, positive); `None` is the envelope's
+    /// `sigma_max` (which must then be finite).
     pub anchor_sigma_m: Option<f64>,
     /// How the anchors share the anchor standard deviation.
     pub anchor_correlation: AnchorCorrelation,
@@ -65,10 +61,9 @@ pub struct RouteMapSettings {
 }
 
 impl RouteMapSettings {
-    /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`,
-    /// `sigma_min = 3 m`, `sigma_max = 14.14 m`, Cauchy scale 1 (whitened units), 50 solver
-    /// iterations, anchors of `sigma_max` shared over a catenary length, along-track shape
-    /// sigma 0.01 m.
+    /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`, Cauchy
+    /// scale 1 (whitened units), 50 solver iterations, anchors of the envelope's `sigma_max`
+    /// shared over a catenary length, along-track shape sigma 0.01 m.
     #[must_use]
     pub fn paper_trial() -> Self {
         Self {
@@ -77,7 +72,6 @@ impl RouteMapSettings {
             n_obs: 3,
             kernel: Kernel::Cauchy { c: 1.0 },
             max_iterations: 50,
-            limits: SigmaLimits::PAPER_TRIAL,
             anchor_sigma_m: None,
             anchor_correlation: AnchorCorrelation::CatenaryLength,
             along_sigma_m: 0.01,
@@ -108,9 +102,9 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
         if s.max_iterations == 0 {
             return Err(RouteError::InvalidConfig(ConfigField::MaxIterations));
         }
-        positive(s.limits.max_m(), ConfigField::SigmaMax)?;
-        let anchor_sigma_m = s.anchor_sigma_m.unwrap_or(s.limits.max_m());
-        positive(anchor_sigma_m, ConfigField::AnchorSigma)?;
+        if let Some(sigma) = s.anchor_sigma_m {
+            positive(sigma, ConfigField::AnchorSigma)?;
+        }
         positive(s.along_sigma_m, ConfigField::AlongSigma)?;
         Ok(Self {
             observation_sigma_m: s.observation_sigma_m,
@@ -118,8 +112,7 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
             n_obs: s.n_obs,
             kernel: s.kernel,
             max_iterations: s.max_iterations,
-            limits: s.limits,
-            anchor_sigma_m,
+            anchor_sigma_m: s.anchor_sigma_m,
             anchor_correlation: s.anchor_correlation,
             along_sigma_m: s.along_sigma_m,
         })
@@ -138,54 +131,48 @@ pub struct RouteMapConfig {
     n_obs: usize,
     kernel: Kernel,
     max_iterations: u32,
-    limits: SigmaLimits,
-    anchor_sigma_m: f64,
+    anchor_sigma_m: Option<f64>,
     anchor_correlation: AnchorCorrelation,
     along_sigma_m: f64,
 }
 
 impl RouteMapConfig {
     /// A configuration with the given observation standard deviation, consecutive-filter
-    /// distance `d_obs` and count `N_obs`, and envelope limits; the rest at their defaults:
-    /// Cauchy kernel with scale 1 (whitened units), 50 solver iterations, anchors of
-    /// `sigma_max` shared over a catenary length, along-track shape sigma 0.01 m.
+    /// distance `d_obs` and count `N_obs`; the rest at the defaults of
+    /// [`RouteMapSettings::paper_trial`].
     ///
     /// ```
     /// use cable_graph::RouteMapConfig;
-    /// use catenary::SigmaLimits;
-    /// let config = RouteMapConfig::try_new(3.0, 2.0, 3, SigmaLimits::PAPER_TRIAL)?;
+    /// let config = RouteMapConfig::try_new(3.0, 2.0, 3)?;
     /// assert_eq!(config, RouteMapConfig::paper_trial());
     /// # Ok::<(), cable_graph::RouteError>(())
     /// ```
     ///
     /// # Errors
     /// [`RouteError::InvalidConfig`] for a non-finite or non-positive sigma or `d_obs`,
-    /// `N_obs < 2` (an isolated detection must never be accepted), or an infinite
-    /// `sigma_max` (it is the anchor's default standard deviation).
+    /// `N_obs < 2` (an isolated detection must never be accepted).
     pub fn try_new(
         observation_sigma_m: f64,
         d_obs_m: f64,
         n_obs: usize,
-        limits: SigmaLimits,
     ) -> Result<Self, RouteError> {
         RouteMapSettings {
             observation_sigma_m,
             d_obs_m,
             n_obs,
-            limits,
             ..RouteMapSettings::paper_trial()
         }
         .build()
     }
 
-    /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`,
-    /// `sigma_min = 3 m`, `sigma_max = 14.14 m`, Cauchy scale 1, anchors of `sigma_max`.
+    /// The paper's field trial ([`RouteMapSettings::paper_trial`]): observation sigma 3 m,
+    /// `d_obs = 2 m`, `N_obs = 3`, Cauchy scale 1, anchors of the envelope's `sigma_max`.
     ///
     /// ```
     /// use cable_graph::RouteMapConfig;
     /// let config = RouteMapConfig::paper_trial();
     /// assert_eq!(config.n_obs(), 3);
-    /// assert_eq!(config.anchor_sigma_m(), 14.14);
+    /// assert_eq!(config.anchor_sigma_m(), None);
     /// ```
     #[must_use]
     pub fn paper_trial() -> Self {
@@ -195,8 +182,7 @@ impl RouteMapConfig {
             n_obs: 3,
             kernel: Kernel::Cauchy { c: 1.0 },
             max_iterations: 50,
-            limits: SigmaLimits::PAPER_TRIAL,
-            anchor_sigma_m: SigmaLimits::PAPER_TRIAL.max_m(),
+            anchor_sigma_m: None,
             anchor_correlation: AnchorCorrelation::CatenaryLength,
             along_sigma_m: 0.01,
         }
@@ -254,7 +240,7 @@ impl RouteMapConfig {
     ) -> Result<Self, RouteError> {
         positive(anchor_sigma_m, ConfigField::AnchorSigma)?;
         Ok(Self {
-            anchor_sigma_m,
+            anchor_sigma_m: Some(anchor_sigma_m),
             anchor_correlation: correlation,
             ..self
         })
@@ -302,15 +288,9 @@ impl RouteMapConfig {
         self.max_iterations
     }
 
-    /// The envelope limits `[sigma_min, sigma_max]`.
+    /// The anchor standard deviation, m; `None` is the envelope's `sigma_max`.
     #[must_use]
-    pub fn limits(&self) -> SigmaLimits {
-        self.limits
-    }
-
-    /// The anchor standard deviation (default `sigma_max`), m.
-    #[must_use]
-    pub fn anchor_sigma_m(&self) -> f64 {
+    pub fn anchor_sigma_m(&self) -> Option<f64> {
         self.anchor_sigma_m
     }
 

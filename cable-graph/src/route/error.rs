@@ -45,7 +45,8 @@ pub enum ConfigField {
     AnchorSigma,
     /// Along-track standard deviation of a shape factor.
     AlongSigma,
-    /// `sigma_max` (must be finite: it is the default anchor).
+    /// The envelope's `sigma_max`: it must be finite and positive (it is the anchor's
+    /// default standard deviation).
     SigmaMax,
 }
 
@@ -59,7 +60,7 @@ impl fmt::Display for ConfigField {
             Self::MaxIterations => "solver iteration limit",
             Self::AnchorSigma => "anchor sigma",
             Self::AlongSigma => "along-track shape sigma",
-            Self::SigmaMax => "sigma_max",
+            Self::SigmaMax => "the envelope's sigma_max",
         })
     }
 }
@@ -92,8 +93,6 @@ pub enum RouteError {
         /// Index of the first node whose spacing differs.
         index: usize,
     },
-    /// The envelope's `SigmaLimits` differ from the configuration's.
-    LimitsMismatch,
     /// Storage slices have inconsistent lengths, or are too small for the prior.
     StorageTooSmall {
         /// Which storage.
@@ -136,9 +135,6 @@ impl fmt::Display for RouteError {
             }
             Self::PriorNotEvenlySpaced { index } => {
                 write!(f, "prior node {index} breaks the even spacing along x_c")
-            }
-            Self::LimitsMismatch => {
-                f.write_str("the envelope's sigma limits differ from the configuration's")
             }
             Self::StorageTooSmall {
                 what,

@@ -83,9 +83,9 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// [`RouteError::TooFewNodes`], [`RouteError::NonFinitePrior`],
     /// [`RouteError::PriorNotIncreasing`], [`RouteError::PriorNotEvenlySpaced`],
     /// [`RouteError::StorageTooSmall`] when the storage holds fewer nodes than the prior,
-    /// [`RouteError::LimitsMismatch`] when the envelope was built for other limits than the
-    /// configuration's, [`RouteError::InvalidConfig`] for an iteration limit the solver
-    /// refuses.
+    /// [`RouteError::InvalidConfig`] with [`ConfigField::SigmaMax`](super::ConfigField) for
+    /// an envelope whose `sigma_max` is not finite and positive (it is the anchor's default
+    /// standard deviation), or for an iteration limit the solver refuses.
     pub fn try_new(
         config: RouteMapConfig,
         envelope: Envelope<E>,
@@ -101,8 +101,13 @@ impl<'a, const E: usize> RouteMap<'a, E> {
                 provided: storage.node_capacity(),
             });
         }
-        if envelope.limits() != config.limits() {
-            return Err(RouteError::LimitsMismatch);
+        // The envelope owns the limits; its sigma_max is the anchor's default sigma.
+        let sigma_max = envelope.limits().max_m();
+        let anchor_sigma = config.anchor_sigma_m().unwrap_or(sigma_max);
+        if !(sigma_max.is_finite() && sigma_max > 0.0) {
+            return Err(RouteError::InvalidConfig(
+                super::error::ConfigField::SigmaMax,
+            ));
         }
         let solver = Solver::try_new(SolverConfig {
             max_iterations: config.max_iterations(),
@@ -115,12 +120,11 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             AnchorCorrelation::Independent => 1.0,
             AnchorCorrelation::CatenaryLength => {
                 let length_m = envelope
-                    .distance_to_reach_m(config.limits().max_m())
+                    .distance_to_reach_m(sigma_max)
                     .unwrap_or_else(|| envelope.covered_m());
                 libm::round(length_m / grid.spacing_m).clamp(1.0, n as f64)
             }
         };
-        let anchor_sigma = config.anchor_sigma_m();
         let anchor_information = 1.0 / (group * anchor_sigma * anchor_sigma);
 
         for (slot, p) in storage.nodes.iter_mut().zip(prior) {
@@ -316,7 +320,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     pub fn sigma_m(&self, along_m: f64) -> f64 {
         match nearest::distance_m(self.nodes_slice(), &self.grid, along_m) {
             Some(d) => self.envelope.sigma_m(d),
-            None => self.config.limits().max_m(),
+            None => self.envelope.limits().max_m(),
         }
     }
 
@@ -332,7 +336,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
                 estimate: CablePoint::new(x.x, x.y),
                 sigma_m: match nearest::node_distance_m(slot) {
                     Some(d) => self.envelope.sigma_m(d),
-                    None => self.config.limits().max_m(),
+                    None => self.envelope.limits().max_m(),
                 },
                 marginal_std_m: libm::sqrt(c.m22),
             })

@@ -86,7 +86,7 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
         let route = settings.route.build()?;
         let zigzag = &guidance.zigzag;
         let zigzag =
-            ZigZagConfig::try_new(zigzag.beta_min_rad, zigzag.beta_max_rad, route.limits())
+            ZigZagConfig::try_new(zigzag.beta_min_rad, zigzag.beta_max_rad, settings.limits)
                 .map_err(|_| {
                     TrackerError::InvalidConfig(
                         if quarter_turn(zigzag.beta_min_rad) && !quarter_turn(zigzag.beta_max_rad) {
@@ -135,7 +135,7 @@ impl TrackerConfig {
         self.ilos
     }
 
-    /// The zig-zag configuration (its `sigma` limits are the route map's).
+    /// The zig-zag configuration.
     #[must_use]
     pub fn zigzag(&self) -> ZigZagConfig {
         self.zigzag
@@ -153,10 +153,10 @@ impl TrackerConfig {
         self.route
     }
 
-    /// The envelope limits (the route map's).
+    /// The catenary envelope's limits.
     #[must_use]
     pub fn limits(&self) -> SigmaLimits {
-        self.route.limits()
+        self.settings.limits
     }
 
     /// The cable parameters.

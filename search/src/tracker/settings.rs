@@ -7,7 +7,7 @@
 //! names the first bad one ([`TrackerError::InvalidConfig`] with a [`Field`]).
 
 use cable_graph::route::RouteMapSettings;
-use catenary::CableParams;
+use catenary::{CableParams, SigmaLimits};
 use detect_tiles::{Camera, DetectorConfig};
 
 use super::config::TrackerConfig;
@@ -35,8 +35,11 @@ pub struct TrackerSettings {
     /// This crate's changes to the paper's method (module docs of the tracker); `None` is
     /// the paper's method.
     pub improvements: Option<Improvements>,
-    /// The route map (its `sigma` limits are the catenary envelope's).
+    /// The route map.
     pub route: RouteMapSettings,
+    /// The catenary envelope's limits `[sigma_min, sigma_max]`: the route map's envelope,
+    /// the zig-zag's angle scale and the local search all read them from the envelope.
+    pub limits: SigmaLimits,
     /// The cable, for the catenary envelope.
     pub cable: CableParams,
     /// The catenary envelope table's step `h`, m (finite, positive).
@@ -127,8 +130,8 @@ impl TrackerSettings {
 
     /// The paper's field trial: `L_wp = 12 m`, zig-zag 30 to 50 degrees, return threshold
     /// 10 m (tangent baseline 2 m), LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`], the
-    /// route map's [`RouteMapSettings::paper_trial`], the trial cable, a 0.1 m envelope
-    /// step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
+    /// route map's [`RouteMapSettings::paper_trial`], the envelope limits
+    /// [`SigmaLimits::PAPER_TRIAL`] (3 to 14.14 m), the trial cable, a 0.1 m envelope step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
     /// 3 x 3 tiles; with this crate's [`Improvements::DEFAULT`] and ILOS gain
     /// [`Improvements::DEFAULT_ILOS_GAIN_MPS`], which [`Self::paper_method`] turns off.
     ///
@@ -162,6 +165,7 @@ impl TrackerSettings {
             },
             improvements: Some(Improvements::DEFAULT),
             route: RouteMapSettings::paper_trial(),
+            limits: SigmaLimits::PAPER_TRIAL,
             cable: CableParams::PAPER_TRIAL,
             envelope_step_m: 0.1,
             camera,
