@@ -567,7 +567,6 @@ fn construction_errors() {
         map.envelope().limits(),
         SigmaLimits::try_new(1.0, 10.0).unwrap()
     );
-    drop(map);
     assert!(RouteMapConfig::try_new(3.0, 2.0, 1).is_err());
     assert!(RouteMapConfig::try_new(f64::NAN, 2.0, 3).is_err());
     assert!(RouteMapConfig::try_new(3.0, -2.0, 3).is_err());

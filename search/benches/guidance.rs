@@ -40,6 +40,7 @@ fn guidance(c: &mut Criterion) {
             let mut zz = planner;
             zz.next_leg(
                 black_box(&corridor),
+                catenary::SigmaLimits::PAPER_TRIAL,
                 black_box(CablePoint::new(20.0, 0.5)),
                 SurveyDirection::Increasing,
             )

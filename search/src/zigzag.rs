@@ -17,8 +17,9 @@
 //! ```
 //!
 //! clamped to `[beta_min, beta_max]`, and `beta_min` when `sigma_max == sigma_min` (or
-//! when `sigma_max` is infinite). The default is the paper's 30 to 50 degrees over
-//! `[3, 14.14] m`. Steeper legs where the envelope is wide keep the along-track advance
+//! when `sigma_max` is infinite). `sigma_min` and `sigma_max` are the envelope's limits,
+//! handed to [`ZigZag::next_leg`] with the corridor (the envelope owns them). The default
+//! is the paper's 30 to 50 degrees over `[3, 14.14] m`. Steeper legs where the envelope is wide keep the along-track advance
 //! per leg bounded: in a straight envelope of constant width `2 sigma`, a leg from one edge
 //! to the other covers a lateral `2 sigma` and therefore advances
 //!
@@ -187,53 +188,52 @@ impl Leg {
     }
 }
 
-/// Validated zig-zag parameters: `beta_min`, `beta_max` and the `sigma` limits over which
-/// `beta` scales.
+/// Validated zig-zag angles `beta_min`, `beta_max`. The `sigma` limits over which `beta`
+/// scales are the envelope's, given when a leg is planned ([`ZigZag::next_leg`]): the
+/// envelope owns them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ZigZagConfig {
     beta_min_rad: f64,
     beta_max_rad: f64,
-    limits: SigmaLimits,
 }
 
 impl ZigZagConfig {
-    /// The paper's field-trial setting: 30 to 50 degrees over `sigma` in `[3, 14.14] m`.
+    /// The paper's field-trial setting: 30 to 50 degrees (over the trial envelope's `sigma`
+    /// in `[3, 14.14] m`).
     ///
     /// ```
+    /// use catenary::SigmaLimits;
     /// use search::ZigZagConfig;
     /// let c = ZigZagConfig::paper_trial();
-    /// assert!((c.beta_rad(3.0).to_degrees() - 30.0).abs() < 1e-12);
-    /// assert!((c.beta_rad(14.14).to_degrees() - 50.0).abs() < 1e-12);
+    /// let limits = SigmaLimits::PAPER_TRIAL;
+    /// assert!((c.beta_rad(3.0, limits).to_degrees() - 30.0).abs() < 1e-12);
+    /// assert!((c.beta_rad(14.14, limits).to_degrees() - 50.0).abs() < 1e-12);
     /// ```
     #[must_use]
     pub fn paper_trial() -> Self {
         Self {
             beta_min_rad: 30f64.to_radians(),
             beta_max_rad: 50f64.to_radians(),
-            limits: SigmaLimits::PAPER_TRIAL,
         }
     }
 
-    /// `beta` from `beta_min_rad` at `limits.min_m()` to `beta_max_rad` at `limits.max_m()`.
+    /// `beta` from `beta_min_rad` at the envelope's `sigma_min` to `beta_max_rad` at its
+    /// `sigma_max`.
     ///
     /// ```
     /// use catenary::SigmaLimits;
     /// use search::ZigZagConfig;
     /// let limits = SigmaLimits::try_new(2.0, 10.0).map_err(|_| search::Error::InvalidCorridor)?;
-    /// let c = ZigZagConfig::try_new(0.5, 1.0, limits)?;
-    /// assert!((c.beta_rad(6.0) - 0.75).abs() < 1e-15);
-    /// assert!(ZigZagConfig::try_new(1.0, 0.5, limits).is_err());
+    /// let c = ZigZagConfig::try_new(0.5, 1.0)?;
+    /// assert!((c.beta_rad(6.0, limits) - 0.75).abs() < 1e-15);
+    /// assert!(ZigZagConfig::try_new(1.0, 0.5).is_err());
     /// # Ok::<(), search::Error>(())
     /// ```
     ///
     /// # Errors
     /// [`Error::NonFinite`], [`Error::InvalidAngle`] unless both angles lie in
     /// `(0, pi/2)`, [`Error::AngleOrder`] when `beta_min_rad > beta_max_rad`.
-    pub fn try_new(
-        beta_min_rad: f64,
-        beta_max_rad: f64,
-        limits: SigmaLimits,
-    ) -> Result<Self, Error> {
+    pub fn try_new(beta_min_rad: f64, beta_max_rad: f64) -> Result<Self, Error> {
         if !(beta_min_rad.is_finite() && beta_max_rad.is_finite()) {
             return Err(Error::NonFinite);
         }
@@ -247,7 +247,6 @@ impl ZigZagConfig {
         Ok(Self {
             beta_min_rad,
             beta_max_rad,
-            limits,
         })
     }
 
@@ -263,18 +262,12 @@ impl ZigZagConfig {
         self.beta_max_rad
     }
 
-    /// The `sigma` limits.
+    /// `beta(sigma)` (module docs) over the envelope's `limits`, rad, always in
+    /// `[beta_min, beta_max]`. A NaN `sigma` gives `beta_min`.
     #[must_use]
-    pub fn limits(&self) -> SigmaLimits {
-        self.limits
-    }
-
-    /// `beta(sigma)` (module docs), rad, always in `[beta_min, beta_max]`. A NaN `sigma`
-    /// gives `beta_min`.
-    #[must_use]
-    pub fn beta_rad(&self, sigma_m: f64) -> f64 {
-        let lo = self.limits.min_m();
-        let span = self.limits.max_m() - lo;
+    pub fn beta_rad(&self, sigma_m: f64, limits: SigmaLimits) -> f64 {
+        let lo = limits.min_m();
+        let span = limits.max_m() - lo;
         let fraction = if span > 0.0 {
             (sigma_m - lo) / span
         } else {
@@ -341,10 +334,12 @@ impl ZigZag {
     /// ```
     /// use cable_frame::CablePoint;
     /// use detect_tiles::SurveyDirection;
+    /// use catenary::SigmaLimits;
     /// use search::{Corridor, UniformCorridor, ZigZag, ZigZagConfig};
     /// let corridor = UniformCorridor::try_new(0.0, 120.0, 0.0, 3.0)?;
     /// let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
-    /// let leg = zz.next_leg(&corridor, CablePoint::new(0.0, 0.0), SurveyDirection::Increasing)?;
+    /// let start = CablePoint::new(0.0, 0.0);
+    /// let leg = zz.next_leg(&corridor, SigmaLimits::PAPER_TRIAL, start, SurveyDirection::Increasing)?;
     /// // From the centre to the +3 m edge at 30 degrees: 3 / tan(30 deg) along x_c.
     /// assert!((leg.end.along_m - 3.0 / 30f64.to_radians().tan()).abs() < 1e-6);
     /// assert!((leg.end.normal_m - 3.0).abs() < 1e-6);
@@ -383,7 +378,8 @@ impl ZigZag {
         self.last = None;
     }
 
-    /// Plans the next leg from `vehicle` (module docs) and remembers it.
+    /// Plans the next leg from `vehicle` (module docs) and remembers it; `beta` scales over
+    /// `limits`, those of the envelope the corridor's half width comes from.
     ///
     /// # Errors
     /// [`Error::NonFinite`] for a NaN / infinite position, [`Error::OutsideCorridor`] when
@@ -393,11 +389,14 @@ impl ZigZag {
     pub fn next_leg(
         &mut self,
         corridor: &impl Corridor,
+        limits: SigmaLimits,
         vehicle: CablePoint,
         direction: SurveyDirection,
     ) -> Result<Leg, Error> {
         let config = self.config;
-        self.plan_next(corridor, vehicle, direction, |sigma| config.beta_rad(sigma))
+        self.plan_next(corridor, vehicle, direction, |sigma| {
+            config.beta_rad(sigma, limits)
+        })
     }
 
     /// Plans the next leg like [`Self::next_leg`], but at the fixed zig angle `beta_rad`

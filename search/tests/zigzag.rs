@@ -9,6 +9,8 @@ use search::{
     Corridor, Error, LegEnd, SampledCorridor, Side, UniformCorridor, ZigZag, ZigZagConfig,
 };
 
+const PAPER: SigmaLimits = SigmaLimits::PAPER_TRIAL;
+
 fn deg(d: f64) -> f64 {
     d.to_radians()
 }
@@ -16,61 +18,60 @@ fn deg(d: f64) -> f64 {
 #[test]
 fn beta_scales_linearly_between_the_limits() {
     let c = ZigZagConfig::paper_trial();
-    assert!((c.beta_rad(3.0) - deg(30.0)).abs() < 1e-15);
-    assert!((c.beta_rad(14.14) - deg(50.0)).abs() < 1e-15);
+    assert!((c.beta_rad(3.0, PAPER) - deg(30.0)).abs() < 1e-15);
+    assert!((c.beta_rad(14.14, PAPER) - deg(50.0)).abs() < 1e-15);
     // Half way in sigma is half way in beta.
-    assert!((c.beta_rad(0.5 * (3.0 + 14.14)) - deg(40.0)).abs() < 1e-12);
+    assert!((c.beta_rad(0.5 * (3.0 + 14.14), PAPER) - deg(40.0)).abs() < 1e-12);
     // Clamped outside the limits.
-    assert_eq!(c.beta_rad(0.0), c.beta_min_rad());
-    assert_eq!(c.beta_rad(100.0), c.beta_max_rad());
-    assert_eq!(c.beta_rad(f64::INFINITY), c.beta_max_rad());
-    assert_eq!(c.beta_rad(f64::NAN), c.beta_min_rad());
+    assert_eq!(c.beta_rad(0.0, PAPER), c.beta_min_rad());
+    assert_eq!(c.beta_rad(100.0, PAPER), c.beta_max_rad());
+    assert_eq!(c.beta_rad(f64::INFINITY, PAPER), c.beta_max_rad());
+    assert_eq!(c.beta_rad(f64::NAN, PAPER), c.beta_min_rad());
 }
 
 #[test]
 fn equal_sigma_limits_give_beta_min() {
     let limits = SigmaLimits::try_new(5.0, 5.0).unwrap();
-    let c = ZigZagConfig::try_new(deg(20.0), deg(60.0), limits).unwrap();
+    let c = ZigZagConfig::try_new(deg(20.0), deg(60.0)).unwrap();
     for s in [0.0, 5.0, 10.0] {
-        assert_eq!(c.beta_rad(s), deg(20.0));
+        assert_eq!(c.beta_rad(s, limits), deg(20.0));
     }
     let unbounded = SigmaLimits::try_new(5.0, f64::INFINITY).unwrap();
-    let c = ZigZagConfig::try_new(deg(20.0), deg(60.0), unbounded).unwrap();
-    assert_eq!(c.beta_rad(1e6), deg(20.0));
+    let c = ZigZagConfig::try_new(deg(20.0), deg(60.0)).unwrap();
+    assert_eq!(c.beta_rad(1e6, unbounded), deg(20.0));
 }
 
 #[test]
 fn invalid_angles_are_rejected() {
-    let l = SigmaLimits::PAPER_TRIAL;
     assert_eq!(
-        ZigZagConfig::try_new(deg(50.0), deg(30.0), l),
+        ZigZagConfig::try_new(deg(50.0), deg(30.0)),
         Err(Error::AngleOrder)
     );
     assert_eq!(
-        ZigZagConfig::try_new(0.0, deg(30.0), l),
+        ZigZagConfig::try_new(0.0, deg(30.0)),
         Err(Error::InvalidAngle)
     );
     assert_eq!(
-        ZigZagConfig::try_new(-0.1, deg(30.0), l),
+        ZigZagConfig::try_new(-0.1, deg(30.0)),
         Err(Error::InvalidAngle)
     );
     assert_eq!(
-        ZigZagConfig::try_new(deg(30.0), deg(90.0), l),
+        ZigZagConfig::try_new(deg(30.0), deg(90.0)),
         Err(Error::InvalidAngle)
     );
     assert_eq!(
-        ZigZagConfig::try_new(deg(30.0), 2.0, l),
+        ZigZagConfig::try_new(deg(30.0), 2.0),
         Err(Error::InvalidAngle)
     );
     assert_eq!(
-        ZigZagConfig::try_new(f64::NAN, deg(30.0), l),
+        ZigZagConfig::try_new(f64::NAN, deg(30.0)),
         Err(Error::NonFinite)
     );
     assert_eq!(
-        ZigZagConfig::try_new(deg(30.0), f64::INFINITY, l),
+        ZigZagConfig::try_new(deg(30.0), f64::INFINITY),
         Err(Error::NonFinite)
     );
-    assert!(ZigZagConfig::try_new(deg(40.0), deg(40.0), l).is_ok());
+    assert!(ZigZagConfig::try_new(deg(40.0), deg(40.0)).is_ok());
 }
 
 #[test]
@@ -84,7 +85,7 @@ fn straight_corridor_legs_match_the_closed_form() {
     let mut zz = ZigZag::new(config);
     let mut vehicle = CablePoint::new(10.0, 2.0);
     let first = zz
-        .next_leg(&corridor, vehicle, SurveyDirection::Increasing)
+        .next_leg(&corridor, PAPER, vehicle, SurveyDirection::Increasing)
         .unwrap();
     assert_eq!(first.side, Side::Positive);
     assert!((first.beta_rad - beta).abs() < 1e-15);
@@ -95,7 +96,7 @@ fn straight_corridor_legs_match_the_closed_form() {
     vehicle = first.end;
     for k in 0..6 {
         let leg = zz
-            .next_leg(&corridor, vehicle, SurveyDirection::Increasing)
+            .next_leg(&corridor, PAPER, vehicle, SurveyDirection::Increasing)
             .unwrap();
         let expected_side = if k % 2 == 0 {
             Side::Negative
@@ -121,7 +122,7 @@ fn decreasing_survey_runs_towards_lower_x() {
     let mut vehicle = CablePoint::new(50.0, 1.0);
     let mut legs = 0;
     loop {
-        match zz.next_leg(&corridor, vehicle, SurveyDirection::Decreasing) {
+        match zz.next_leg(&corridor, PAPER, vehicle, SurveyDirection::Decreasing) {
             Ok(leg) => {
                 assert!(leg.end.along_m < leg.start.along_m);
                 // Angle to the -x_c direction is beta.
@@ -154,6 +155,7 @@ fn a_start_outside_heads_back_in() {
     let leg = zz
         .next_leg(
             &corridor,
+            PAPER,
             CablePoint::new(10.0, 9.0),
             SurveyDirection::Increasing,
         )
@@ -169,6 +171,7 @@ fn a_start_outside_heads_back_in() {
     let first = zz
         .next_leg(
             &corridor,
+            PAPER,
             CablePoint::new(0.0, 0.0),
             SurveyDirection::Increasing,
         )
@@ -177,6 +180,7 @@ fn a_start_outside_heads_back_in() {
     assert_eq!(zz.next_side(), Some(Side::Negative));
     let leg = zz.next_leg(
         &corridor,
+        PAPER,
         CablePoint::new(100.0, -7.0),
         SurveyDirection::Increasing,
     );
@@ -194,6 +198,7 @@ fn a_start_that_cannot_reenter_is_clamped_inside() {
     let leg = zz
         .next_leg(
             &corridor,
+            PAPER,
             CablePoint::new(90.0, 45.0),
             SurveyDirection::Increasing,
         )
@@ -210,6 +215,7 @@ fn a_vehicle_on_the_target_edge_sweeps_the_other_way() {
     let first = zz
         .next_leg(
             &corridor,
+            PAPER,
             CablePoint::new(0.0, 0.0),
             SurveyDirection::Increasing,
         )
@@ -219,6 +225,7 @@ fn a_vehicle_on_the_target_edge_sweeps_the_other_way() {
     let leg = zz
         .next_leg(
             &corridor,
+            PAPER,
             CablePoint::new(20.0, -5.0),
             SurveyDirection::Increasing,
         )
@@ -234,6 +241,7 @@ fn zero_width_corridor_gives_short_inside_legs() {
     let leg = zz
         .next_leg(
             &corridor,
+            PAPER,
             CablePoint::new(1.0, 0.0),
             SurveyDirection::Increasing,
         )
@@ -266,6 +274,7 @@ fn errors_leave_the_planner_unchanged() {
     let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
     zz.next_leg(
         &corridor,
+        PAPER,
         CablePoint::new(0.0, 0.0),
         SurveyDirection::Increasing,
     )
@@ -273,28 +282,29 @@ fn errors_leave_the_planner_unchanged() {
     let before = zz;
     let inc = SurveyDirection::Increasing;
     assert_eq!(
-        zz.next_leg(&corridor, CablePoint::new(f64::NAN, 0.0), inc),
+        zz.next_leg(&corridor, PAPER, CablePoint::new(f64::NAN, 0.0), inc),
         Err(Error::NonFinite)
     );
     assert_eq!(
-        zz.next_leg(&corridor, CablePoint::new(0.0, f64::INFINITY), inc),
+        zz.next_leg(&corridor, PAPER, CablePoint::new(0.0, f64::INFINITY), inc),
         Err(Error::NonFinite)
     );
     assert_eq!(
-        zz.next_leg(&corridor, CablePoint::new(-1.0, 0.0), inc),
+        zz.next_leg(&corridor, PAPER, CablePoint::new(-1.0, 0.0), inc),
         Err(Error::OutsideCorridor)
     );
     assert_eq!(
-        zz.next_leg(&corridor, CablePoint::new(101.0, 0.0), inc),
+        zz.next_leg(&corridor, PAPER, CablePoint::new(101.0, 0.0), inc),
         Err(Error::OutsideCorridor)
     );
     assert_eq!(
-        zz.next_leg(&corridor, CablePoint::new(100.0, 0.0), inc),
+        zz.next_leg(&corridor, PAPER, CablePoint::new(100.0, 0.0), inc),
         Err(Error::CorridorEnd)
     );
     assert_eq!(
         zz.next_leg(
             &corridor,
+            PAPER,
             CablePoint::new(0.0, 0.0),
             SurveyDirection::Decreasing
         ),
@@ -328,7 +338,7 @@ fn errors_leave_the_planner_unchanged() {
         },
     ] {
         assert_eq!(
-            zz.next_leg(&broken, CablePoint::new(5.0, 0.0), inc),
+            zz.next_leg(&broken, PAPER, CablePoint::new(5.0, 0.0), inc),
             Err(Error::InvalidCorridor)
         );
     }
@@ -430,10 +440,10 @@ proptest! {
     ) {
         let b1 = (b0 + db).min(1.56);
         let limits = SigmaLimits::try_new(lo, lo + width).unwrap();
-        let c = ZigZagConfig::try_new(b0, b1, limits).unwrap();
+        let c = ZigZagConfig::try_new(b0, b1).unwrap();
         let (a, b) = if s1 <= s2 { (s1, s2) } else { (s2, s1) };
-        prop_assert!(c.beta_rad(a) <= c.beta_rad(b));
-        prop_assert!(c.beta_rad(a) >= b0 && c.beta_rad(b) <= b1);
+        prop_assert!(c.beta_rad(a, limits) <= c.beta_rad(b, limits));
+        prop_assert!(c.beta_rad(a, limits) >= b0 && c.beta_rad(b, limits) <= b1);
     }
 
     /// Constant sigma (any centre slope): every leg leaves at exactly beta(sigma) to x_c.
@@ -451,8 +461,8 @@ proptest! {
         let direction = if up { SurveyDirection::Increasing } else { SurveyDirection::Decreasing };
         let centre = corridor.centre_m(x0).unwrap();
         let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
-        let leg = zz.next_leg(&corridor, CablePoint::new(x0, centre + frac * sigma), direction).unwrap();
-        let beta = ZigZagConfig::paper_trial().beta_rad(sigma);
+        let leg = zz.next_leg(&corridor, PAPER, CablePoint::new(x0, centre + frac * sigma), direction).unwrap();
+        let beta = ZigZagConfig::paper_trial().beta_rad(sigma, PAPER);
         let angle = (leg.end.normal_m - leg.start.normal_m)
             .abs()
             .atan2((leg.end.along_m - leg.start.along_m).abs());
@@ -480,7 +490,7 @@ proptest! {
         let mut previous_side: Option<Side> = None;
         let mut reached_end = false;
         for _ in 0..500 {
-            let leg = match zz.next_leg(&corridor, vehicle, direction) {
+            let leg = match zz.next_leg(&corridor, PAPER, vehicle, direction) {
                 Ok(leg) => leg,
                 Err(e) => {
                     prop_assert_eq!(e, Error::CorridorEnd);
@@ -516,7 +526,7 @@ fn legs_are_translation_invariant_at_100_km() {
         let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
         let mut v = CablePoint::new(x0 + 3.0, 0.0);
         let mut ends = Vec::new();
-        while let Ok(leg) = zz.next_leg(&corridor, v, SurveyDirection::Increasing) {
+        while let Ok(leg) = zz.next_leg(&corridor, PAPER, v, SurveyDirection::Increasing) {
             ends.push(CablePoint::new(leg.end.along_m - x0, leg.end.normal_m));
             v = leg.end;
         }
@@ -553,9 +563,9 @@ fn fixed_angle_legs_match_the_closed_form_and_share_the_sides() {
         .unwrap();
     assert_eq!(across.side, Side::Negative);
     assert!((across.end.along_m - first.end.along_m - 2.0 * sigma / steep.tan()).abs() < 1e-6);
-    let normal = zz.next_leg(&corridor, across.end, inc).unwrap();
+    let normal = zz.next_leg(&corridor, PAPER, across.end, inc).unwrap();
     assert_eq!(normal.side, Side::Positive);
-    let beta = ZigZagConfig::paper_trial().beta_rad(sigma);
+    let beta = ZigZagConfig::paper_trial().beta_rad(sigma, PAPER);
     assert!((normal.heading_rad() - beta).abs() < 1e-12);
 }
 
@@ -564,7 +574,7 @@ fn fixed_angles_outside_the_open_quarter_turn_are_refused_and_change_nothing() {
     let corridor = UniformCorridor::try_new(0.0, 100.0, 0.0, 5.0).unwrap();
     let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
     let inc = SurveyDirection::Increasing;
-    zz.next_leg(&corridor, CablePoint::new(0.0, 0.0), inc)
+    zz.next_leg(&corridor, PAPER, CablePoint::new(0.0, 0.0), inc)
         .unwrap();
     let before = zz;
     for bad in [

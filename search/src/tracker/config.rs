@@ -86,16 +86,15 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
         let route = settings.route.build()?;
         let zigzag = &guidance.zigzag;
         let zigzag =
-            ZigZagConfig::try_new(zigzag.beta_min_rad, zigzag.beta_max_rad, settings.limits)
-                .map_err(|_| {
-                    TrackerError::InvalidConfig(
-                        if quarter_turn(zigzag.beta_min_rad) && !quarter_turn(zigzag.beta_max_rad) {
-                            Field::BetaMax
-                        } else {
-                            Field::BetaMin
-                        },
-                    )
-                })?;
+            ZigZagConfig::try_new(zigzag.beta_min_rad, zigzag.beta_max_rad).map_err(|_| {
+                TrackerError::InvalidConfig(
+                    if quarter_turn(zigzag.beta_min_rad) && !quarter_turn(zigzag.beta_max_rad) {
+                        Field::BetaMax
+                    } else {
+                        Field::BetaMin
+                    },
+                )
+            })?;
         check(positive(settings.envelope_step_m), Field::EnvelopeStep)?;
         Ok(Self {
             settings,

@@ -92,7 +92,9 @@ impl State {
             .and_then(|a| LocalCorridor::new(corridor, context.envelope, a, trust))
             .filter(|l| l.applies_at(from.along_m));
         if let Some(l) = &local
-            && let Ok(leg) = self.zigzag.next_leg(l, from, direction)
+            && let Ok(leg) = self
+                .zigzag
+                .next_leg(l, context.envelope.limits(), from, direction)
             && let Ok(segment) = PathSegment::try_new(position, leg.end)
         {
             return (Some(segment), false);
@@ -111,7 +113,9 @@ impl State {
         {
             return (Some(segment), true);
         }
-        if let Ok(leg) = self.zigzag.next_leg(corridor, from, direction)
+        if let Ok(leg) = self
+            .zigzag
+            .next_leg(corridor, context.envelope.limits(), from, direction)
             && let Ok(segment) = PathSegment::try_new(position, leg.end)
         {
             return (Some(segment), false);
