@@ -96,9 +96,10 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// ```
     ///
     /// # Errors
-    /// [`TrackerError::Guidance`] for LOS settings the guidance refuses,
     /// [`TrackerError::Catenary`] for the envelope, [`TrackerError::Route`] for the route
-    /// map (prior, storage), [`TrackerError::IntervalOutsideRoute`].
+    /// map (prior, storage, an envelope `sigma_max` that cannot be the default anchor),
+    /// [`TrackerError::IntervalOutsideRoute`]. The settings were checked when the
+    /// configuration was built ([`TrackerSettings::build`](super::TrackerSettings::build)).
     pub fn try_new(
         config: TrackerConfig,
         frame: CableFrame,

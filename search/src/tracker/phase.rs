@@ -143,3 +143,118 @@ pub(super) fn decide(phase: &Phase, facts: &Facts) -> Next {
         (Phase::Search { .. }, _) => Next::Stay,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn segment() -> PathSegment {
+        PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(12.0, 0.0)).unwrap()
+    }
+
+    fn back() -> ReturnCommand {
+        ReturnCommand {
+            heading_rad: -1.5,
+            offset_m: 30.0,
+            excess_m: 16.0,
+            route_angle_rad: 0.0,
+            target: CablePoint::new(5.0, 0.0),
+        }
+    }
+
+    fn phases() -> [Phase; 4] {
+        [
+            Phase::SEARCH,
+            Phase::Follow {
+                segment: segment(),
+                misses: 3,
+            },
+            Phase::Return { command: back() },
+            Phase::Done,
+        ]
+    }
+
+    #[test]
+    fn done_holds_whatever_happens() {
+        let everything = Facts {
+            detection: Some(segment()),
+            confirmed: Some(CablePoint::new(0.0, 0.0)),
+            passed_end: true,
+            back: Some(back()),
+            follow_holds: true,
+        };
+        assert_eq!(decide(&Phase::Done, &everything), Next::Stay);
+        assert_eq!(decide(&Phase::Done, &Facts::default()), Next::Stay);
+    }
+
+    #[test]
+    fn the_end_of_the_interval_comes_before_a_return_and_a_detection() {
+        let facts = Facts {
+            detection: Some(segment()),
+            passed_end: true,
+            back: Some(back()),
+            follow_holds: true,
+            ..Facts::default()
+        };
+        for phase in &phases()[..3] {
+            assert_eq!(decide(phase, &facts), Next::Done, "{phase:?}");
+        }
+    }
+
+    #[test]
+    fn a_detection_beyond_the_envelope_returns_instead_of_following() {
+        let facts = Facts {
+            detection: Some(segment()),
+            back: Some(back()),
+            follow_holds: true,
+            ..Facts::default()
+        };
+        for phase in &phases()[..3] {
+            assert_eq!(decide(phase, &facts), Next::Return(back()), "{phase:?}");
+        }
+    }
+
+    #[test]
+    fn a_detection_follows_if_its_segment_holds_and_restarts_the_search_if_not() {
+        for phase in &phases()[..3] {
+            let holds = Facts {
+                detection: Some(segment()),
+                follow_holds: true,
+                ..Facts::default()
+            };
+            assert_eq!(decide(phase, &holds), Next::Follow(segment()), "{phase:?}");
+            let lost = Facts {
+                follow_holds: false,
+                ..holds
+            };
+            assert_eq!(decide(phase, &lost), Next::Search, "{phase:?}");
+        }
+    }
+
+    #[test]
+    fn without_a_detection_each_phase_keeps_to_its_own_rule() {
+        let [search, follow, ret, _] = phases();
+        let holds = Facts {
+            follow_holds: true,
+            ..Facts::default()
+        };
+        let none = Facts::default();
+        assert_eq!(decide(&ret, &none), Next::Search);
+        assert_eq!(decide(&follow, &holds), Next::Stay);
+        assert_eq!(decide(&follow, &none), Next::Search);
+        assert_eq!(decide(&search, &none), Next::Stay);
+        assert_eq!(decide(&search, &holds), Next::Stay);
+    }
+
+    #[test]
+    fn the_mode_and_the_segment_follow_the_phase() {
+        let [search, follow, ret, done] = phases();
+        assert_eq!(search.mode(), Mode::Search);
+        assert_eq!(follow.mode(), Mode::Follow);
+        assert_eq!(ret.mode(), Mode::Return);
+        assert_eq!(done.mode(), Mode::Done);
+        assert_eq!(search.segment(), None);
+        assert_eq!(follow.segment(), Some(segment()));
+        assert_eq!((ret.segment(), done.segment()), (None, None));
+    }
+}
