@@ -258,7 +258,8 @@ pub struct DetectorModelConfig {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrackerParams {
-    /// Look-ahead `L_wp`, metres.
+    /// The waypoint distance `L_wp`, metres (the tracker settings'
+    /// `guidance.waypoint_distance_m`).
     pub look_ahead_m: f64,
     /// Smallest zig-zag angle, degrees.
     pub beta_min_deg: f64,

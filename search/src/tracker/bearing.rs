@@ -8,7 +8,7 @@
 //! the cable crosses each marked tile anywhere inside it, so each centre is off the cable
 //! by up to half a tile diagonal, and over the short baseline of two neighbouring tiles
 //! that makes the bearing nearly uninformative (up to 54 degrees off with 3 x 3 tiles of
-//! 0.77 x 0.57 m). Driving the full look-ahead `L_wp` along such a bearing takes the vehicle
+//! 0.77 x 0.57 m). Driving the full waypoint distance `L_wp` along such a bearing takes the vehicle
 //! off the cable within a few metres.
 //!
 //! Both are treated as Gaussian measurements of the cable's deviation `delta` from the
@@ -118,7 +118,7 @@ pub(crate) fn fused_bearing_rad(
     }
 }
 
-/// The look-ahead waypoint `L_wp` along `bearing_rad` from `start` (`None` on overflow).
+/// The waypoint `L_wp` along `bearing_rad` from `start` (`None` on overflow).
 pub(crate) fn waypoint(
     start: CablePoint,
     bearing_rad: f64,

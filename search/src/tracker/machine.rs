@@ -304,7 +304,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         Ok(vehicle.position)
     }
 
-    /// The frame result as a cable-frame observation and its look-ahead waypoint, if it is
+    /// The frame result as a cable-frame observation and its waypoint, if it is
     /// a line. Changes nothing.
     fn observe(
         &self,

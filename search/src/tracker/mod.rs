@@ -6,7 +6,7 @@
 //! 1. A frame result carries the tiles and the pose **at which the image was taken**; the
 //!    observation is projected with that pose, not the current one (detect-tiles:
 //!    [`BodyObservation::to_cable`](detect_tiles::BodyObservation::to_cable)).
-//! 2. A line detection switches to [`Mode::Follow`] and sets the look-ahead segment from
+//! 2. A line detection switches to [`Mode::Follow`] and sets the follow segment from
 //!    the observation to the waypoint `L_wp` ahead, `x_wp = x_obs + L_wp cos(beta)`,
 //!    `y_wp = y_obs + L_wp sin(beta)`; LOS ([`Ilos`](crate::Ilos), plain LOS with
 //!    `kappa = 0`) steers along it.
@@ -35,7 +35,7 @@
 //!
 //! # The rules, in priority order
 //!
-//! Each step first gathers its facts (a line detection and its look-ahead segment, the end
+//! Each step first gathers its facts (a line detection and its follow segment, the end
 //! of the interval, the return-to-route hysteresis, whether the follow still holds), then
 //! one `match` decides the next phase; the first rule that applies wins. "Item" is the
 //! frame walk above, "change" the list below.

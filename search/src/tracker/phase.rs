@@ -17,9 +17,9 @@ pub(super) enum Phase {
         /// Whether `segment` is an acquisition leg (change 6; it counts once completed).
         acquisition_leg: bool,
     },
-    /// Follow the look-ahead segment from the last observation.
+    /// Follow the follow segment from the last observation.
     Follow {
-        /// The look-ahead segment, from the observation to the waypoint `L_wp` ahead.
+        /// The follow segment, from the observation to the waypoint `L_wp` ahead.
         segment: PathSegment,
         /// Classified frames without a line since the last line (change 4).
         misses: u32,
@@ -50,7 +50,7 @@ impl Phase {
         }
     }
 
-    /// The segment being flown: the look-ahead (Follow), the leg (Search).
+    /// The segment being flown: the follow segment (Follow), the leg (Search).
     pub(super) fn segment(&self) -> Option<PathSegment> {
         match self {
             Self::Search { segment, .. } => *segment,
@@ -63,7 +63,7 @@ impl Phase {
 /// What a step found out before deciding (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(super) struct Facts {
-    /// A line detection's look-ahead segment, from the observation to its waypoint.
+    /// A line detection's follow segment, from the observation to its waypoint.
     pub detection: Option<PathSegment>,
     /// The detection's observation when it continues a run (the local search's anchor).
     pub confirmed: Option<CablePoint>,
@@ -84,7 +84,7 @@ pub(super) enum Next {
     Done,
     /// Return to the route with this command.
     Return(ReturnCommand),
-    /// Follow this new look-ahead segment.
+    /// Follow this new follow segment.
     Follow(PathSegment),
     /// (Re)start the search from scratch.
     Search,
@@ -110,7 +110,7 @@ pub(super) fn decide(phase: &Phase, facts: &Facts) -> Next {
                 back: Some(back), ..
             },
         ) => Next::Return(*back),
-        // 4. A line detection switches to Follow along its look-ahead segment (paper; item 2).
+        // 4. A line detection switches to Follow along its follow segment (paper; item 2).
         (
             _,
             Facts {
@@ -119,7 +119,7 @@ pub(super) fn decide(phase: &Phase, facts: &Facts) -> Next {
                 ..
             },
         ) => Next::Follow(*segment),
-        // 5. A detection whose look-ahead is already used up (the vehicle is past its
+        // 5. A detection whose follow segment is already used up (the vehicle is past its
         //    waypoint): tracking is lost at once, as in rule 8.
         (
             _,
@@ -129,7 +129,7 @@ pub(super) fn decide(phase: &Phase, facts: &Facts) -> Next {
         ) => Next::Search,
         // 6. Back inside the envelope: search again, first leg across the route (item 5).
         (Phase::Return { .. }, _) => Next::Search,
-        // 7. The look-ahead segment still ahead, the miss budget not spent: keep following.
+        // 7. The follow segment still ahead, the miss budget not spent: keep following.
         (
             Phase::Follow { .. },
             Facts {

@@ -175,7 +175,7 @@ impl TrackerSettings {
 
     /// The paper's method exactly: [`Self::paper_trial`] without this crate's improvements
     /// (the observed bearing alone, the search always about the route map's corridor, the
-    /// paper's zig-zag from the start, follows given up only at the look-ahead's end, and
+    /// paper's zig-zag from the start, follows given up only at the follow segment's end, and
     /// plain LOS).
     ///
     /// ```

@@ -11,7 +11,7 @@ use detect_tiles::{CableObservation, TileGrid};
 pub enum Mode {
     /// Zig-zag inside the envelope about the estimated route.
     Search,
-    /// Follow the look-ahead segment from the last observation.
+    /// Follow the follow segment from the last observation.
     Follow,
     /// Head back normal to the route: the vehicle is beyond the envelope by more than the
     /// return threshold.
@@ -76,7 +76,7 @@ pub struct Command {
     /// Start of the active segment, cable frame (the vehicle itself while returning or
     /// holding).
     pub segment_start: CablePoint,
-    /// The active waypoint, cable frame: the look-ahead waypoint (Follow), the zig-zag leg's
+    /// The active waypoint, cable frame: the waypoint (Follow), the zig-zag leg's
     /// end (Search), the foot of the normal on the route (Return), the vehicle (Done).
     pub target: CablePoint,
     /// Cross-track error, m: from the active segment, positive to starboard of it (Follow,
