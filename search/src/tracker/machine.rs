@@ -155,34 +155,12 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         let position = self.validate(input)?;
         let seen = self.observe(input)?;
         // Validated: nothing below fails.
-        let dt_s = if self.last_time_s.is_finite() {
-            input.time_s - self.last_time_s
-        } else {
-            0.0
-        };
-        self.last_time_s = input.time_s;
-        let mut facts = Facts::default();
-        let mut recorded = None;
-        // Done holds: the map is final until a follow-up starts (rule 1), so a detection is
-        // not recorded either.
-        if self.state.phase != Phase::Done {
-            self.state
-                .count_frame(seen.is_some(), input.frame.is_some());
-            if let Some((observation, waypoint)) = seen {
-                recorded = Some(self.record(&observation, input.time_s, &mut facts));
-                facts.detection = PathSegment::try_new(observation.position(), waypoint).ok();
-            }
-            facts.passed_end = self.passed_end(position);
-        }
+        let dt_s = self.advance_time(input.time_s);
+        let (mut facts, recorded) = self.record(seen, input, position);
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
-        if self.state.phase != Phase::Done && !facts.passed_end {
-            // Outside the corridor's along range there is no route to return to: no return.
-            facts.back = self.state.ret.update(&corridor, position).ok().flatten();
-            facts.follow_holds =
-                self.state
-                    .follow_holds(facts.detection, position, dt_s, &self.config);
-        }
+        self.state
+            .sense(&corridor, &self.config, &mut facts, position, dt_s);
         let next = decide(&self.state.phase, &facts);
         let action = self.state.transition(next, &facts);
         let context = Context {
@@ -194,30 +172,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             direction: self.direction,
         };
         let command = self.state.command(&context, &input.pose, position, dt_s);
-        let (filter, mut route_error) = match recorded {
-            Some(Ok(outcome)) => (Some(outcome), None),
-            Some(Err(e)) => (None, Some(e)),
-            None => (None, None),
-        };
-        let mut route_updated = filter.is_some_and(|o| o.is_accepted());
-        match action {
-            RouteAction::Keep => {}
-            RouteAction::EndRun => self.route.end_run(),
-            RouteAction::FinalSolve => {
-                match self.route.solve() {
-                    Ok(_) => route_updated = true,
-                    Err(e) => route_error = Some(e),
-                }
-                self.route.end_run();
-            }
-        }
-        Ok(StepReport {
-            command,
-            observation: seen.map(|(o, _)| o),
-            route_updated,
-            filter,
-            route_error,
-        })
+        Ok(self.report(command, seen, recorded, action))
     }
 
     /// Starts a follow-up survey in the opposite direction from the updated route and
@@ -342,22 +297,83 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         Ok(Some((observation, waypoint)))
     }
 
-    /// Hands the observation to the route map's consecutive filter (an accepted run
-    /// re-solves the map), and notes whether it continues a run.
+    /// The time step since the previous step, s (0 at the first), and the time kept.
+    fn advance_time(&mut self, time_s: f64) -> f64 {
+        let dt_s = if self.last_time_s.is_finite() {
+            time_s - self.last_time_s
+        } else {
+            0.0
+        };
+        self.last_time_s = time_s;
+        dt_s
+    }
+
+    /// The step's facts that come before the corridor: the frame counted for the miss
+    /// budget, the observation handed to the route map's consecutive filter (an accepted
+    /// run re-solves the map) with its follow segment, and the end of the interval. Done
+    /// holds (rule 1): the map is final until a follow-up starts, so nothing is recorded.
     fn record(
         &mut self,
-        observation: &CableObservation,
-        time_s: f64,
-        facts: &mut Facts,
-    ) -> Result<FilterOutcome, RouteError> {
-        let outcome = self.route.add_observation(observation.position(), time_s);
+        seen: Option<(CableObservation, CablePoint)>,
+        input: &StepInput<N>,
+        position: CablePoint,
+    ) -> (Facts, Option<Result<FilterOutcome, RouteError>>) {
+        let mut facts = Facts::default();
+        if self.state.phase == Phase::Done {
+            return (facts, None);
+        }
+        self.state
+            .count_frame(seen.is_some(), input.frame.is_some());
+        facts.passed_end = self.passed_end(position);
+        let Some((observation, waypoint)) = seen else {
+            return (facts, None);
+        };
+        let outcome = self
+            .route
+            .add_observation(observation.position(), input.time_s);
+        facts.detection = PathSegment::try_new(observation.position(), waypoint).ok();
         // Only an observation that continues a run (a second one within d_obs) anchors the
         // local search: isolated false positives, frequent at a fast classifier rate, would
         // otherwise pin the search to where no cable is.
         if self.route.current_run().0 >= 2 {
             facts.confirmed = Some(observation.position());
         }
-        outcome
+        (facts, Some(outcome))
+    }
+
+    /// What the route map does once the command is made (end the run, or the final solve),
+    /// and the step's report.
+    fn report(
+        &mut self,
+        command: Command,
+        seen: Option<(CableObservation, CablePoint)>,
+        recorded: Option<Result<FilterOutcome, RouteError>>,
+        action: RouteAction,
+    ) -> StepReport {
+        let (filter, mut route_error) = match recorded {
+            Some(Ok(outcome)) => (Some(outcome), None),
+            Some(Err(e)) => (None, Some(e)),
+            None => (None, None),
+        };
+        let mut route_updated = filter.is_some_and(|o| o.is_accepted());
+        match action {
+            RouteAction::Keep => {}
+            RouteAction::EndRun => self.route.end_run(),
+            RouteAction::FinalSolve => {
+                match self.route.solve() {
+                    Ok(_) => route_updated = true,
+                    Err(e) => route_error = Some(e),
+                }
+                self.route.end_run();
+            }
+        }
+        StepReport {
+            command,
+            observation: seen.map(|(o, _)| o),
+            route_updated,
+            filter,
+            route_error,
+        }
     }
 
     fn passed_end(&self, position: CablePoint) -> bool {
@@ -378,6 +394,24 @@ impl State {
                 *misses = misses.saturating_add(1);
             }
         }
+    }
+
+    /// The step's facts that need the corridor: the return-to-route hysteresis and whether
+    /// the follow holds (not in Done, nor past the end: rules 1 and 2 come first).
+    fn sense<const E: usize>(
+        &mut self,
+        corridor: &RouteCorridor<'_, '_, E>,
+        config: &TrackerConfig,
+        facts: &mut Facts,
+        position: CablePoint,
+        dt_s: f64,
+    ) {
+        if self.phase == Phase::Done || facts.passed_end {
+            return;
+        }
+        // Outside the corridor's along range there is no route to return to: no return.
+        facts.back = self.ret.update(corridor, position).ok().flatten();
+        facts.follow_holds = self.follow_holds(facts.detection, position, dt_s, config);
     }
 
     /// Whether the follow (a new detection's segment, else the current follow's) holds:
