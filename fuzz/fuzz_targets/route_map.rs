@@ -113,11 +113,15 @@ fuzz_target!(|input: Input| {
     let mut map = match RouteMap::try_new(config, envelope, &prior, buffers.storage()) {
         Ok(map) => map,
         Err(e) => {
-            if prior_ok(&prior) {
-                // The only refusal left: the envelope's sigma_max (the default anchor).
-                let sigma_max = limits.max_m();
-                assert!(!(sigma_max.is_finite() && sigma_max > 0.0), "{e:?}");
+            // The envelope's sigma_max is the default anchor: one that is not finite and
+            // positive is refused, naming it, and nothing else is refused for it.
+            let sigma_max = limits.max_m();
+            let anchor_ok = sigma_max.is_finite() && sigma_max > 0.0;
+            if prior_ok(&prior) && !anchor_ok {
                 assert_eq!(e, RouteError::InvalidConfig(ConfigField::SigmaMax));
+            }
+            if e == RouteError::InvalidConfig(ConfigField::SigmaMax) {
+                assert!(!anchor_ok, "{limits:?}");
             }
             if prior.len() < 2 {
                 assert_eq!(e, RouteError::TooFewNodes);
