@@ -1,7 +1,5 @@
 //! The route map's validated configuration.
 
-use catenary::SigmaLimits;
-
 use super::error::{ConfigField, RouteError};
 use crate::Kernel;
 
@@ -27,10 +25,105 @@ pub enum AnchorCorrelation {
     CatenaryLength,
 }
 
+/// The route map's settings as plain fields, built into a [`RouteMapConfig`] in one step
+/// ([`RouteMapSettings::build`], or `RouteMapConfig::try_from`), which checks every field
+/// and names the first bad one ([`RouteError::InvalidConfig`] with a [`ConfigField`]).
+///
+/// ```
+/// use cable_graph::route::{ConfigField, RouteError, RouteMapConfig, RouteMapSettings};
+/// let mut settings = RouteMapSettings::paper_trial();
+/// assert_eq!(settings.build()?, RouteMapConfig::paper_trial());
+/// settings.n_obs = 1;
+/// assert_eq!(settings.build(), Err(RouteError::InvalidConfig(ConfigField::NObs)));
+/// # Ok::<(), RouteError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RouteMapSettings {
+    /// Observation position standard deviation (both axes), m (finite, positive).
+    pub observation_sigma_m: f64,
+    /// `d_obs`: the largest distance between consecutive observations of one run, m
+    /// (finite, positive).
+    pub d_obs_m: f64,
+    /// `N_obs`: the number of consecutive observations that makes a run accepted (at least
+    /// 2: an isolated detection must never be accepted).
+    pub n_obs: usize,
+    /// The robust kernel on observation factors (a finite, positive scale).
+    pub kernel: Kernel,
+    /// The solver's iteration limit (at least 1).
+    pub max_iterations: u32,
+    /// The anchor standard deviation, m (finite, positive); `None` is the envelope's
+    /// `sigma_max` (which must then be finite).
+    pub anchor_sigma_m: Option<f64>,
+    /// How the anchors share the anchor standard deviation.
+    pub anchor_correlation: AnchorCorrelation,
+    /// Along-track standard deviation of a shape factor, m (finite, positive).
+    pub along_sigma_m: f64,
+}
+
+impl RouteMapSettings {
+    /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`, Cauchy
+    /// scale 1 (whitened units), 50 solver iterations, anchors of the envelope's `sigma_max`
+    /// shared over a catenary length, along-track shape sigma 0.01 m.
+    #[must_use]
+    pub fn paper_trial() -> Self {
+        Self {
+            observation_sigma_m: 3.0,
+            d_obs_m: 2.0,
+            n_obs: 3,
+            kernel: Kernel::Cauchy { c: 1.0 },
+            max_iterations: 50,
+            anchor_sigma_m: None,
+            anchor_correlation: AnchorCorrelation::CatenaryLength,
+            along_sigma_m: 0.01,
+        }
+    }
+
+    /// Checks every field once and builds the validated configuration.
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidConfig`] naming the first field out of its range.
+    pub fn build(&self) -> Result<RouteMapConfig, RouteError> {
+        RouteMapConfig::try_from(*self)
+    }
+}
+
+impl TryFrom<RouteMapSettings> for RouteMapConfig {
+    type Error = RouteError;
+
+    fn try_from(s: RouteMapSettings) -> Result<Self, RouteError> {
+        positive(s.observation_sigma_m, ConfigField::ObservationSigma)?;
+        positive(s.d_obs_m, ConfigField::DObs)?;
+        if s.n_obs < 2 {
+            return Err(RouteError::InvalidConfig(ConfigField::NObs));
+        }
+        if !s.kernel.is_valid() {
+            return Err(RouteError::InvalidConfig(ConfigField::KernelScale));
+        }
+        if s.max_iterations == 0 {
+            return Err(RouteError::InvalidConfig(ConfigField::MaxIterations));
+        }
+        if let Some(sigma) = s.anchor_sigma_m {
+            positive(sigma, ConfigField::AnchorSigma)?;
+        }
+        positive(s.along_sigma_m, ConfigField::AlongSigma)?;
+        Ok(Self {
+            observation_sigma_m: s.observation_sigma_m,
+            d_obs_m: s.d_obs_m,
+            n_obs: s.n_obs,
+            kernel: s.kernel,
+            max_iterations: s.max_iterations,
+            anchor_sigma_m: s.anchor_sigma_m,
+            anchor_correlation: s.anchor_correlation,
+            along_sigma_m: s.along_sigma_m,
+        })
+    }
+}
+
 /// Validated settings of a [`RouteMap`](super::RouteMap).
 ///
-/// Build with [`RouteMapConfig::try_new`] (or [`RouteMapConfig::paper_trial`]) and refine with
-/// the `with_*` methods, each of which validates its argument.
+/// Build from [`RouteMapSettings`] (or with [`RouteMapConfig::try_new`] /
+/// [`RouteMapConfig::paper_trial`]) and refine with the `with_*` methods, each of which
+/// validates its argument.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RouteMapConfig {
     observation_sigma_m: f64,
@@ -38,63 +131,48 @@ pub struct RouteMapConfig {
     n_obs: usize,
     kernel: Kernel,
     max_iterations: u32,
-    limits: SigmaLimits,
-    anchor_sigma_m: f64,
+    anchor_sigma_m: Option<f64>,
     anchor_correlation: AnchorCorrelation,
     along_sigma_m: f64,
 }
 
 impl RouteMapConfig {
     /// A configuration with the given observation standard deviation, consecutive-filter
-    /// distance `d_obs` and count `N_obs`, and envelope limits; the rest at their defaults:
-    /// Cauchy kernel with scale 1 (whitened units), 50 solver iterations, anchors of
-    /// `sigma_max` shared over a catenary length, along-track shape sigma 0.01 m.
+    /// distance `d_obs` and count `N_obs`; the rest at the defaults of
+    /// [`RouteMapSettings::paper_trial`].
     ///
     /// ```
     /// use cable_graph::RouteMapConfig;
-    /// use catenary::SigmaLimits;
-    /// let config = RouteMapConfig::try_new(3.0, 2.0, 3, SigmaLimits::PAPER_TRIAL)?;
+    /// let config = RouteMapConfig::try_new(3.0, 2.0, 3)?;
     /// assert_eq!(config, RouteMapConfig::paper_trial());
     /// # Ok::<(), cable_graph::RouteError>(())
     /// ```
     ///
     /// # Errors
     /// [`RouteError::InvalidConfig`] for a non-finite or non-positive sigma or `d_obs`,
-    /// `N_obs < 2` (an isolated detection must never be accepted), or an infinite
-    /// `sigma_max` (it is the anchor's default standard deviation).
+    /// `N_obs < 2` (an isolated detection must never be accepted).
     pub fn try_new(
         observation_sigma_m: f64,
         d_obs_m: f64,
         n_obs: usize,
-        limits: SigmaLimits,
     ) -> Result<Self, RouteError> {
-        positive(observation_sigma_m, ConfigField::ObservationSigma)?;
-        positive(d_obs_m, ConfigField::DObs)?;
-        if n_obs < 2 {
-            return Err(RouteError::InvalidConfig(ConfigField::NObs));
-        }
-        positive(limits.max_m(), ConfigField::SigmaMax)?;
-        Ok(Self {
+        RouteMapSettings {
             observation_sigma_m,
             d_obs_m,
             n_obs,
-            kernel: Kernel::Cauchy { c: 1.0 },
-            max_iterations: 50,
-            limits,
-            anchor_sigma_m: limits.max_m(),
-            anchor_correlation: AnchorCorrelation::CatenaryLength,
-            along_sigma_m: 0.01,
-        })
+            ..RouteMapSettings::paper_trial()
+        }
+        .build()
     }
 
-    /// The paper's field trial: observation sigma 3 m, `d_obs = 2 m`, `N_obs = 3`,
-    /// `sigma_min = 3 m`, `sigma_max = 14.14 m`, Cauchy scale 1, anchors of `sigma_max`.
+    /// The paper's field trial ([`RouteMapSettings::paper_trial`]): observation sigma 3 m,
+    /// `d_obs = 2 m`, `N_obs = 3`, Cauchy scale 1, anchors of the envelope's `sigma_max`.
     ///
     /// ```
     /// use cable_graph::RouteMapConfig;
     /// let config = RouteMapConfig::paper_trial();
     /// assert_eq!(config.n_obs(), 3);
-    /// assert_eq!(config.anchor_sigma_m(), 14.14);
+    /// assert_eq!(config.anchor_sigma_m(), None);
     /// ```
     #[must_use]
     pub fn paper_trial() -> Self {
@@ -104,8 +182,7 @@ impl RouteMapConfig {
             n_obs: 3,
             kernel: Kernel::Cauchy { c: 1.0 },
             max_iterations: 50,
-            limits: SigmaLimits::PAPER_TRIAL,
-            anchor_sigma_m: SigmaLimits::PAPER_TRIAL.max_m(),
+            anchor_sigma_m: None,
             anchor_correlation: AnchorCorrelation::CatenaryLength,
             along_sigma_m: 0.01,
         }
@@ -163,7 +240,7 @@ impl RouteMapConfig {
     ) -> Result<Self, RouteError> {
         positive(anchor_sigma_m, ConfigField::AnchorSigma)?;
         Ok(Self {
-            anchor_sigma_m,
+            anchor_sigma_m: Some(anchor_sigma_m),
             anchor_correlation: correlation,
             ..self
         })
@@ -211,15 +288,9 @@ impl RouteMapConfig {
         self.max_iterations
     }
 
-    /// The envelope limits `[sigma_min, sigma_max]`.
+    /// The anchor standard deviation, m; `None` is the envelope's `sigma_max`.
     #[must_use]
-    pub fn limits(&self) -> SigmaLimits {
-        self.limits
-    }
-
-    /// The anchor standard deviation (default `sigma_max`), m.
-    #[must_use]
-    pub fn anchor_sigma_m(&self) -> f64 {
+    pub fn anchor_sigma_m(&self) -> Option<f64> {
         self.anchor_sigma_m
     }
 

@@ -8,7 +8,7 @@
 //! the cable crosses each marked tile anywhere inside it, so each centre is off the cable
 //! by up to half a tile diagonal, and over the short baseline of two neighbouring tiles
 //! that makes the bearing nearly uninformative (up to 54 degrees off with 3 x 3 tiles of
-//! 0.77 x 0.57 m). Driving the full look-ahead `L_wp` along such a bearing takes the vehicle
+//! 0.77 x 0.57 m). Driving the full waypoint distance `L_wp` along such a bearing takes the vehicle
 //! off the cable within a few metres.
 //!
 //! Both are treated as Gaussian measurements of the cable's deviation `delta` from the
@@ -41,24 +41,14 @@ const TANGENT_BASELINE_M: f64 = 2.0;
 const MIN_SPREAD_M2: f64 = 1e-6;
 
 /// The route's direction at `along_m`, resolved along `direction`, rad from `+x_c`
-/// (`None` outside the corridor's range).
+/// (`None` outside the corridor's range): [`Corridor::tangent_rad`] over
+/// [`TANGENT_BASELINE_M`].
 pub(crate) fn route_direction_rad(
     corridor: &impl Corridor,
     along_m: f64,
     direction: SurveyDirection,
 ) -> Option<f64> {
-    let (first, last) = corridor.along_range();
-    let half = 0.5 * TANGENT_BASELINE_M;
-    let lo = (along_m - half).max(first);
-    let hi = (along_m + half).min(last);
-    if hi.is_nan() || lo.is_nan() || hi <= lo {
-        return None;
-    }
-    let slope = (corridor.centre_m(hi)? - corridor.centre_m(lo)?) / (hi - lo);
-    if !slope.is_finite() {
-        return None;
-    }
-    let theta = libm::atan(slope);
+    let theta = corridor.tangent_rad(along_m, TANGENT_BASELINE_M)?;
     Some(match direction {
         SurveyDirection::Increasing => theta,
         SurveyDirection::Decreasing => wrap_angle_rad(theta + PI),
@@ -128,16 +118,16 @@ pub(crate) fn fused_bearing_rad(
     }
 }
 
-/// The look-ahead waypoint `L_wp` along `bearing_rad` from `start` (`None` on overflow).
+/// The waypoint `L_wp` along `bearing_rad` from `start` (`None` on overflow).
 pub(crate) fn waypoint(
     start: CablePoint,
     bearing_rad: f64,
-    look_ahead_m: f64,
+    waypoint_distance_m: f64,
 ) -> Option<CablePoint> {
     let (sin, cos) = libm::sincos(bearing_rad);
     let p = CablePoint::new(
-        start.along_m + look_ahead_m * cos,
-        start.normal_m + look_ahead_m * sin,
+        start.along_m + waypoint_distance_m * cos,
+        start.normal_m + waypoint_distance_m * sin,
     );
     p.is_finite().then_some(p)
 }

@@ -1,5 +1,7 @@
 //! What goes into and comes out of a tracker step.
 
+use core::fmt;
+
 use cable_frame::{CablePoint, Pose2};
 use cable_graph::{FilterOutcome, RouteError};
 use detect_tiles::{CableObservation, TileGrid};
@@ -9,13 +11,38 @@ use detect_tiles::{CableObservation, TileGrid};
 pub enum Mode {
     /// Zig-zag inside the envelope about the estimated route.
     Search,
-    /// Follow the look-ahead segment from the last observation.
+    /// Follow the follow segment from the last observation.
     Follow,
     /// Head back normal to the route: the vehicle is beyond the envelope by more than the
     /// return threshold.
     Return,
     /// The survey passed the end of its interval: hold until a follow-up is requested.
     Done,
+}
+
+impl Mode {
+    /// The mode's name in lower case: `"search"`, `"follow"`, `"return"`, `"done"`.
+    ///
+    /// ```
+    /// use search::Mode;
+    /// assert_eq!(Mode::Follow.as_str(), "follow");
+    /// assert_eq!(format!("{}", Mode::Return), "return");
+    /// ```
+    #[must_use]
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Self::Search => "search",
+            Self::Follow => "follow",
+            Self::Return => "return",
+            Self::Done => "done",
+        }
+    }
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// One image's classifier result, which arrives one processing period after the image was
@@ -49,7 +76,7 @@ pub struct Command {
     /// Start of the active segment, cable frame (the vehicle itself while returning or
     /// holding).
     pub segment_start: CablePoint,
-    /// The active waypoint, cable frame: the look-ahead waypoint (Follow), the zig-zag leg's
+    /// The active waypoint, cable frame: the waypoint (Follow), the zig-zag leg's
     /// end (Search), the foot of the normal on the route (Return), the vehicle (Done).
     pub target: CablePoint,
     /// Cross-track error, m: from the active segment, positive to starboard of it (Follow,
