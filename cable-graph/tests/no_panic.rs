@@ -8,9 +8,9 @@
 //!     cargo test --release -p cable-graph --features no-panic --test no_panic
 //! ```
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::{RouteBuffers, RouteMap, RouteMapConfig};
-use catenary::{CableParams, Envelope, SigmaLimits};
 use std::hint::black_box;
 
 #[test]

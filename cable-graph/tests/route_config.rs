@@ -1,9 +1,9 @@
 //! The route map configuration refuses every out-of-range field, naming it.
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::route::ConfigField;
 use cable_graph::{AnchorCorrelation, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig};
-use catenary::{CableParams, Envelope, SigmaLimits};
 
 const BAD_POSITIVE: [f64; 5] = [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
 

@@ -1,12 +1,12 @@
 //! Route map: filter, association, envelope, invariants and bad input.
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, Capacity, UNARY_ZERO};
 use cable_graph::{
     AnchorCorrelation, FactorSlot, FilterOutcome, Kernel, NodeScratch, NodeSlot, ObservationSlot,
     RouteBuffers, RouteError, RouteMap, RouteMapConfig, RouteNode, RouteSlices, RouteStorage,
 };
-use catenary::{CableParams, Envelope, SigmaLimits};
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
 

@@ -1,10 +1,10 @@
 //! The route map allocates nothing: construction, the filter, association, solves, queries
 //! and the follow-up, with a counting global allocator (per thread) and a positive control.
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::{RouteBuffers, RouteMap, RouteMapConfig};
 use cable_graph_alloc_counter::{Counting, allocations_during};
-use catenary::{CableParams, Envelope, SigmaLimits};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

@@ -1,9 +1,9 @@
 //! The paper's trial geometry: a straight cable, a prior offset 7.5 m from it, one accepted
 //! run of four observations on the cable.
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits, closed_form};
 use cable_frame::CablePoint;
 use cable_graph::{AnchorCorrelation, FilterOutcome, RouteBuffers, RouteMap, RouteMapConfig};
-use catenary::{CableParams, Envelope, SigmaLimits, closed_form};
 
 fn envelope() -> Envelope<2048> {
     Envelope::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1).unwrap()

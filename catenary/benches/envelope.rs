@@ -1,6 +1,6 @@
 //! Building an envelope and looking sigma up.
 
-use catenary::{CableParams, Envelope, SigmaLimits};
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 

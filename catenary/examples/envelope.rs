@@ -14,7 +14,7 @@
 use std::io::{BufWriter, Write};
 use std::process::ExitCode;
 
-use catenary::{CableParams, ProfileIter, SigmaLimits};
+use cable_catenary::{CableParams, ProfileIter, SigmaLimits};
 
 /// The command line, with the paper's cable as defaults.
 struct Args {

@@ -88,7 +88,7 @@ fn expm1_ratio(a: f64) -> f64 {
 /// The profile at arc length `arc_length_m >= 0`, from the closed form.
 ///
 /// ```
-/// use catenary::{closed_form, CableParams};
+/// use cable_catenary::{closed_form, CableParams};
 /// let n = closed_form::at_arc_length(&CableParams::PAPER_TRIAL, 0.0);
 /// assert_eq!((n.x_m, n.y_m, n.psi_rad), (0.0, 0.0, 0.0));
 /// ```
@@ -120,7 +120,7 @@ pub fn at_arc_length(params: &CableParams, arc_length_m: f64) -> ProfileNode {
 /// The arc length at which the profile ends, and why.
 ///
 /// ```
-/// use catenary::{closed_form, CableParams, ProfileEnd};
+/// use cable_catenary::{closed_form, CableParams, ProfileEnd};
 /// let (s_end, why) = closed_form::end_arc_length(&CableParams::PAPER_TRIAL);
 /// assert_eq!(why, ProfileEnd::RightAngle);
 /// assert!(s_end > 200.0 && s_end < 210.0);
@@ -153,7 +153,7 @@ pub fn end_arc_length(params: &CableParams) -> (f64, ProfileEnd) {
 /// 200 halvings of `[0, s_end]`, which reach the resolution of `f64`.
 ///
 /// ```
-/// use catenary::{closed_form, CableParams};
+/// use cable_catenary::{closed_form, CableParams};
 /// let y = closed_form::lateral_offset_at_m(&CableParams::PAPER_TRIAL, 49.0).unwrap_or(0.0);
 /// assert!((y - 10.0).abs() < 0.5);
 /// ```

@@ -48,11 +48,11 @@ impl SigmaLimits {
     /// Validated limits. `sigma_max` may be infinite (no cap); `sigma_min` may be zero.
     ///
     /// ```
-    /// use catenary::SigmaLimits;
+    /// use cable_catenary::SigmaLimits;
     /// let limits = SigmaLimits::try_new(3.0, 14.14)?;
     /// assert_eq!(limits.clamp_m(1.0), 3.0);
     /// assert_eq!(limits.clamp_m(20.0), 14.14);
-    /// # Ok::<(), catenary::Error>(())
+    /// # Ok::<(), cable_catenary::Error>(())
     /// ```
     ///
     /// # Errors
@@ -122,13 +122,13 @@ impl<const N: usize> Envelope<N> {
     /// Time: `N` RK4 steps, once. Stack: the returned value (`8 N` bytes and change).
     ///
     /// ```
-    /// use catenary::{CableParams, Envelope, SigmaLimits};
+    /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
     /// let envelope =
     ///     Envelope::<2048>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
     /// assert_eq!(envelope.sigma_m(0.0), 3.0);
     /// assert!((envelope.sigma_m(49.0) - 10.0).abs() < 0.5);
     /// assert_eq!(envelope.sigma_m(1e6), 14.14);
-    /// # Ok::<(), catenary::Error>(())
+    /// # Ok::<(), cable_catenary::Error>(())
     /// ```
     ///
     /// # Errors

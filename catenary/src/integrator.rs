@@ -58,11 +58,11 @@ impl ProfileIter {
     /// no allocation.
     ///
     /// ```
-    /// use catenary::{CableParams, ProfileIter};
+    /// use cable_catenary::{CableParams, ProfileIter};
     /// let nodes = ProfileIter::try_new(CableParams::PAPER_TRIAL, 0.1, 120.0)?;
     /// let last = nodes.last().map_or(0.0, |n| n.x_m);
     /// assert!((last - 120.0).abs() < 1e-9);
-    /// # Ok::<(), catenary::Error>(())
+    /// # Ok::<(), cable_catenary::Error>(())
     /// ```
     ///
     /// # Errors

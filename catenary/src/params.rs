@@ -31,10 +31,10 @@ impl CableParams {
     /// profile is a circle of radius `T0 / (mu_n w)`.
     ///
     /// ```
-    /// use catenary::CableParams;
+    /// use cable_catenary::CableParams;
     /// let p = CableParams::try_new(12.7, 1.0, 0.1, 1540.0, 200_000.0)?;
     /// assert_eq!(p, CableParams::PAPER_TRIAL);
-    /// # Ok::<(), catenary::Error>(())
+    /// # Ok::<(), cable_catenary::Error>(())
     /// ```
     ///
     /// # Errors

@@ -1,7 +1,7 @@
 //! Bad inputs that the other tests do not reach: a negative `sigma_max` on its own, a
 //! non-finite lay tension, and bad steps given to the envelope (not only to the integrator).
 
-use catenary::{CableParams, Envelope, Error, Parameter, SigmaLimits};
+use cable_catenary::{CableParams, Envelope, Error, Parameter, SigmaLimits};
 
 #[test]
 fn negative_sigma_max_with_a_valid_sigma_min() {

@@ -1,6 +1,6 @@
-//! The RK4 integrator against the closed-form solution derived in `catenary::closed_form`.
+//! The RK4 integrator against the closed-form solution derived in `cable_catenary::closed_form`.
 
-use catenary::{CableParams, Envelope, ProfileEnd, ProfileIter, SigmaLimits, closed_form};
+use cable_catenary::{CableParams, Envelope, ProfileEnd, ProfileIter, SigmaLimits, closed_form};
 
 /// The contract: at most 1e-6 m apart for the paper's cable over the first 120 m.
 #[test]

@@ -1,6 +1,8 @@
 //! Every rejected input, and the limits of the table.
 
-use catenary::{CableParams, Envelope, Error, Parameter, ProfileEnd, ProfileIter, SigmaLimits};
+use cable_catenary::{
+    CableParams, Envelope, Error, Parameter, ProfileEnd, ProfileIter, SigmaLimits,
+};
 
 #[test]
 fn cable_params_reject_bad_values() {
@@ -166,7 +168,7 @@ fn nan_and_infinite_distances() {
     assert_eq!(envelope.segment_allowance_m(f64::NAN, 1.2), 1.2);
     assert_eq!(
         envelope.segment_allowance_m(0.0, f64::NAN),
-        1.0 * catenary::MIN_ALLOWANCE_FRACTION
+        1.0 * cable_catenary::MIN_ALLOWANCE_FRACTION
             .max(envelope.unclamped_lateral_m(1.0) - envelope.unclamped_lateral_m(0.0))
     );
 }

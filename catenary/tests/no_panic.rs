@@ -5,7 +5,7 @@
 //! CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 cargo test --release -p catenary --features no-panic --test no_panic
 //! ```
 
-use catenary::{CableParams, Envelope, SigmaLimits};
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use std::hint::black_box;
 
 #[test]

@@ -1,6 +1,6 @@
 //! Property tests of the profile and the envelope.
 
-use catenary::{
+use cable_catenary::{
     CableParams, Envelope, MIN_ALLOWANCE_FRACTION, ProfileIter, SigmaLimits, closed_form,
 };
 use proptest::prelude::*;

@@ -1,7 +1,7 @@
 //! The `serde` feature: round trips, and a bad file refused with the constructor's error.
 #![cfg(feature = "serde")]
 
-use catenary::{CableParams, Error, Parameter, SigmaLimits};
+use cable_catenary::{CableParams, Error, Parameter, SigmaLimits};
 
 #[test]
 fn parameters_and_limits_round_trip() {

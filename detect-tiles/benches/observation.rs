@@ -1,7 +1,7 @@
 //! Tiles to observation (3 x 3 and 7 x 7) and the projection into the cable frame.
+use cable_detect_tiles::{Camera, Detection, DetectorConfig, SurveyDirection, TileGrid};
 use cable_frame::{CableFrame, Pose2};
 use criterion::{Criterion, criterion_group, criterion_main};
-use detect_tiles::{Camera, Detection, DetectorConfig, SurveyDirection, TileGrid};
 use nalgebra::Point2;
 use std::hint::black_box;
 

@@ -58,11 +58,11 @@ impl Camera {
     /// the body origin.
     ///
     /// ```
-    /// use detect_tiles::Camera;
+    /// use cable_detect_tiles::Camera;
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
     /// assert!((camera.width_m() - 2.309).abs() < 1e-3); // athwartships
     /// assert!((camera.height_m() - 1.698).abs() < 1e-3); // fore-aft
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors
@@ -90,11 +90,11 @@ impl Camera {
     /// body origin.
     ///
     /// ```
-    /// use detect_tiles::Camera;
+    /// use cable_detect_tiles::Camera;
     /// let camera = Camera::try_new(1.0, 1.0, 2.0)?.with_mount_offset(0.5, 0.0)?;
     /// let centre = camera.tile_centre::<1>(0, 0)?;
     /// assert_eq!(centre.forward_m, 0.5);
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors
@@ -141,12 +141,12 @@ impl Camera {
     /// the image, the most forward; column 0 at its left, the most to port).
     ///
     /// ```
-    /// use detect_tiles::Camera;
+    /// use cable_detect_tiles::Camera;
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
     /// let top_right = camera.tile_centre::<3>(0, 2)?;
     /// assert!(top_right.forward_m > 0.0 && top_right.starboard_m > 0.0);
     /// assert!((top_right.starboard_m - camera.width_m() / 3.0).abs() < 1e-6);
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors

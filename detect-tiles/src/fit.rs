@@ -63,11 +63,11 @@ impl DetectorConfig {
     /// `max_eigen_ratio`.
     ///
     /// ```
-    /// use detect_tiles::DetectorConfig;
+    /// use cable_detect_tiles::DetectorConfig;
     /// let config = DetectorConfig::try_new(2, 0.4, 0.5)?;
     /// assert_eq!(config.min_tiles(), 2);
     /// assert!(DetectorConfig::try_new(1, 0.4, 0.5).is_err());
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors
@@ -108,11 +108,11 @@ impl DetectorConfig {
     /// (four corner tiles, say, at a distance of a whole tile or more from any line) fail it.
     ///
     /// ```
-    /// use detect_tiles::{Camera, DetectorConfig};
+    /// use cable_detect_tiles::{Camera, DetectorConfig};
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
     /// let config = DetectorConfig::for_camera::<3>(&camera);
     /// assert!((config.max_rms_residual_m() - 0.478).abs() < 1e-3);
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     #[must_use]
     pub fn for_camera<const N: usize>(camera: &Camera) -> Self {
@@ -150,7 +150,7 @@ impl DetectorConfig {
     /// Time O(N^2), no allocation, no panic.
     ///
     /// ```
-    /// use detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
+    /// use cable_detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
     /// let camera = Camera::try_new(1.0, 1.0, 2.0)?;
     /// let config = DetectorConfig::for_camera::<3>(&camera);
     /// // A cable straight ahead, along the middle column.
@@ -158,7 +158,7 @@ impl DetectorConfig {
     /// let Detection::Line(obs) = config.detect(&camera, &grid) else { panic!() };
     /// assert!(obs.bearing_rad().abs() < 1e-6);
     /// assert!(obs.position().starboard_m.abs() < 1e-6);
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     #[must_use]
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]

@@ -26,7 +26,7 @@ impl<const N: usize> TileGrid<N> {
     /// A grid with no tile detected.
     ///
     /// ```
-    /// use detect_tiles::TileGrid;
+    /// use cable_detect_tiles::TileGrid;
     /// assert_eq!(TileGrid::<3>::empty().count(), 0);
     /// ```
     #[must_use]
@@ -40,7 +40,7 @@ impl<const N: usize> TileGrid<N> {
     /// A grid from per-tile booleans, `detected[row][col]`, row 0 at the top of the image.
     ///
     /// ```
-    /// use detect_tiles::TileGrid;
+    /// use cable_detect_tiles::TileGrid;
     /// let grid = TileGrid::from_bools([
     ///     [true, false, false],
     ///     [false, true, false],
@@ -63,7 +63,7 @@ impl<const N: usize> TileGrid<N> {
     /// (and a `+inf` read as "cable" could fake a detection).
     ///
     /// ```
-    /// use detect_tiles::TileGrid;
+    /// use cable_detect_tiles::TileGrid;
     /// let grid = TileGrid::from_scores(
     ///     &[[0.9, 0.1], [0.2, 0.5]],
     ///     0.5,
@@ -71,7 +71,7 @@ impl<const N: usize> TileGrid<N> {
     /// assert_eq!(grid.get(0, 0), Some(true));
     /// assert_eq!(grid.get(1, 1), Some(true)); // at the threshold counts as detected
     /// assert_eq!(grid.count(), 2);
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors
@@ -98,11 +98,11 @@ impl<const N: usize> TileGrid<N> {
     /// A grid from a list of detected tiles `(row, col)`, in any order; repeats are harmless.
     ///
     /// ```
-    /// use detect_tiles::TileGrid;
+    /// use cable_detect_tiles::TileGrid;
     /// let a = TileGrid::<3>::from_tiles(&[(0, 0), (2, 2), (1, 1)])?;
     /// let b = TileGrid::<3>::from_tiles(&[(1, 1), (0, 0), (2, 2)])?;
     /// assert_eq!(a, b);
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors
@@ -118,12 +118,12 @@ impl<const N: usize> TileGrid<N> {
     /// Marks tile `(row, col)` as detected or not.
     ///
     /// ```
-    /// use detect_tiles::TileGrid;
+    /// use cable_detect_tiles::TileGrid;
     /// let mut grid = TileGrid::<3>::empty();
     /// grid.set(0, 2, true)?;
     /// assert_eq!(grid.get(0, 2), Some(true));
     /// assert!(grid.set(3, 0, true).is_err());
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors

@@ -81,7 +81,7 @@ impl CableObservation {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use detect_tiles::{CableObservation, FitQuality, SurveyDirection};
+    /// use cable_detect_tiles::{CableObservation, FitQuality, SurveyDirection};
     /// let quality = FitQuality { tiles: 3, rms_residual_m: 0.0, eigen_ratio: 0.0 };
     /// // A line at 170 degrees is the same line as one at -10 degrees.
     /// let obs = CableObservation::try_new(
@@ -91,7 +91,7 @@ impl CableObservation {
     ///     quality,
     /// )?;
     /// assert!((obs.bearing_rad() + 10f64.to_radians()).abs() < 1e-12);
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors
@@ -155,14 +155,14 @@ impl CableObservation {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use detect_tiles::{CableObservation, FitQuality, SurveyDirection};
+    /// use cable_detect_tiles::{CableObservation, FitQuality, SurveyDirection};
     /// let quality = FitQuality { tiles: 3, rms_residual_m: 0.0, eigen_ratio: 0.0 };
     /// let obs = CableObservation::try_new(
     ///     CablePoint::new(4.0, 1.0), 0.0, SurveyDirection::Increasing, quality,
     /// )?;
     /// let wp = obs.waypoint(6.0)?;
     /// assert_eq!((wp.along_m, wp.normal_m), (10.0, 1.0));
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     ///
     /// # Errors
@@ -196,7 +196,7 @@ impl BodyObservation {
     ///
     /// ```
     /// use cable_frame::{CableFrame, Pose2};
-    /// use detect_tiles::{Camera, Detection, DetectorConfig, SurveyDirection, TileGrid};
+    /// use cable_detect_tiles::{Camera, Detection, DetectorConfig, SurveyDirection, TileGrid};
     /// use nalgebra::Point2;
     /// let camera = Camera::try_new(1.0, 1.0, 2.0)?;
     /// let config = DetectorConfig::for_camera::<3>(&camera);

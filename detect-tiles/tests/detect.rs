@@ -1,7 +1,7 @@
 //! Tiles to a body-frame observation: outcomes, an independent f64 reference, symmetries.
 mod common;
+use cable_detect_tiles::{Camera, Detection, DetectorConfig, FitQuality, TileGrid};
 use common::*;
-use detect_tiles::{Camera, Detection, DetectorConfig, FitQuality, TileGrid};
 use nalgebra::{Matrix2, SymmetricEigen};
 use proptest::prelude::*;
 
@@ -12,7 +12,7 @@ fn permissive() -> DetectorConfig {
 fn line<const N: usize>(
     camera: &Camera,
     tiles: &[(usize, usize)],
-) -> detect_tiles::BodyObservation {
+) -> cable_detect_tiles::BodyObservation {
     let grid = TileGrid::<N>::from_tiles(tiles).unwrap();
     match permissive().detect(camera, &grid) {
         Detection::Line(obs) => obs,

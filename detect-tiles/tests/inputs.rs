@@ -1,7 +1,7 @@
 //! Edge cases of the validated inputs: grids, scores, cameras, configurations.
 mod common;
+use cable_detect_tiles::{Camera, DetectorConfig, Error, TileGrid};
 use common::*;
-use detect_tiles::{Camera, DetectorConfig, Error, TileGrid};
 
 #[test]
 fn paper_camera_footprint() {

@@ -1,8 +1,8 @@
 //! Sweep (not a check): prints the worst bearing error per detected-tile count. Run with
 //! `cargo test -p detect-tiles --test measure_quantisation -- --ignored --nocapture`.
 mod common;
+use cable_detect_tiles::{Camera, Detection, DetectorConfig};
 use common::*;
-use detect_tiles::{Camera, Detection, DetectorConfig};
 
 fn sweep<const N: usize>(name: &str, camera: &Camera) {
     let config = DetectorConfig::for_camera::<N>(camera);

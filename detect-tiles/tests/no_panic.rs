@@ -6,8 +6,8 @@
 //!     cargo test --release -p detect-tiles --features no-panic --test no_panic
 //! ```
 
+use cable_detect_tiles::{Camera, DetectorConfig, SurveyDirection, TileGrid};
 use cable_frame::{CableFrame, Pose2};
-use detect_tiles::{Camera, DetectorConfig, SurveyDirection, TileGrid};
 use nalgebra::Point2;
 use std::hint::black_box;
 

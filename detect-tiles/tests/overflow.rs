@@ -1,6 +1,6 @@
 //! Inputs whose arithmetic overflows `f32` (found by fuzzing) never yield a line with NaN.
 
-use detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
+use cable_detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
 
 #[test]
 fn a_mount_offset_near_f32_max_gives_no_line() {

@@ -1,11 +1,11 @@
 //! Projection into the cable frame, the survey-direction choice and the waypoint.
 mod common;
-use cable_frame::{CableFrame, CablePoint, Pose2};
-use common::*;
-use detect_tiles::{
+use cable_detect_tiles::{
     BodyObservation, CableObservation, Detection, DetectorConfig, Error, FitQuality,
     SurveyDirection, TileGrid,
 };
+use cable_frame::{CableFrame, CablePoint, Pose2};
+use common::*;
 use nalgebra::Point2;
 use proptest::prelude::*;
 

@@ -1,8 +1,8 @@
 //! A straight cable drawn through the grid gives a bearing within the tile-quantisation
 //! bound of the truth (see the README, "How accurate is the bearing").
 mod common;
+use cable_detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
 use common::*;
-use detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
 use proptest::prelude::*;
 
 /// f32 rounding of the fit, far below the quantisation error.

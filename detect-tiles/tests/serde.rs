@@ -1,8 +1,8 @@
 //! The `serde` feature: round trips, and a bad file refused with the constructor's error.
 #![cfg(feature = "serde")]
 
+use cable_detect_tiles::{CableObservation, DetectorConfig, FitQuality, SurveyDirection};
 use cable_frame::CablePoint;
-use detect_tiles::{CableObservation, DetectorConfig, FitQuality, SurveyDirection};
 
 #[test]
 fn configuration_and_observation_round_trip() {

@@ -29,13 +29,13 @@
 #[cfg(feature = "qemu")]
 mod qemu;
 
+use cable_catenary::CableParams;
+use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{BodyOffset, CableFrame, CablePoint, Pose2, SurveyInterval};
 use cable_graph::RouteBuffers;
-use catenary::CableParams;
+use cable_search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 use cortex_m_rt::entry;
-use detect_tiles::{Camera, SurveyDirection, TileGrid};
 use nalgebra::Point2;
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 /// Grid size of the classifier (the paper's 3 x 3 tiles).
 const TILES: usize = 3;

@@ -2,8 +2,8 @@
 //! (and, now and then, a classifier result) into a commanded heading. The tracker and the
 //! lawnmower both implement it, so they fly the same vehicle through the same world.
 
+use cable_detect_tiles::TileGrid;
 use cable_frame::Pose2;
-use detect_tiles::TileGrid;
 use nalgebra::Point2;
 
 use crate::camera::N;

@@ -3,11 +3,11 @@
 //!
 //! A tile shows cable when a visible cable segment intersects the tile's rectangle in the
 //! true body frame (exact segment-rectangle intersection, Liang-Barsky clipping). Tile
-//! geometry comes from `detect_tiles::Camera`, so the simulator and the detector agree on
+//! geometry comes from `cable_detect_tiles::Camera`, so the simulator and the detector agree on
 //! where each tile is.
 
+use cable_detect_tiles::Camera;
 use cable_frame::Pose2;
-use detect_tiles::Camera;
 use nalgebra::Point2;
 
 use crate::world::{Segment, World};
@@ -95,7 +95,11 @@ impl CameraModel {
     ///
     /// # Errors
     /// detect-tiles' error for an impossible field of view or altitude.
-    pub fn new(hfov_deg: f64, vfov_deg: f64, altitude_m: f64) -> Result<Self, detect_tiles::Error> {
+    pub fn new(
+        hfov_deg: f64,
+        vfov_deg: f64,
+        altitude_m: f64,
+    ) -> Result<Self, cable_detect_tiles::Error> {
         let camera = Camera::try_new(
             hfov_deg.to_radians() as f32,
             vfov_deg.to_radians() as f32,
@@ -221,7 +225,7 @@ mod tests {
     }
 
     #[test]
-    fn footprint_matches_paper() -> Result<(), detect_tiles::Error> {
+    fn footprint_matches_paper() -> Result<(), cable_detect_tiles::Error> {
         let cam = CameraModel::new(60.0, 46.0, 2.0)?;
         assert!((cam.width_m() - 2.31).abs() < 0.01);
         assert!((cam.footprint.f[1] - cam.footprint.f[0] - 1.70).abs() < 0.01);

@@ -12,7 +12,7 @@
 //! ## From per-image to per-tile rates
 //!
 //! The paper's rates are per image. On the vehicle an image yields an observation when the
-//! detector rule (`detect_tiles::DetectorConfig::for_camera`: at least two tiles, forming
+//! detector rule (`cable_detect_tiles::DetectorConfig::for_camera`: at least two tiles, forming
 //! a line) accepts the marked tiles. With independent tiles at rate `p`, the probability
 //! that an image yields an observation is
 //!
@@ -29,7 +29,7 @@
 //! `q = 1 - fn`, the others not (false positives add well under 1 % to recall), and `q`
 //! solved from the recall by bisection.
 
-use detect_tiles::{Detection, DetectorConfig, TileGrid};
+use cable_detect_tiles::{Detection, DetectorConfig, TileGrid};
 use rand::Rng;
 
 use crate::camera::{CameraModel, N, TileTruth};

@@ -1,16 +1,16 @@
-//! The lawnmower baseline as an [`Autopilot`]: `search::LawnmowerFollower` over the prior
+//! The lawnmower baseline as an [`Autopilot`]: `cable_search::LawnmowerFollower` over the prior
 //! band `prior +/- sigma_max`, tracks one camera swath apart.
 //!
-//! `search::Lawnmower` lays its tracks at constant `y_c`. A long prior is not straight in
+//! `cable_search::Lawnmower` lays its tracks at constant `y_c`. A long prior is not straight in
 //! the cable frame (the 100 km scenario meanders by tens of metres), so the follower is fed
 //! the pose in a *prior-straightened* frame, `y' = y_c - y_prior(x_c)` and the heading less
 //! the prior's local direction, and its command is turned back the same way: the tracks
 //! then run at constant offsets from the prior, as a survey planner would lay them. For a
 //! straight prior (the field trial) this changes nothing.
 
+use cable_detect_tiles::SurveyDirection;
 use cable_frame::{CableFrame, CablePoint, SurveyInterval};
-use detect_tiles::SurveyDirection;
-use search::{Lawnmower, LawnmowerFollower, Los};
+use cable_search::{Lawnmower, LawnmowerFollower, Los};
 
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput};
 
@@ -39,7 +39,7 @@ impl LawnmowerPilot {
         half_width_m: f64,
         swath_m: f64,
         direction: SurveyDirection,
-    ) -> Result<Self, search::Error> {
+    ) -> Result<Self, cable_search::Error> {
         let plan =
             Lawnmower::try_new(interval, half_width_m, swath_m, direction)?.with_centre_m(0.0)?;
         let los = Los::try_new(LAWNMOWER_LOS_LOOKAHEAD_M)?;

@@ -1,15 +1,15 @@
-//! The tracker (`search::Tracker`) as an [`Autopilot`]: the paper's method in the loop.
+//! The tracker (`cable_search::Tracker`) as an [`Autopilot`]: the paper's method in the loop.
 //!
 //! The route map's storage is allocated here on the heap (Vec-backed slices, so a 100 km,
 //! 10,001-node route never touches the stack) and lent to the tracker for both surveys.
 
+use cable_catenary::{CableParams, SigmaLimits};
+use cable_detect_tiles::Camera;
 use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
-use catenary::{CableParams, SigmaLimits};
-use detect_tiles::Camera;
+use cable_search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerSettings};
 use nalgebra::{Matrix2, Vector2};
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerSettings};
 
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput, RouteRow};
 use crate::camera::N;

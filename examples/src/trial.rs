@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use detect_tiles::SurveyDirection;
+use cable_detect_tiles::SurveyDirection;
 
 use crate::mower::LawnmowerPilot;
 use crate::run::{Setup, Streams, Trial, fly, start_vehicle};

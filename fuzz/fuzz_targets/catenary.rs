@@ -9,7 +9,9 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use catenary::{CableParams, Envelope, Error, MIN_ALLOWANCE_FRACTION, ProfileIter, SigmaLimits};
+use cable_catenary::{
+    CableParams, Envelope, Error, MIN_ALLOWANCE_FRACTION, ProfileIter, SigmaLimits,
+};
 use fuzz_inputs::Real;
 use libfuzzer_sys::fuzz_target;
 

@@ -11,12 +11,12 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
-use cable_frame::{CableFrame, CablePoint, Pose2};
-use core::f64::consts::{FRAC_PI_2, PI};
-use detect_tiles::{
+use cable_detect_tiles::{
     CableObservation, Camera, Detection, DetectorConfig, Error, FitQuality, SurveyDirection,
     TileGrid,
 };
+use cable_frame::{CableFrame, CablePoint, Pose2};
+use core::f64::consts::{FRAC_PI_2, PI};
 use fuzz_inputs::{Real, physical};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Point2;

@@ -10,12 +10,12 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::route::ConfigField;
 use cable_graph::{
     AnchorCorrelation, FilterOutcome, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig,
 };
-use catenary::{CableParams, Envelope, SigmaLimits};
 use fuzz_inputs::Real;
 use fuzz_inputs::route::{check, fingerprint};
 use libfuzzer_sys::fuzz_target;

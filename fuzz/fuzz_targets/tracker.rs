@@ -10,16 +10,16 @@
 #![no_main]
 
 use arbitrary::Arbitrary;
+use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
 use cable_graph::RouteBuffers;
-use detect_tiles::{Camera, SurveyDirection, TileGrid};
+use cable_search::{
+    Field, FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerError, TrackerSettings,
+};
 use fuzz_inputs::route::check;
 use fuzz_inputs::{Real, physical};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Point2;
-use search::{
-    Field, FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerError, TrackerSettings,
-};
 
 /// Largest route fed in.
 const NODES: usize = 48;

@@ -1,7 +1,7 @@
 //! The exported entry points and the panic handler of the bare-metal build.
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::{BodyOffset, CableFrame, CablePoint, Pose2, SurveyInterval};
-use catenary::{CableParams, Envelope, SigmaLimits};
 use nalgebra::Point2;
 
 /// A panic cannot be reported on bare metal without a console; park the core.

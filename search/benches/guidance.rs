@@ -2,10 +2,10 @@
 
 use std::hint::black_box;
 
+use cable_detect_tiles::SurveyDirection;
 use cable_frame::CablePoint;
+use cable_search::{Ilos, IlosConfig, Los, PathSegment, SampledCorridor, ZigZag, ZigZagConfig};
 use criterion::{Criterion, criterion_group, criterion_main};
-use detect_tiles::SurveyDirection;
-use search::{Ilos, IlosConfig, Los, PathSegment, SampledCorridor, ZigZag, ZigZagConfig};
 
 fn guidance(c: &mut Criterion) {
     let segment = PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(12.0, 3.0))
@@ -40,7 +40,7 @@ fn guidance(c: &mut Criterion) {
             let mut zz = planner;
             zz.next_leg(
                 black_box(&corridor),
-                catenary::SigmaLimits::PAPER_TRIAL,
+                cable_catenary::SigmaLimits::PAPER_TRIAL,
                 black_box(CablePoint::new(20.0, 0.5)),
                 SurveyDirection::Increasing,
             )

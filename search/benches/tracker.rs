@@ -4,15 +4,15 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
+use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{
     Between, FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage, Unary,
 };
+use cable_search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 use criterion::{Criterion, criterion_group, criterion_main};
-use detect_tiles::{Camera, SurveyDirection, TileGrid};
 use nalgebra::{Matrix2, Point2, Vector2};
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 struct Host {
     nodes: Vec<NodeSlot>,

@@ -41,13 +41,13 @@ pub trait Corridor {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use search::{Corridor, SampledCorridor};
+    /// use cable_search::{Corridor, SampledCorridor};
     /// let nodes = [CablePoint::new(0.0, 0.0), CablePoint::new(10.0, 10.0)];
     /// let c = SampledCorridor::try_new(&nodes, &[3.0, 3.0])?;
-    /// let theta = c.tangent_rad(5.0, 2.0).ok_or(search::Error::InvalidCorridor)?;
+    /// let theta = c.tangent_rad(5.0, 2.0).ok_or(cable_search::Error::InvalidCorridor)?;
     /// assert!((theta - core::f64::consts::FRAC_PI_4).abs() < 1e-12);
     /// assert_eq!(c.tangent_rad(11.0, 2.0), None);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     fn tangent_rad(&self, along_m: f64, baseline_m: f64) -> Option<f64> {
         let (first, last) = self.along_range();
@@ -75,11 +75,11 @@ impl UniformCorridor {
     /// The corridor `[start_m, end_m] x [centre_m - half_width_m, centre_m + half_width_m]`.
     ///
     /// ```
-    /// use search::{Corridor, UniformCorridor};
+    /// use cable_search::{Corridor, UniformCorridor};
     /// let c = UniformCorridor::try_new(0.0, 120.0, 7.5, 14.14)?;
     /// assert_eq!(c.centre_m(60.0), Some(7.5));
     /// assert_eq!(c.centre_m(121.0), None);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors
@@ -139,13 +139,13 @@ impl<'a> SampledCorridor<'a> {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use search::{Corridor, SampledCorridor};
+    /// use cable_search::{Corridor, SampledCorridor};
     /// let nodes = [CablePoint::new(0.0, 0.0), CablePoint::new(10.0, 2.0)];
     /// let sigma = [3.0, 5.0];
     /// let c = SampledCorridor::try_new(&nodes, &sigma)?;
     /// assert_eq!(c.centre_m(5.0), Some(1.0));
     /// assert_eq!(c.half_width_m(5.0), 4.0);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors

@@ -26,8 +26,8 @@
 //! Waypoints: track `j` contributes waypoints `2j` (its start) and `2j + 1` (its end);
 //! [`LawnmowerFollower`] steers along the legs between consecutive waypoints with LOS.
 
+use cable_detect_tiles::SurveyDirection;
 use cable_frame::{CablePoint, CablePose, SurveyInterval};
-use detect_tiles::SurveyDirection;
 
 use crate::error::Error;
 use crate::los::{Los, PathSegment};
@@ -54,14 +54,14 @@ impl Lawnmower {
     ///
     /// ```
     /// use cable_frame::SurveyInterval;
-    /// use detect_tiles::SurveyDirection;
-    /// use search::Lawnmower;
-    /// let interval = SurveyInterval::try_new(0.0, 120.0).map_err(|_| search::Error::NonFinite)?;
+    /// use cable_detect_tiles::SurveyDirection;
+    /// use cable_search::Lawnmower;
+    /// let interval = SurveyInterval::try_new(0.0, 120.0).map_err(|_| cable_search::Error::NonFinite)?;
     /// let plan = Lawnmower::try_new(interval, 14.14, 2.3, SurveyDirection::Increasing)?
     ///     .with_centre_m(7.5)?;
     /// assert_eq!(plan.track_count(), 13); // ceil(28.28 / 2.3)
     /// assert_eq!(plan.len(), 26);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors
@@ -226,15 +226,15 @@ impl LawnmowerFollower {
     ///
     /// ```
     /// use cable_frame::{CablePoint, CablePose, SurveyInterval};
-    /// use detect_tiles::SurveyDirection;
-    /// use search::{Lawnmower, LawnmowerFollower, Los};
-    /// let interval = SurveyInterval::try_new(0.0, 50.0).map_err(|_| search::Error::NonFinite)?;
+    /// use cable_detect_tiles::SurveyDirection;
+    /// use cable_search::{Lawnmower, LawnmowerFollower, Los};
+    /// let interval = SurveyInterval::try_new(0.0, 50.0).map_err(|_| cable_search::Error::NonFinite)?;
     /// let plan = Lawnmower::try_new(interval, 2.0, 2.0, SurveyDirection::Increasing)?;
     /// let mut follower = LawnmowerFollower::new(plan, Los::try_new(2.0)?);
     /// let pose = CablePose { position: CablePoint::new(0.0, -1.0), heading_rad: 0.0 };
     /// let cmd = follower.step(pose)?;
     /// assert!(!cmd.done && cmd.heading_rad_cable.abs() < 1e-12); // on track 0, along +x_c
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
     pub fn new(plan: Lawnmower, los: Los) -> Self {

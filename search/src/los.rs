@@ -111,11 +111,11 @@ impl PathSegment {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use search::PathSegment;
+    /// use cable_search::PathSegment;
     /// let seg = PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(0.0, 10.0))?;
     /// assert!((seg.path_angle_rad() - core::f64::consts::FRAC_PI_2).abs() < 1e-15);
     /// assert_eq!(seg.length_m(), 10.0);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors
@@ -186,10 +186,10 @@ impl PathSegment {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use search::PathSegment;
+    /// use cable_search::PathSegment;
     /// let path = PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(10.0, 0.0))?;
     /// assert_eq!(path.remaining_m(CablePoint::new(4.0, 3.0)), 6.0);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
     pub fn remaining_m(&self, position: CablePoint) -> f64 {
@@ -244,14 +244,14 @@ impl Los {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use search::{Los, PathSegment};
+    /// use cable_search::{Los, PathSegment};
     /// let los = Los::try_new(5.0)?;
     /// let seg = PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(100.0, 0.0))?;
     /// // 5 m to starboard of a path along x_c: steer 45 degrees to port.
     /// let out = los.steer(&seg, CablePoint::new(10.0, 5.0))?;
     /// assert!((out.desired_rad + core::f64::consts::FRAC_PI_4).abs() < 1e-12);
     /// assert_eq!(out.cross_track_m, 5.0);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors
@@ -313,11 +313,11 @@ impl IlosConfig {
     /// [`Self::DEFAULT_MAX_CRAB_RAD`].
     ///
     /// ```
-    /// use search::IlosConfig;
+    /// use cable_search::IlosConfig;
     /// let config = IlosConfig::try_new(5.0, 0.05)?.with_max_crab_rad(0.8)?;
     /// assert_eq!(config.kappa_mps(), 0.05);
     /// assert!(IlosConfig::try_new(0.0, 0.05).is_err());
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors
@@ -394,13 +394,13 @@ impl Ilos {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use search::{Ilos, IlosConfig, PathSegment};
+    /// use cable_search::{Ilos, IlosConfig, PathSegment};
     /// let mut ilos = Ilos::new(IlosConfig::try_new(5.0, 0.05)?);
     /// let seg = PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(100.0, 0.0))?;
     /// let out = ilos.steer(&seg, CablePoint::new(10.0, 1.0), 0.1)?;
     /// assert!(out.desired_rad < 0.0); // to starboard: turn to port
     /// assert!(ilos.integral_s() > 0.0);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
     pub fn new(config: IlosConfig) -> Self {

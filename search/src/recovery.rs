@@ -47,7 +47,7 @@ impl ReturnConfig {
     /// The paper's setting: threshold 10 m, baseline 2 m.
     ///
     /// ```
-    /// use search::ReturnConfig;
+    /// use cable_search::ReturnConfig;
     /// assert_eq!(ReturnConfig::paper_trial().threshold_m(), 10.0);
     /// ```
     #[must_use]
@@ -62,11 +62,11 @@ impl ReturnConfig {
     /// vehicle leaves it).
     ///
     /// ```
-    /// use search::ReturnConfig;
+    /// use cable_search::ReturnConfig;
     /// let c = ReturnConfig::try_new(5.0)?.with_tangent_baseline_m(1.2)?;
     /// assert_eq!(c.tangent_baseline_m(), 1.2);
     /// assert!(ReturnConfig::try_new(-1.0).is_err());
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors
@@ -141,14 +141,14 @@ impl ReturnToRoute {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use search::{ReturnConfig, ReturnToRoute, UniformCorridor};
+    /// use cable_search::{ReturnConfig, ReturnToRoute, UniformCorridor};
     /// let corridor = UniformCorridor::try_new(0.0, 100.0, 0.0, 5.0)?;
     /// let mut ret = ReturnToRoute::new(ReturnConfig::paper_trial());
     /// assert!(ret.update(&corridor, CablePoint::new(50.0, 14.0))?.is_none()); // 9 m out
     /// let cmd = ret.update(&corridor, CablePoint::new(50.0, 16.0))?; // 11 m out
-    /// let cmd = cmd.ok_or(search::Error::InvalidCorridor)?;
+    /// let cmd = cmd.ok_or(cable_search::Error::InvalidCorridor)?;
     /// assert!((cmd.heading_rad + core::f64::consts::FRAC_PI_2).abs() < 1e-12); // along -y_c
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
     pub fn new(config: ReturnConfig) -> Self {

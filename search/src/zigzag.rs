@@ -77,10 +77,10 @@
 //! Planning is O(number of corridor samples), at most `MAX_MARCH_STEPS + MAX_BISECTIONS`
 //! samples, with no allocation.
 
+use cable_catenary::SigmaLimits;
+use cable_detect_tiles::SurveyDirection;
 use cable_frame::CablePoint;
-use catenary::SigmaLimits;
 use core::f64::consts::FRAC_PI_2;
-use detect_tiles::SurveyDirection;
 
 use crate::clamp::clamp_f64;
 use crate::corridor::{Corridor, checked_range, sample};
@@ -202,8 +202,8 @@ impl ZigZagConfig {
     /// in `[3, 14.14] m`).
     ///
     /// ```
-    /// use catenary::SigmaLimits;
-    /// use search::ZigZagConfig;
+    /// use cable_catenary::SigmaLimits;
+    /// use cable_search::ZigZagConfig;
     /// let c = ZigZagConfig::paper_trial();
     /// let limits = SigmaLimits::PAPER_TRIAL;
     /// assert!((c.beta_rad(3.0, limits).to_degrees() - 30.0).abs() < 1e-12);
@@ -221,13 +221,13 @@ impl ZigZagConfig {
     /// `sigma_max`.
     ///
     /// ```
-    /// use catenary::SigmaLimits;
-    /// use search::ZigZagConfig;
-    /// let limits = SigmaLimits::try_new(2.0, 10.0).map_err(|_| search::Error::InvalidCorridor)?;
+    /// use cable_catenary::SigmaLimits;
+    /// use cable_search::ZigZagConfig;
+    /// let limits = SigmaLimits::try_new(2.0, 10.0).map_err(|_| cable_search::Error::InvalidCorridor)?;
     /// let c = ZigZagConfig::try_new(0.5, 1.0)?;
     /// assert!((c.beta_rad(6.0, limits) - 0.75).abs() < 1e-15);
     /// assert!(ZigZagConfig::try_new(1.0, 0.5).is_err());
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors
@@ -333,9 +333,9 @@ impl ZigZag {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use detect_tiles::SurveyDirection;
-    /// use catenary::SigmaLimits;
-    /// use search::{Corridor, UniformCorridor, ZigZag, ZigZagConfig};
+    /// use cable_detect_tiles::SurveyDirection;
+    /// use cable_catenary::SigmaLimits;
+    /// use cable_search::{Corridor, UniformCorridor, ZigZag, ZigZagConfig};
     /// let corridor = UniformCorridor::try_new(0.0, 120.0, 0.0, 3.0)?;
     /// let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
     /// let start = CablePoint::new(0.0, 0.0);
@@ -343,7 +343,7 @@ impl ZigZag {
     /// // From the centre to the +3 m edge at 30 degrees: 3 / tan(30 deg) along x_c.
     /// assert!((leg.end.along_m - 3.0 / 30f64.to_radians().tan()).abs() < 1e-6);
     /// assert!((leg.end.normal_m - 3.0).abs() < 1e-6);
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
     pub fn new(config: ZigZagConfig) -> Self {
@@ -406,8 +406,8 @@ impl ZigZag {
     ///
     /// ```
     /// use cable_frame::CablePoint;
-    /// use detect_tiles::SurveyDirection;
-    /// use search::{UniformCorridor, ZigZag, ZigZagConfig};
+    /// use cable_detect_tiles::SurveyDirection;
+    /// use cable_search::{UniformCorridor, ZigZag, ZigZagConfig};
     /// let corridor = UniformCorridor::try_new(0.0, 120.0, 0.0, 14.0)?;
     /// let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
     /// let steep = 80f64.to_radians();
@@ -415,7 +415,7 @@ impl ZigZag {
     /// // To the 14 m edge at 80 degrees: 14 / tan(80 deg) = 2.47 m along x_c.
     /// assert!((leg.end.along_m - 14.0 / steep.tan()).abs() < 1e-6);
     /// assert!(zz.next_leg_at_angle(&corridor, leg.end, SurveyDirection::Increasing, 1.6).is_err());
-    /// # Ok::<(), search::Error>(())
+    /// # Ok::<(), cable_search::Error>(())
     /// ```
     ///
     /// # Errors

@@ -3,11 +3,11 @@
 
 mod common;
 
+use cable_detect_tiles::SurveyDirection;
 use cable_frame::{CablePoint, CablePose, SurveyInterval};
+use cable_search::{Error, Lawnmower, LawnmowerFollower, Los};
 use common::Vehicle;
-use detect_tiles::SurveyDirection;
 use proptest::prelude::*;
-use search::{Error, Lawnmower, LawnmowerFollower, Los};
 
 fn interval(a: f64, b: f64) -> SurveyInterval {
     SurveyInterval::try_new(a, b).unwrap()

@@ -4,9 +4,9 @@
 mod common;
 
 use cable_frame::CablePoint;
+use cable_search::{Error, Ilos, IlosConfig, Los, PathSegment};
 use common::Vehicle;
 use proptest::prelude::*;
-use search::{Error, Ilos, IlosConfig, Los, PathSegment};
 
 fn x_axis_path() -> PathSegment {
     PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(1.0e6, 0.0)).unwrap()

@@ -9,10 +9,10 @@
 
 mod common;
 
+use cable_detect_tiles::TileGrid;
 use cable_frame::Pose2;
+use cable_search::{FrameResult, Mode, StepInput};
 use common::paper_tracker::{PaperBuffers, paper_tracker};
-use detect_tiles::TileGrid;
-use search::{FrameResult, Mode, StepInput};
 use std::hint::black_box;
 
 #[test]

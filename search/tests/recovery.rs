@@ -4,10 +4,12 @@
 mod common;
 
 use cable_frame::CablePoint;
+use cable_search::{
+    Corridor, Error, ReturnConfig, ReturnToRoute, SampledCorridor, UniformCorridor,
+};
 use common::Vehicle;
 use core::f64::consts::FRAC_PI_2;
 use proptest::prelude::*;
-use search::{Corridor, Error, ReturnConfig, ReturnToRoute, SampledCorridor, UniformCorridor};
 
 #[test]
 fn hysteresis_enters_beyond_the_threshold_and_leaves_inside() {

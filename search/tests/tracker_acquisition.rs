@@ -4,10 +4,10 @@
 
 mod common;
 
+use cable_detect_tiles::TileGrid;
 use cable_frame::{CablePoint, Pose2};
+use cable_search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 use common::paper_tracker::{PaperBuffers, paper_tracker};
-use detect_tiles::TileGrid;
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 const DT_S: f64 = 0.5;
 const SPEED_MPS: f64 = 0.2;

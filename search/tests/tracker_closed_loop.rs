@@ -1,11 +1,11 @@
 //! Closed loop: a kinematic vehicle, a straight cable 7.5 m from the prior, a perfect
 //! detector (a tile is marked exactly when the cable crosses its footprint), no noise.
 
+use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval, wrap_angle_rad};
 use cable_graph::RouteBuffers;
-use detect_tiles::{Camera, SurveyDirection, TileGrid};
+use cable_search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 use nalgebra::{Point2, Vector2};
-use search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
 
 const N: usize = 3;
 

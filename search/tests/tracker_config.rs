@@ -1,10 +1,10 @@
 //! The tracker settings are checked once, when built, and a bad value is refused with the
 //! field that holds it.
 
+use cable_detect_tiles::Camera;
 use cable_graph::RouteError;
 use cable_graph::route::ConfigField;
-use detect_tiles::Camera;
-use search::{Acquisition, Field, Improvements, TrackerError, TrackerSettings};
+use cable_search::{Acquisition, Field, Improvements, TrackerError, TrackerSettings};
 
 fn settings() -> TrackerSettings {
     let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();

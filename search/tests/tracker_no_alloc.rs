@@ -3,11 +3,11 @@
 
 mod common;
 
+use cable_detect_tiles::TileGrid;
 use cable_frame::Pose2;
 use cable_graph_alloc_counter::{Counting, allocations_during};
+use cable_search::{FrameResult, Mode, StepInput};
 use common::paper_tracker::{PaperBuffers, paper_tracker};
-use detect_tiles::TileGrid;
-use search::{FrameResult, Mode, StepInput};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

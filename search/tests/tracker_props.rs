@@ -1,13 +1,13 @@
 //! Tracker invariants under arbitrary finite input, and its error behaviour.
 
+use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
 use cable_graph::RouteBuffers;
-use detect_tiles::{Camera, SurveyDirection, TileGrid};
-use nalgebra::Point2;
-use proptest::prelude::*;
-use search::{
+use cable_search::{
     Command, FrameResult, Mode, StepInput, StepReport, Tracker, TrackerError, TrackerSettings,
 };
+use nalgebra::Point2;
+use proptest::prelude::*;
 
 const N: usize = 3;
 const E: usize = 2048;

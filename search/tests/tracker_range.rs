@@ -4,8 +4,8 @@
 mod common;
 
 use cable_frame::Pose2;
+use cable_search::{MAX_RANGE_M, StepInput, TrackerError};
 use common::paper_tracker::{PaperBuffers, paper_tracker};
-use search::{MAX_RANGE_M, StepInput, TrackerError};
 
 #[test]
 #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively

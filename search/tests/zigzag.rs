@@ -1,13 +1,13 @@
 //! Zig-zag search: beta(sigma), leg geometry against closed forms on straight corridors,
 //! invariants on random curved corridors, and edge cases.
 
+use cable_catenary::SigmaLimits;
+use cable_detect_tiles::SurveyDirection;
 use cable_frame::CablePoint;
-use catenary::SigmaLimits;
-use detect_tiles::SurveyDirection;
-use proptest::prelude::*;
-use search::{
+use cable_search::{
     Corridor, Error, LegEnd, SampledCorridor, Side, UniformCorridor, ZigZag, ZigZagConfig,
 };
+use proptest::prelude::*;
 
 const PAPER: SigmaLimits = SigmaLimits::PAPER_TRIAL;
 

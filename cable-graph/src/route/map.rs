@@ -1,8 +1,8 @@
 //! The route map: prior nodes, the consecutive-observation filter, association, the robust
 //! solve and the queries the tracker needs.
 
+use cable_catenary::Envelope;
 use cable_frame::{CablePoint, SurveyInterval};
-use catenary::Envelope;
 use nalgebra::{Matrix2, Vector2};
 
 use super::association::associate;
@@ -61,7 +61,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// ```
     /// use cable_frame::CablePoint;
     /// use cable_graph::{RouteBuffers, RouteMap, RouteMapConfig};
-    /// use catenary::{CableParams, Envelope, SigmaLimits};
+    /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
     /// let envelope =
     ///     Envelope::<2048>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
     /// let prior: Vec<CablePoint> =

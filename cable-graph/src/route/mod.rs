@@ -16,7 +16,7 @@
 //!   over one spacing `h` at the segment's along-distance `d_i` from the nearest accepted
 //!   observation (0 when one lies in the segment, else the nearer end node's distance), which is
 //!   a whole spacing when nothing was seen (the catenary's own rule beyond its table) and is
-//!   floored by `catenary::MIN_ALLOWANCE_FRACTION` so that it stays finite at `d = 0`. The
+//!   floored by `cable_catenary::MIN_ALLOWANCE_FRACTION` so that it stays finite at `d = 0`. The
 //!   shape is therefore stiff next to what was seen and free far from it. Recomputed at every
 //!   solve, as `d_i` changes with every accepted run.
 //! * `a_along` (default 0.01 m): nodes keep their along-track spacing. The observations say

@@ -1,7 +1,7 @@
 //! Test helpers: an independent, exact (f64) rasteriser of a straight cable onto the tiles.
 #![allow(dead_code)]
 
-use detect_tiles::{Camera, TileGrid};
+use cable_detect_tiles::{Camera, TileGrid};
 
 /// The tiles of an `N x N` grid whose open square the infinite line through the footprint
 /// point `(forward0_m, starboard0_m)` with direction `alpha_rad` (from forward towards

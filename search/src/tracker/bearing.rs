@@ -29,9 +29,9 @@
 //! image about 20 degrees (`w` about 0.36), a long diagonal run more. `sigma_r = infinity`
 //! gives the paper's rule (the observed bearing alone).
 
+use cable_detect_tiles::{BodyObservation, Camera, SurveyDirection, TileGrid};
 use cable_frame::{CablePoint, wrap_angle_rad};
 use core::f64::consts::{FRAC_PI_2, PI};
-use detect_tiles::{BodyObservation, Camera, SurveyDirection, TileGrid};
 
 use crate::Corridor;
 

@@ -1,9 +1,9 @@
 //! The tracker's validated configuration, built once from [`TrackerSettings`].
 
+use cable_catenary::{CableParams, SigmaLimits};
+use cable_detect_tiles::{Camera, DetectorConfig};
 use cable_graph::RouteMapConfig;
-use catenary::{CableParams, SigmaLimits};
 use core::f64::consts::FRAC_PI_2;
-use detect_tiles::{Camera, DetectorConfig};
 
 use super::error::{Field, TrackerError};
 use super::settings::{Acquisition, Improvements, TrackerSettings, check};
@@ -13,8 +13,8 @@ use crate::{IlosConfig, ReturnConfig, ZigZagConfig};
 /// [`TrackerSettings::build`] (or `TrackerConfig::try_from`), and trusted by every step.
 ///
 /// ```
-/// use detect_tiles::Camera;
-/// use search::{TrackerConfig, TrackerSettings};
+/// use cable_detect_tiles::Camera;
+/// use cable_search::{TrackerConfig, TrackerSettings};
 /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
 /// let config = TrackerConfig::try_from(TrackerSettings::paper_trial(camera))?;
 /// assert_eq!(config.waypoint_distance_m(), 12.0);

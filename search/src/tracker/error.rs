@@ -83,7 +83,7 @@ pub enum TrackerError {
     /// [`RouteError::InvalidConfig`]: cable_graph::RouteError::InvalidConfig
     Route(cable_graph::RouteError),
     /// The catenary refused the cable parameters or the envelope.
-    Catenary(catenary::Error),
+    Catenary(cable_catenary::Error),
 }
 
 impl fmt::Display for TrackerError {
@@ -112,8 +112,8 @@ impl From<cable_graph::RouteError> for TrackerError {
     }
 }
 
-impl From<catenary::Error> for TrackerError {
-    fn from(e: catenary::Error) -> Self {
+impl From<cable_catenary::Error> for TrackerError {
+    fn from(e: cable_catenary::Error) -> Self {
         Self::Catenary(e)
     }
 }

@@ -27,8 +27,8 @@
 //! corridor. An accepted observation has moved the route map there anyway, so the local
 //! corridor then nearly coincides with the route map's.
 
+use cable_catenary::Envelope;
 use cable_frame::CablePoint;
-use catenary::Envelope;
 
 use super::route_corridor::RouteCorridor;
 use crate::Corridor;

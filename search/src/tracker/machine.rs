@@ -1,10 +1,10 @@
 //! The tracker's mode machine (see the [module docs](super) and the rule table in
 //! [`phase`](super::phase)).
 
+use cable_catenary::Envelope;
+use cable_detect_tiles::{CableObservation, Detection, SurveyDirection};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval, wrap_angle_rad};
 use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
-use catenary::Envelope;
-use detect_tiles::{CableObservation, Detection, SurveyDirection};
 
 use super::bearing::{
     fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad, waypoint,
@@ -74,9 +74,9 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// ```
     /// use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
     /// use cable_graph::RouteBuffers;
-    /// use detect_tiles::{Camera, SurveyDirection};
+    /// use cable_detect_tiles::{Camera, SurveyDirection};
     /// use nalgebra::Point2;
-    /// use search::{Mode, StepInput, Tracker, TrackerSettings};
+    /// use cable_search::{Mode, StepInput, Tracker, TrackerSettings};
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
     /// let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0)?;
     /// let prior: Vec<CablePoint> = (0..100).map(|i| CablePoint::new(1.2 * i as f64, 7.5)).collect();

@@ -5,7 +5,7 @@
 //!
 //! 1. A frame result carries the tiles and the pose **at which the image was taken**; the
 //!    observation is projected with that pose, not the current one (detect-tiles:
-//!    [`BodyObservation::to_cable`](detect_tiles::BodyObservation::to_cable)).
+//!    [`BodyObservation::to_cable`](cable_detect_tiles::BodyObservation::to_cable)).
 //! 2. A line detection switches to [`Mode::Follow`] and sets the follow segment from
 //!    the observation to the waypoint `L_wp` ahead, `x_wp = x_obs + L_wp cos(beta)`,
 //!    `y_wp = y_obs + L_wp sin(beta)`; LOS ([`Ilos`](crate::Ilos), plain LOS with

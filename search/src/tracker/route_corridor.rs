@@ -21,8 +21,8 @@ impl<'m, 'a, const E: usize> RouteCorridor<'m, 'a, E> {
     /// ```
     /// use cable_frame::CablePoint;
     /// use cable_graph::{RouteBuffers, RouteMap, RouteMapConfig};
-    /// use catenary::{CableParams, Envelope, SigmaLimits};
-    /// use search::{Corridor, RouteCorridor};
+    /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
+    /// use cable_search::{Corridor, RouteCorridor};
     /// let envelope =
     ///     Envelope::<2048>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
     /// let prior: Vec<CablePoint> = (0..11).map(|i| CablePoint::new(i as f64, 2.0)).collect();

@@ -2,9 +2,9 @@
 //! (the local search about the anchor, the acquisition sweep, the paper's zig-zag, and the
 //! fallbacks outside the corridor's along range).
 
+use cable_catenary::Envelope;
+use cable_detect_tiles::SurveyDirection;
 use cable_frame::{CableFrame, CablePoint};
-use catenary::Envelope;
-use detect_tiles::SurveyDirection;
 
 use super::config::TrackerConfig;
 use super::local::LocalCorridor;

@@ -6,9 +6,9 @@
 //! is checked when a field is set; [`TrackerSettings::build`] checks every field once and
 //! names the first bad one ([`TrackerError::InvalidConfig`] with a [`Field`]).
 
+use cable_catenary::{CableParams, SigmaLimits};
+use cable_detect_tiles::{Camera, DetectorConfig};
 use cable_graph::route::RouteMapSettings;
-use catenary::{CableParams, SigmaLimits};
-use detect_tiles::{Camera, DetectorConfig};
 
 use super::config::TrackerConfig;
 use super::error::{Field, TrackerError};
@@ -17,8 +17,8 @@ use crate::ReturnConfig;
 /// Everything the tracker needs, as plain settings (module docs).
 ///
 /// ```
-/// use detect_tiles::Camera;
-/// use search::{Field, TrackerError, TrackerSettings};
+/// use cable_detect_tiles::Camera;
+/// use cable_search::{Field, TrackerError, TrackerSettings};
 /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
 /// let mut settings = TrackerSettings::paper_trial(camera);
 /// settings.guidance.waypoint_distance_m = 6.0;
@@ -136,14 +136,14 @@ impl TrackerSettings {
     /// [`Improvements::DEFAULT_ILOS_GAIN_MPS`], which [`Self::paper_method`] turns off.
     ///
     /// ```
-    /// use detect_tiles::Camera;
-    /// use search::TrackerSettings;
+    /// use cable_detect_tiles::Camera;
+    /// use cable_search::TrackerSettings;
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
     /// let settings = TrackerSettings::paper_trial(camera);
     /// assert_eq!(settings.guidance.waypoint_distance_m, 12.0);
     /// assert_eq!(settings.guidance.ret.threshold_m, 10.0);
     /// assert!(settings.build().is_ok());
-    /// # Ok::<(), detect_tiles::Error>(())
+    /// # Ok::<(), cable_detect_tiles::Error>(())
     /// ```
     #[must_use]
     pub fn paper_trial(camera: Camera) -> Self {
@@ -179,8 +179,8 @@ impl TrackerSettings {
     /// plain LOS).
     ///
     /// ```
-    /// use detect_tiles::Camera;
-    /// use search::TrackerSettings;
+    /// use cable_detect_tiles::Camera;
+    /// use cable_search::TrackerSettings;
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
     /// let config = TrackerSettings::paper_method(camera).build()?;
     /// assert!(config.route_bearing_sigma_rad().is_infinite());

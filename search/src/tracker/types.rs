@@ -2,9 +2,9 @@
 
 use core::fmt;
 
+use cable_detect_tiles::{CableObservation, TileGrid};
 use cable_frame::{CablePoint, Pose2};
 use cable_graph::{FilterOutcome, RouteError};
-use detect_tiles::{CableObservation, TileGrid};
 
 /// The tracker's mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -24,7 +24,7 @@ impl Mode {
     /// The mode's name in lower case: `"search"`, `"follow"`, `"return"`, `"done"`.
     ///
     /// ```
-    /// use search::Mode;
+    /// use cable_search::Mode;
     /// assert_eq!(Mode::Follow.as_str(), "follow");
     /// assert_eq!(format!("{}", Mode::Return), "return");
     /// ```

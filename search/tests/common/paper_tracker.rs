@@ -1,11 +1,11 @@
 //! The tracker that several tests fly: the paper's configuration, a 100-node route along
 //! north at 1.2 m spacing with the prior 7.5 m east of the cable, 3 x 3 tiles.
 
+use cable_detect_tiles::{Camera, SurveyDirection};
 use cable_frame::{CableFrame, CablePoint, SurveyInterval};
 use cable_graph::RouteBuffers;
-use detect_tiles::{Camera, SurveyDirection};
+use cable_search::{Tracker, TrackerSettings};
 use nalgebra::Point2;
-use search::{Tracker, TrackerSettings};
 
 /// Route storage for [`paper_tracker`]; box it, it is large.
 pub type PaperBuffers = RouteBuffers<100, 256>;
