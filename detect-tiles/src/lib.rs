@@ -14,4 +14,4 @@ pub use camera::{BodyPoint, Camera};
 pub use error::Error;
 pub use fit::{BodyObservation, Detection, DetectorConfig, FitQuality};
 pub use grid::TileGrid;
-pub use project::{CableObservation, SurveyDirection};
+pub use project::{CableObservation, SurveyDirection, waypoint};

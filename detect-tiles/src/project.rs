@@ -170,23 +170,7 @@ impl CableObservation {
     /// [`Error::NonPositiveLookAhead`] for one at or below zero.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn waypoint(&self, look_ahead_m: f64) -> Result<CablePoint, Error> {
-        if !look_ahead_m.is_finite() {
-            return Err(Error::NonFinite);
-        }
-        if look_ahead_m <= 0.0 {
-            return Err(Error::NonPositiveLookAhead);
-        }
-        let (sin, cos) = libm::sincos(self.bearing_rad);
-        let waypoint = CablePoint::new(
-            self.position.along_m + look_ahead_m * cos,
-            self.position.normal_m + look_ahead_m * sin,
-        );
-        // A huge look-ahead far from the origin could overflow.
-        if waypoint.is_finite() {
-            Ok(waypoint)
-        } else {
-            Err(Error::NonFinite)
-        }
+        waypoint(self.position, self.bearing_rad, look_ahead_m)
     }
 }
 
@@ -238,6 +222,52 @@ impl BodyObservation {
             direction,
             quality: self.quality,
         }
+    }
+}
+
+/// The cable-following waypoint (the paper's Eqs. 4 and 5): `look_ahead_m` (`L_wp`) from
+/// `start` along the bearing `bearing_rad` in the cable frame,
+///
+/// ```text
+/// x_wp = x_obs + L_wp cos(beta)
+/// y_wp = y_obs + L_wp sin(beta)
+/// ```
+///
+/// [`CableObservation::waypoint`] calls it with the observed bearing; a tracker that fuses
+/// the observed bearing with the route's calls it with the fused one.
+///
+/// ```
+/// use cable_frame::CablePoint;
+/// let wp = cable_detect_tiles::waypoint(CablePoint::new(4.0, 1.0), 0.0, 6.0)?;
+/// assert_eq!((wp.along_m, wp.normal_m), (10.0, 1.0));
+/// # Ok::<(), cable_detect_tiles::Error>(())
+/// ```
+///
+/// # Errors
+/// [`Error::NonFinite`] for a NaN or infinite `look_ahead_m`, or a waypoint that overflows;
+/// [`Error::NonPositiveLookAhead`] for a look-ahead at or below zero.
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+pub fn waypoint(
+    start: CablePoint,
+    bearing_rad: f64,
+    look_ahead_m: f64,
+) -> Result<CablePoint, Error> {
+    if !look_ahead_m.is_finite() {
+        return Err(Error::NonFinite);
+    }
+    if look_ahead_m <= 0.0 {
+        return Err(Error::NonPositiveLookAhead);
+    }
+    let (sin, cos) = libm::sincos(bearing_rad);
+    let waypoint = CablePoint::new(
+        start.along_m + look_ahead_m * cos,
+        start.normal_m + look_ahead_m * sin,
+    );
+    // A huge look-ahead far from the origin could overflow.
+    if waypoint.is_finite() {
+        Ok(waypoint)
+    } else {
+        Err(Error::NonFinite)
     }
 }
 

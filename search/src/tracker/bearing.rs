@@ -30,7 +30,7 @@
 //! gives the paper's rule (the observed bearing alone).
 
 use cable_detect_tiles::{BodyObservation, Camera, SurveyDirection, TileGrid};
-use cable_frame::{CablePoint, wrap_angle_rad};
+use cable_frame::wrap_angle_rad;
 use core::f64::consts::{FRAC_PI_2, PI};
 
 use crate::Corridor;
@@ -116,18 +116,4 @@ pub(crate) fn fused_bearing_rad(
     } else {
         observed_rad
     }
-}
-
-/// The waypoint `L_wp` along `bearing_rad` from `start` (`None` on overflow).
-pub(crate) fn waypoint(
-    start: CablePoint,
-    bearing_rad: f64,
-    waypoint_distance_m: f64,
-) -> Option<CablePoint> {
-    let (sin, cos) = libm::sincos(bearing_rad);
-    let p = CablePoint::new(
-        start.along_m + waypoint_distance_m * cos,
-        start.normal_m + waypoint_distance_m * sin,
-    );
-    p.is_finite().then_some(p)
 }

@@ -6,9 +6,7 @@ use cable_detect_tiles::{CableObservation, Detection, SurveyDirection};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval, wrap_angle_rad};
 use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
 
-use super::bearing::{
-    fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad, waypoint,
-};
+use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
 use super::config::TrackerConfig;
 use super::error::TrackerError;
 use super::phase::{Facts, Next, Phase, decide};
@@ -287,13 +285,14 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             route_direction_rad(&corridor, at, self.direction),
             self.config.route_bearing_sigma_rad(),
         );
-        // x_wp = x_obs + L_wp cos(beta), y_wp = y_obs + L_wp sin(beta).
-        let waypoint = waypoint(
+        // x_wp = x_obs + L_wp cos(beta), y_wp = y_obs + L_wp sin(beta); L_wp was validated
+        // as finite and positive, so only an overflow is refused.
+        let waypoint = cable_detect_tiles::waypoint(
             observation.position(),
             beta,
             self.config.waypoint_distance_m(),
         )
-        .ok_or(TrackerError::NonFinite)?;
+        .map_err(|_| TrackerError::NonFinite)?;
         Ok(Some((observation, waypoint)))
     }
 
