@@ -1,4 +1,4 @@
-//! Criterion benches of the standard chain problem (`shared/bench/chain-problem.md`), linear
+//! Criterion benches of the standard chain problem (defined in `cable_graph::bench_problem`), linear
 //! and robust, n = 100 … 100,000. Graph building is outside the timed region; each iteration
 //! resets x = x0 (a copy, timed but small next to a solve) and solves.
 //!

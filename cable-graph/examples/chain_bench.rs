@@ -1,4 +1,4 @@
-//! Solve the standard benchmark chain (`shared/bench/chain-problem.md`) and time it.
+//! Solve the standard benchmark chain (defined in `cable_graph::bench_problem`) and time it.
 //!
 //! ```text
 //! cargo run --release -p cable-graph --example chain_bench -- \

@@ -1,4 +1,5 @@
-//! The standard benchmark chain (`shared/bench/chain-problem.md`), built into caller storage.
+//! The standard benchmark chain, built into caller storage: the problem on which the
+//! solver's speed is measured and compared with other solvers (g2o, GTSAM, SciPy) on the same work.
 //!
 //! Kept in the library (not in the example) so that the `chain_bench` example, the criterion
 //! benches and the tests all solve exactly the same problem, and so that it can be run on a
