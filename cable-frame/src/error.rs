@@ -52,6 +52,13 @@ pub enum Error {
     /// [`RouteProjection::MAX_SCALE_ERROR`](crate::geodesy::RouteProjection::MAX_SCALE_ERROR).
     /// Split it into sections, each with its own projection.
     RouteTooWide,
+    /// The route turns straight back on itself at prior point `index`: an alter course of
+    /// more than [`RouteFrame::MAX_TURN_RAD`](crate::RouteFrame::MAX_TURN_RAD) (179 degrees)
+    /// leaves the route frame no bisector there. Spread the turn over two or more points.
+    Reversal {
+        /// Index of the prior point where the route turns back.
+        index: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -86,6 +93,10 @@ impl fmt::Display for Error {
             Self::RouteTooWide => {
                 f.write_str("the route is too wide for one projection's scale error bound")
             }
+            Self::Reversal { index } => write!(
+                f,
+                "the route turns back on itself at prior point {index} (more than 179 degrees)"
+            ),
         }
     }
 }

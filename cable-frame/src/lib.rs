@@ -8,6 +8,7 @@ mod frame;
 pub mod geodesy;
 mod pose;
 mod resample;
+mod route_frame;
 #[cfg(feature = "serde")]
 mod serde_impls;
 
@@ -21,3 +22,4 @@ pub use error::Error;
 pub use frame::{CableFrame, CablePoint, CablePose};
 pub use pose::{BodyOffset, Pose2};
 pub use resample::SurveyInterval;
+pub use route_frame::{KpHint, RouteFrame, RouteVertex};
