@@ -103,9 +103,10 @@ proptest! {
     }
 
     /// Points on a small circle around each alter-course point map to nearby (KP, DCC): the
-    /// step between neighbouring samples is bounded by the map's Lipschitz constant
-    /// `3 + 2 tan(|phi|/2)` times the chord, so a jump (the nearest-point projection's
-    /// `2 d tan(|phi|/2)` across the bisector) fails the test.
+    /// step between neighbouring samples is bounded by the map's Lipschitz constant within
+    /// half the reach, `3 + 2 tan(|phi|/2)` (the largest turn at either leg's ends), times
+    /// the chord, so a jump (the nearest-point projection's `2 d tan(|phi|/2)` across the
+    /// bisector) fails the test.
     #[test]
     fn continuous_around_every_vertex(prior in polyline()) {
         let mut storage = Vec::new();
@@ -115,9 +116,11 @@ proptest! {
             let kp = route.vertex_kp_m(j).unwrap();
             let before = kp - route.vertex_kp_m(j - 1).unwrap();
             let after = route.vertex_kp_m(j + 1).unwrap() - kp;
-            let r = (0.25_f64 * before.min(after))
-                .min(0.4 * route.inner_reach_m(j).unwrap())
-                .min(20.0);
+            // Within 0.4 of the reach of both legs at this vertex (their far ends count).
+            let reach = (j - 1..=j + 1)
+                .map(|i| route.inner_reach_m(i).unwrap())
+                .fold(f64::INFINITY, f64::min);
+            let r = (0.25_f64 * before.min(after)).min(0.4 * reach).min(20.0);
             // Far parts of the route that come close are another matter (the hint's).
             let far = (0..route.vertex_count() - 1)
                 .filter(|&k| k + 1 < j - 1 || k > j)
@@ -127,7 +130,9 @@ proptest! {
             if far < 3.0 * r {
                 continue;
             }
-            let tan_half = (0.5_f64 * route.turn_rad(j).unwrap().abs()).tan();
+            let tan_half = (j - 1..=j + 1)
+                .map(|i| (0.5_f64 * route.turn_rad(i).unwrap().abs()).tan())
+                .fold(0.0, f64::max);
             let samples = 2_880;
             let step = 2.0 * PI / f64::from(samples);
             let chord = 2.0 * r * (0.5 * step).sin();

@@ -435,13 +435,16 @@ impl RouteFrame<'_> {
         let length = v0.length_m;
         let along = route.along_m - v0.kp_m;
         let d = route.normal_m;
-        let s = if along < 0.0 || along > length {
+        let beyond_start = along < 0.0 && v0.kp_m == 0.0;
+        let beyond_end = along > length && v1.length_m == 0.0;
+        let s = if beyond_start || beyond_end {
             // Beyond either end of the route: the end legs extend straight.
             along
         } else {
             let a = cut_back_m(v0, d);
             let b = length - cut_back_m(v1, d);
-            unstretch(a, b, length, along)
+            // Inside the route, a KP off its leg by rounding of the vertices' KPs.
+            unstretch(a, b, length, along.clamp(0.0, length))
         };
         let p = self.origin + v0.position + s * v0.tangent + d * normal(v0.tangent);
         if !(p.x.is_finite() && p.y.is_finite()) {
