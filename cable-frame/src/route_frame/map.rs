@@ -409,7 +409,7 @@ impl RouteFrame<'_> {
             };
             let t = v0.tangent;
             let rel = r - v0.position;
-            let s = rel.dot(&t).clamp(0.0, v0.length_m);
+            let s = rel.dot(&t).max(0.0).min(v0.length_m);
             let d = rel.dot(&normal(t));
             let distance = (rel - s * t).norm();
             if nearest.is_none_or(|(n, _)| distance < n) {
@@ -444,7 +444,7 @@ impl RouteFrame<'_> {
             let a = cut_back_m(v0, d);
             let b = length - cut_back_m(v1, d);
             // Inside the route, a KP off its leg by rounding of the vertices' KPs.
-            unstretch(a, b, length, along.clamp(0.0, length))
+            unstretch(a, b, length, along.max(0.0).min(length))
         };
         let p = self.origin + v0.position + s * v0.tangent + d * normal(v0.tangent);
         if !(p.x.is_finite() && p.y.is_finite()) {
