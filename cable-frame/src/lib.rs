@@ -8,7 +8,7 @@ mod frame;
 pub mod geodesy;
 mod pose;
 mod resample;
-mod route_frame;
+pub mod route_frame;
 #[cfg(feature = "serde")]
 mod serde_impls;
 

@@ -461,7 +461,7 @@ fn a_100_km_route_keeps_sub_millimetre_precision() {
             worst = worst.max((route.to_world(&back).unwrap() - q).norm());
         }
     }
-    assert!(worst < 1e-6, "worst round-trip error {worst} m");
+    assert!(worst < 1e-8, "worst round-trip error {worst} m");
     // Each alter-course point sits at its KP.
     for (j, q) in prior.iter().enumerate() {
         let c = route.to_route(q, None).unwrap();

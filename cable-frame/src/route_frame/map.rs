@@ -41,7 +41,7 @@ impl RouteFrame<'_> {
     /// A world point (north, east) in the route frame: `along_m` = KP, `normal_m` = DCC.
     ///
     /// With `hint`, only the legs whose KP range meets the hint's window are searched
-    /// (O(log m + w)); without, every leg (O(m)). See the [module documentation](super) for
+    /// (O(log m + w)); without, every leg (O(m)). See the [module documentation](crate::route_frame) for
     /// the mapping in each region and how ties are broken.
     ///
     /// ```

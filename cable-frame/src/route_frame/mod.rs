@@ -73,11 +73,12 @@
 //!
 //! # Straight priors
 //!
-//! On one leg, or collinear points, every turn is zero and the map is the rotation and
-//! translation of [`CableFrame`](crate::CableFrame): the cable frame's origin is the
-//! prior's centroid and the route frame's is `V_0`, so
+//! On one leg, or collinear points, every turn is zero (or rounding-small) and the map is
+//! the rotation and translation of [`CableFrame`](crate::CableFrame): the cable frame's
+//! origin is the prior's centroid and the route frame's is `V_0`, so
 //! `route = cable - frame.world_to_cable(V_0)` component by component (up to rounding,
-//! tested to 1e-9 m), and headings relative to the route equal those relative to `x_c`.
+//! tested to 1e-9 m for coordinates up to 1e5 m), and headings relative to the route equal
+//! those relative to `x_c`.
 //!
 //! # Storage, precision and cost
 //!
@@ -89,9 +90,11 @@
 //! would put 100,000 vertices on the stack of whoever builds it.
 //!
 //! Everything is `f64`, with positions stored relative to `V_0`, so world coordinates may be
-//! UTM-sized: on a 100 km route rounding stays near 1e-11 m (tested to 1e-6 m). A lookup
-//! without a hint tests every leg, O(m); with a hint it binary-searches the legs and tests
-//! only those in the window, O(log m + w). The inverse is O(log m).
+//! UTM-sized: on a 100 km route at a 5.6e6 m northing, round trips world -> route -> world
+//! stay within 1e-9 m, the resolution of the world coordinates themselves (tested to
+//! 1e-8 m). A lookup without a hint tests every leg, O(m); with a hint it binary-searches
+//! the legs and tests only the `w` legs in the window, O(log m + w). The inverse is
+//! O(log m).
 
 mod map;
 
@@ -174,7 +177,7 @@ impl KpHint {
 
 /// The route frame over a prior polyline: KP along the arc length, DCC across it.
 ///
-/// See the [module documentation](self) for the mapping in every region.
+/// See the [module documentation](crate::route_frame) for the mapping in every region.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RouteFrame<'a> {
     /// The first prior point, in world coordinates.
