@@ -429,6 +429,7 @@ fn hairpin_turning_180_degrees_over_300_m_works() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // 3,000 lookups: too slow under Miri, checked natively
 fn a_100_km_route_keeps_sub_millimetre_precision() {
     // Twelve alter-course points over 100 km at UTM-sized coordinates.
     let origin = p(5.6e6, 4.3e5);

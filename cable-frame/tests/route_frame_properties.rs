@@ -133,7 +133,7 @@ proptest! {
             let tan_half = (j - 1..=j + 1)
                 .map(|i| (0.5_f64 * route.turn_rad(i).unwrap().abs()).tan())
                 .fold(0.0, f64::max);
-            let samples = 2_880;
+            let samples = if cfg!(miri) { 90 } else { 2_880 };
             let step = 2.0 * PI / f64::from(samples);
             let chord = 2.0 * r * (0.5 * step).sin();
             let bound = (3.0 + 2.0 * tan_half) * chord * 1.001 + 1e-9;
