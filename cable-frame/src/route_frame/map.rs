@@ -98,7 +98,9 @@ impl RouteFrame<'_> {
 
     /// A vehicle pose in the route frame: its position located as by
     /// [`RouteFrame::to_route`], its heading relative to the route's local tangent there (the
-    /// leg's, or in an outer wedge the direction square to the radius from the vertex).
+    /// leg's, or in an outer wedge the direction square to the radius from the vertex). The
+    /// tangent turns continuously through an outer wedge; across an inner bisector it steps
+    /// from one leg's heading to the next, as the polyline does.
     ///
     /// # Errors
     /// As [`RouteFrame::to_route`].
