@@ -32,8 +32,9 @@
 //!    F(s)   = L_k (s - a) / (b - a) when m0 > m1 (the two zones would overlap)
 //!    ```
 //!
-//!    Away from the bends (`m0 <= s <= m1`), on the prior itself and everywhere on the
-//!    outer side, this is the nearest-point projection onto the leg, `KP = K_k + s_k`. On
+//!    Away from the bends (`m0 <= s <= m1`), on the prior itself, and wherever `d` lies on
+//!    the outer side of both of the leg's bends, this is the nearest-point projection onto
+//!    the leg, `KP = K_k + s_k`. On
 //!    the inner side, within one cut-back `c` before the bisector, KP runs at twice the rate
 //!    of `s`, so that the bisector maps to the vertex's KP from both legs: the
 //!    nearest-point projection alone jumps by `2 |d| tan(|phi| / 2)` there, this does not.
