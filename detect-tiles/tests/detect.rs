@@ -1,5 +1,6 @@
 //! Tiles to a body-frame observation: outcomes, an independent f64 reference, symmetries.
 mod common;
+
 use cable_detect_tiles::{Camera, Detection, DetectorConfig, FitQuality, TileGrid};
 use common::*;
 use nalgebra::{Matrix2, SymmetricEigen};
@@ -236,11 +237,6 @@ fn check_against_reference<const N: usize>(camera: &Camera, bools: [[bool; N]; N
     }
 }
 
-fn camera_strategy() -> impl Strategy<Value = Camera> {
-    (0.2f32..2.6, 0.2f32..2.6, 0.3f32..20.0)
-        .prop_map(|(hfov, vfov, alt)| Camera::try_new(hfov, vfov, alt).unwrap())
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 500 }))]
 
@@ -326,8 +322,8 @@ proptest! {
     fn thresholds_decide_line_or_not(
         camera in camera_strategy(),
         b in any::<[[bool; 3]; 3]>(),
-        max_rms in 0.0f32..2.0,
-        max_ratio in 0.0f32..=1.0,
+        max_rms in f32_in(0.0, 2.0),
+        max_ratio in f32_in(0.0, 1.0),
     ) {
         let grid = TileGrid::from_bools(b);
         let strict = DetectorConfig::try_new(2, max_rms, max_ratio).unwrap();

@@ -1,6 +1,7 @@
 //! A straight cable drawn through the grid gives a bearing within the tile-quantisation
 //! bound of the truth (see the README, "How accurate is the bearing").
 mod common;
+
 use cable_detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
 use common::*;
 use proptest::prelude::*;
@@ -75,11 +76,6 @@ fn check_line<const N: usize>(camera: &Camera, alpha: f64, u: f64, v: f64) -> Op
         }
         d => panic!("a straight cable gave {d:?} ({k} tiles)"),
     }
-}
-
-fn camera_strategy() -> impl Strategy<Value = Camera> {
-    (0.2f32..2.6, 0.2f32..2.6, 0.3f32..20.0)
-        .prop_map(|(hfov, vfov, alt)| Camera::try_new(hfov, vfov, alt).unwrap())
 }
 
 proptest! {

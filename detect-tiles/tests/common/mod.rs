@@ -1,7 +1,13 @@
-//! Test helpers: an independent, exact (f64) rasteriser of a straight cable onto the tiles.
+//! Test helpers: an independent, exact (f64) rasteriser of a straight cable onto the tiles,
+//! and the strategies the property tests share.
+//!
+//! f32 values are drawn on an integer grid of 2^24 steps and scaled: proptest 1.12's f32
+//! range sampler can trip its own debug assertion (`self.low - result < initial.step` in
+//! `float_samplers.rs`) on some seeds, which fails a run for no fault of the code under test.
 #![allow(dead_code)]
 
 use cable_detect_tiles::{Camera, TileGrid};
+use proptest::prelude::*;
 
 /// The tiles of an `N x N` grid whose open square the infinite line through the footprint
 /// point `(forward0_m, starboard0_m)` with direction `alpha_rad` (from forward towards
@@ -56,4 +62,16 @@ pub fn paper_camera() -> Camera {
 /// A camera with a square footprint (equal fields of view).
 pub fn square_camera() -> Camera {
     Camera::try_new(1.0, 1.0, 2.0).unwrap()
+}
+
+/// An f32 drawn uniformly from `[lo, hi)` on a grid of 2^24 steps.
+pub fn f32_in(lo: f64, hi: f64) -> impl Strategy<Value = f32> {
+    const STEPS: u32 = 1 << 24;
+    (0..STEPS).prop_map(move |i| (lo + (hi - lo) * f64::from(i) / f64::from(STEPS)) as f32)
+}
+
+/// A camera with fields of view 0.2 to 2.6 rad and an altitude of 0.3 to 20 m.
+pub fn camera_strategy() -> impl Strategy<Value = Camera> {
+    (f32_in(0.2, 2.6), f32_in(0.2, 2.6), f32_in(0.3, 20.0))
+        .prop_map(|(hfov, vfov, alt)| Camera::try_new(hfov, vfov, alt).unwrap())
 }
