@@ -90,6 +90,11 @@ pub struct SolverConfig {
     pub lambda_max: f64,
     /// Hessian of robust unary factors: exact Newton with IRLS fallback (default), or IRLS.
     pub robust_hessian: RobustHessian,
+    /// How far, metres, a windowed re-solve of the route map may leave any node from the
+    /// exact solve of the whole chain (the route map's
+    /// [`solve`](crate::RouteMap::solve); the chain solve itself does not use it); finite and
+    /// > 0. Default `1e-3` (1 mm).
+    pub window_tolerance_m: f64,
 }
 
 impl Default for SolverConfig {
@@ -104,6 +109,7 @@ impl Default for SolverConfig {
             lambda_factor: 10.0,
             lambda_max: 1e12,
             robust_hessian: RobustHessian::Newton,
+            window_tolerance_m: 1e-3,
         }
     }
 }
@@ -135,7 +141,9 @@ impl Solver {
             && config.lambda_factor > 1.0
             && config.lambda_max.is_finite()
             && config.lambda_max >= config.lambda_floor
-            && config.initial_lambda <= config.lambda_max;
+            && config.initial_lambda <= config.lambda_max
+            && config.window_tolerance_m.is_finite()
+            && config.window_tolerance_m > 0.0;
         if ok {
             Ok(Solver { config })
         } else {

@@ -12,6 +12,7 @@ use super::grid::Grid;
 use super::nearest;
 use super::outcome::{FilterOutcome, RouteNode, SolveReport};
 use super::storage::{FactorSlot, NodeSlot, ObservationSlot, RouteStorage};
+use super::window::{self, GainBound, Lanes};
 use crate::{
     Between, ChainProblem, Kernel, Solver, SolverConfig, Unary, Workspace, marginal_covariances,
 };
@@ -34,6 +35,16 @@ struct Run {
     last: CablePoint,
 }
 
+/// The latest accepted evidence, for the windowed re-solve: the nodes whose factors it
+/// changed, and its run's observation factors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Evidence {
+    lo: usize,
+    hi: usize,
+    /// `factors[.0 .. .1]`.
+    factors: (usize, usize),
+}
+
 /// The cable route map (see the [module docs](super)).
 ///
 /// `E` is the capacity of the catenary envelope's table.
@@ -51,6 +62,9 @@ pub struct RouteMap<'a, const E: usize> {
     /// Observation factors in use, `unary[n .. n + factors]`.
     factors: usize,
     run: Option<Run>,
+    /// What the last accepted observation changed; `None` before the first, and after a
+    /// follow-up starts.
+    evidence: Option<Evidence>,
     last_time_s: f64,
 }
 
@@ -143,10 +157,11 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             committed: 0,
             factors: 0,
             run: None,
+            evidence: None,
             last_time_s: f64::NEG_INFINITY,
         };
         // All residuals are zero: this only computes the marginals.
-        map.solve()?;
+        map.solve_full()?;
         Ok(map)
     }
 
@@ -202,8 +217,22 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         self.run = None;
     }
 
-    /// Re-solves the map from its current estimate (robust Gauss-Newton / Levenberg-Marquardt,
-    /// O(n)), and recomputes the per-node marginal covariances (O(n)).
+    /// Re-solves the map from its current estimate about the latest accepted evidence: a
+    /// window of nodes around the newest run, derived from the factors so that no node ends
+    /// farther than [`SolverConfig::window_tolerance_m`] (default 1 mm) from where the exact
+    /// solve of the whole chain would put it, the window's neighbours held at their current
+    /// estimates (the rule and its derivation are in the `window` module of the source). This
+    /// is what every accepted observation does during a survey. Before any run is accepted,
+    /// and when the window would cover more than half the chain, it is the full solve
+    /// ([`Self::solve_full`]).
+    ///
+    /// Time O(w) per solver iteration for a window of `w` nodes, plus O(F) for the `F`
+    /// observation factors (scanned once for the window's); memory: the map's storage,
+    /// nothing else. The window's width depends on the factors, not on the route's length:
+    /// where the route is free it is tens of nodes beyond the stretch the run stiffened. The
+    /// marginal covariances are recomputed inside the window, conditioned on the held
+    /// neighbours (slightly too small near the window's ends), and kept elsewhere; the
+    /// report's costs are those of the window's problem.
     ///
     /// # Errors
     /// [`RouteError::Solver`] if the solver layer refuses the problem, which a validated map
@@ -214,12 +243,212 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     // runs before the optimisations that remove them), so a call to it counts as unwinding.
     #[cfg_attr(feature = "no-panic", inline(always))]
     pub fn solve(&mut self) -> Result<SolveReport, RouteError> {
+        match self.evidence {
+            Some(evidence) => self.solve_about(evidence),
+            None => self.solve_full(),
+        }
+    }
+
+    /// The exact solve of the whole chain from its current estimate (robust Gauss-Newton /
+    /// Levenberg-Marquardt, O(n) per iteration), with the envelope bookkeeping rebuilt
+    /// (O(n + m) for `m` accepted observations) and all marginal covariances recomputed
+    /// (O(n)). Call it at the end of a survey, and whenever the map must be exact rather than
+    /// within the window tolerance; memory: the map's storage, nothing else.
+    ///
+    /// # Errors
+    /// [`RouteError::Solver`] if the solver layer refuses the problem, which a validated map
+    /// does not produce; the estimate is then unchanged.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    pub fn solve_full(&mut self) -> Result<SolveReport, RouteError> {
         let n = self.grid.n;
-        let grid = self.grid;
-        let along_information = {
-            let a = self.config.along_sigma_m();
-            1.0 / (a * a)
-        };
+        let committed = self.committed;
+        let RouteStorage {
+            nodes,
+            observations,
+            ..
+        } = &mut self.storage;
+        let nodes = nodes.get_mut(..n).ok_or(too_small(n))?;
+        nearest::rebuild(
+            nodes,
+            observations.get(..committed).unwrap_or(&[]),
+            &self.grid,
+        );
+        self.solve_range(0, n - 1)
+    }
+
+    /// Sets the window tolerance of [`Self::solve`] (default 1 mm), m.
+    ///
+    /// # Errors
+    /// [`RouteError::Solver`] with [`Error::InvalidConfig`](crate::Error::InvalidConfig)
+    /// unless it is finite and positive (the check of [`Solver::try_new`]); the map is then
+    /// unchanged.
+    pub fn set_window_tolerance_m(&mut self, tolerance_m: f64) -> Result<(), RouteError> {
+        self.solver = Solver::try_new(SolverConfig {
+            window_tolerance_m: tolerance_m,
+            ..*self.solver.config()
+        })?;
+        Ok(())
+    }
+
+    /// The windowed re-solve about `evidence` (see [`Self::solve`]).
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn solve_about(&mut self, evidence: Evidence) -> Result<SolveReport, RouteError> {
+        let n = self.grid.n;
+        let tolerance = self.solver.config().window_tolerance_m;
+        let tau = 0.5 * tolerance;
+        let residual = self.evidence_residual(&evidence);
+        let mut margin = [window::FIRST_MARGIN; 2];
+        // Each round at least doubles a margin, so the loop ends: once both margins exceed
+        // n the window is the whole chain, which the full solve handles.
+        for _ in 0..usize::BITS {
+            let lo = self.window_end(evidence.lo, margin, residual, tau, false);
+            let hi = self.window_end(evidence.hi, margin, residual, tau, true);
+            let (Some((lo, lo_margin)), Some((hi, hi_margin))) = (lo, hi) else {
+                break;
+            };
+            if hi.saturating_sub(lo) + 1 > n / 2 {
+                break;
+            }
+            margin = [lo_margin, hi_margin];
+            let before = (self.estimate_at(lo), self.estimate_at(hi));
+            let report = self.solve_range(lo, hi)?;
+            // A window end that moved by more than the tolerance: its held neighbour would
+            // have moved about as much, which the bound did not foresee.
+            let moved = |old: Option<Vector2<f64>>, new: Option<Vector2<f64>>| match (old, new) {
+                (Some(a), Some(b)) => (a - b).amax() > tolerance,
+                _ => false,
+            };
+            let grow_lo = lo > 0 && moved(before.0, self.estimate_at(lo));
+            let grow_hi = hi + 1 < n && moved(before.1, self.estimate_at(hi));
+            if !(grow_lo || grow_hi) {
+                return Ok(report);
+            }
+            if grow_lo {
+                margin[0] = margin[0].saturating_mul(2);
+            }
+            if grow_hi {
+                margin[1] = margin[1].saturating_mul(2);
+            }
+        }
+        self.solve_full()
+    }
+
+    /// The window's end on one side of the evidence edge `edge` (`right`: towards the last
+    /// node): the first margin, doubled from `margin`, whose gain bound brings
+    /// `residual` below `tau` (module `window`), and that margin. `None` when the margin
+    /// outgrows the chain.
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn window_end(
+        &self,
+        edge: usize,
+        margin: [usize; 2],
+        residual: Lanes,
+        tau: f64,
+        right: bool,
+    ) -> Option<(usize, usize)> {
+        let n = self.grid.n;
+        let mut m = if right { margin[1] } else { margin[0] };
+        while m <= n {
+            let held = if right {
+                edge.checked_add(m).filter(|&b| b < n)
+            } else {
+                edge.checked_sub(m)
+            };
+            let Some(held) = held else {
+                // The margin reaches the chain's end: nothing to hold there.
+                return Some((if right { n - 1 } else { 0 }, m));
+            };
+            let mut bound = GainBound::START;
+            // From the held node towards the evidence: node j's shape informations on the
+            // held side and on the evidence side.
+            for step in 0..m {
+                let (outer, inner) = if right {
+                    let j = held - step;
+                    (j, j.wrapping_sub(1))
+                } else {
+                    let j = held + step;
+                    (j.wrapping_sub(1), j)
+                };
+                bound.step(
+                    self.shape_information(outer),
+                    self.shape_information(inner),
+                    self.anchor_information,
+                );
+            }
+            if bound.within(residual, tau) {
+                return Some((if right { held - 1 } else { held + 1 }, m));
+            }
+            m = m.saturating_mul(2);
+        }
+        None
+    }
+
+    /// The along and lateral shape information of segment `i` (joining nodes `i` and
+    /// `i + 1`) at the current envelope bookkeeping; 0 for a segment that does not exist.
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn shape_information(&self, i: usize) -> Lanes {
+        let nodes = self.nodes_slice();
+        match (nodes.get(i), nodes.get(i.wrapping_add(1))) {
+            (Some(a), Some(b)) => {
+                let f = shape_factor(&self.envelope, self.along_information(), a, b);
+                [f.information.m11, f.information.m22]
+            }
+            _ => [0.0, 0.0],
+        }
+    }
+
+    fn along_information(&self) -> f64 {
+        let a = self.config.along_sigma_m();
+        1.0 / (a * a)
+    }
+
+    fn estimate_at(&self, i: usize) -> Option<Vector2<f64>> {
+        self.storage.estimate.get(i).copied()
+    }
+
+    /// `R` of the module `window`: per lane, the largest residual at the current estimate of
+    /// the evidence's observation factors and of its shape factors.
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn evidence_residual(&self, evidence: &Evidence) -> Lanes {
+        let nodes = self.nodes_slice();
+        let estimate = self.storage.estimate.get(..self.grid.n).unwrap_or(&[]);
+        let mut r = [0.0_f64, 0.0_f64];
+        let run_factors = self
+            .storage
+            .factors
+            .get(evidence.factors.0..evidence.factors.1)
+            .unwrap_or(&[]);
+        for f in run_factors {
+            if let (Some(s), Some(x)) = (nodes.get(f.node), estimate.get(f.node)) {
+                r[0] = r[0].max(libm::fabs(s.prior.along_m - x.x));
+                r[1] = r[1].max(libm::fabs(f.lateral_m - x.y));
+            }
+        }
+        let first = evidence.lo;
+        let pairs = nodes
+            .get(first..=evidence.hi)
+            .unwrap_or(&[])
+            .windows(2)
+            .zip(estimate.get(first..=evidence.hi).unwrap_or(&[]).windows(2));
+        for (s, x) in pairs {
+            if let ([a, b], [xa, xb]) = (s, x) {
+                let e = xb - xa - prior_delta(a, b);
+                r[0] = r[0].max(libm::fabs(e.x));
+                r[1] = r[1].max(libm::fabs(e.y));
+            }
+        }
+        // NaN would pass every `<=` test as false: count it as unbounded.
+        r.map(|v| if v.is_nan() { f64::INFINITY } else { v })
+    }
+
+    /// Solves nodes `lo..=hi` (`lo < hi`), their outside neighbours held at their estimates;
+    /// `0..=n-1` is the full solve. O(hi - lo) per iteration plus O(F).
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn solve_range(&mut self, lo: usize, hi: usize) -> Result<SolveReport, RouteError> {
+        let n = self.grid.n;
+        let w = hi.saturating_sub(lo) + 1;
+        let along_information = self.along_information();
         let RouteStorage {
             nodes,
             estimate,
@@ -228,47 +457,61 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             factors,
             unary,
             workspace,
-            observations,
             ..
         } = &mut self.storage;
         let nodes = nodes.get_mut(..n).ok_or(too_small(n))?;
-        let sources = observations.get(..self.committed).unwrap_or(&[]);
-        nearest::rebuild(nodes, sources, &grid);
-        for (f, pair) in between.iter_mut().zip(nodes.windows(2)) {
-            if let [a, b] = pair {
-                let delta = Vector2::new(
-                    b.prior.along_m - a.prior.along_m,
-                    b.prior.normal_m - a.prior.normal_m,
-                );
-                // a_lat = y(d + h) - y(d): the lateral shift the catenary allows over one
-                // spacing at the segment's distance from the nearest observation, or a whole
-                // spacing with none (the catenary's own rule beyond its table).
-                let d = nearest::segment_distance_m(a, b).unwrap_or(f64::INFINITY);
-                let a_lat = self.envelope.segment_allowance_m(d, delta.x);
-                *f = Between::new(
-                    delta,
-                    Matrix2::new(along_information, 0.0, 0.0, 1.0 / (a_lat * a_lat)),
-                );
+        let estimate = estimate.get_mut(..n).ok_or(too_small(n))?;
+        // The window's shape factors and the two that join it to its held neighbours.
+        let segments = lo.saturating_sub(1)..(hi + 1).min(n - 1);
+        for (i, f) in between
+            .iter_mut()
+            .enumerate()
+            .take(segments.end)
+            .skip(segments.start)
+        {
+            if let (Some(a), Some(b)) = (nodes.get(i), nodes.get(i + 1)) {
+                *f = shape_factor(&self.envelope, along_information, a, b);
             }
         }
-        let between = between.get(..n - 1).ok_or(too_small(n))?;
+        let between_all = &*between;
+        let window_between = between_all.get(lo..hi).ok_or(too_small(n))?;
+        // A held neighbour's shape factor, as a unary factor on the window's end node:
+        // e = x_lo - (x_{lo-1} + δ) and e = x_hi - (x_{hi+1} - δ).
+        let mut used = 0;
+        if let (Some(b), Some(f), Some(slot)) = (
+            lo.checked_sub(1).and_then(|i| estimate.get(i)),
+            lo.checked_sub(1).and_then(|i| between_all.get(i)),
+            unary.get_mut(0),
+        ) {
+            *slot = Unary::new(0, b + f.delta, f.information);
+            used = 1;
+        }
         let sources = factors.get(..self.factors).unwrap_or(&[]);
-        let used = scatter_unary(
-            nodes,
+        used += scatter_unary(
+            nodes.get_mut(lo..=hi).ok_or(too_small(n))?,
+            lo,
             sources,
-            unary,
+            unary.get_mut(used..).unwrap_or(&mut []),
             self.anchor_information,
             self.config.observation_sigma_m(),
             self.config.kernel(),
         );
+        if let (Some(b), Some(f), Some(slot)) = (
+            estimate.get(hi + 1),
+            between_all.get(hi).filter(|_| hi + 1 < n),
+            unary.get_mut(used),
+        ) {
+            *slot = Unary::new(w - 1, b - f.delta, f.information);
+            used += 1;
+        }
         let unary = unary.get(..used).ok_or(too_small(n))?;
-        let problem = ChainProblem::try_new(n, between, unary)?;
-        let estimate = estimate.get_mut(..n).ok_or(too_small(n))?;
-        let workspace = workspace.get_mut(..n).ok_or(too_small(n))?;
+        let problem = ChainProblem::try_new(w, window_between, unary)?;
+        let estimate = estimate.get_mut(lo..=hi).ok_or(too_small(n))?;
+        let workspace = workspace.get_mut(..w).ok_or(too_small(n))?;
         let report = self
             .solver
             .solve(&problem, estimate, &mut Workspace::new(workspace))?;
-        let covariance = covariance.get_mut(..n).ok_or(too_small(n))?;
+        let covariance = covariance.get_mut(lo..=hi).ok_or(too_small(n))?;
         let marginals = marginal_covariances(
             &problem,
             estimate,
@@ -284,6 +527,8 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             observation_factors: self.factors,
             accepted_observations: self.committed,
             marginals,
+            window_start: lo,
+            window_len: w,
         })
     }
 
@@ -371,7 +616,8 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         }
         self.factors = 0;
         self.run = None;
-        self.solve().map(|_| ())
+        self.evidence = None;
+        self.solve_full().map(|_| ())
     }
 
     /// Number of accepted observations (including those kept from earlier surveys).
@@ -491,11 +737,13 @@ impl<'a, const E: usize> RouteMap<'a, E> {
                 capacity: factor_capacity,
             });
         }
-        let saved = (self.committed, self.factors, self.run);
+        let saved = (self.committed, self.factors, self.run, self.evidence);
+        let previous_count = self.factors.saturating_sub(run.factor_start);
         self.associate_run(&accepted, true);
         self.committed = accepted.start + len;
         self.factors = run.factor_start + count;
         self.run = Some(accepted);
+        self.evidence = Some(self.record_evidence(&accepted, position, run.accepted, previous_count, count));
         match self.solve() {
             Ok(report) => Ok(FilterOutcome::Accepted {
                 run_len: len,
@@ -504,7 +752,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             Err(e) => {
                 // Put everything back as it was, derived bookkeeping included.
                 self.remove_slot(&accepted, position);
-                (self.committed, self.factors, self.run) = saved;
+                (self.committed, self.factors, self.run, self.evidence) = saved;
                 if run.accepted {
                     self.associate_run(&run, true);
                 }
@@ -521,6 +769,54 @@ impl<'a, const E: usize> RouteMap<'a, E> {
                 );
                 Err(e)
             }
+        }
+    }
+
+    /// Adds the accepted run's new observations to the envelope bookkeeping (all of them when
+    /// the run was just accepted, else the one at `position`) and returns the evidence they
+    /// make: the nodes whose observation factors changed (interpolation changes only between
+    /// the new observation's neighbours in the run, unless the run is, or was, shorter than a
+    /// spacing and has one factor at its mean) and those whose shape factors can change
+    /// (within the envelope's table length of the new observations).
+    fn record_evidence(
+        &mut self,
+        run: &Run,
+        position: usize,
+        was_accepted: bool,
+        previous_count: usize,
+        count: usize,
+    ) -> Evidence {
+        let n = self.grid.n;
+        let h = self.grid.spacing_m;
+        let reach_m = self.envelope.covered_m() + 2.0 * h;
+        let RouteStorage {
+            nodes,
+            observations,
+            ..
+        } = &mut self.storage;
+        let slots = observations
+            .get(run.start..run.start + run.len)
+            .unwrap_or(&[]);
+        let along = |i: usize| slots.get(i).map(|o| o.point.along_m);
+        let whole = !was_accepted || previous_count <= 1 || count <= 1;
+        let (first, last, inserted) = if whole {
+            (along(0), along(run.len.saturating_sub(1)), slots)
+        } else {
+            (
+                along(position.saturating_sub(1)),
+                along(position + 1).or(along(position)),
+                slots.get(position..=position).unwrap_or(&[]),
+            )
+        };
+        let (first, last) = (first.unwrap_or(0.0), last.unwrap_or(0.0));
+        let nodes = nodes.get_mut(..n).unwrap_or(&mut []);
+        nearest::insert(nodes, inserted, &self.grid, reach_m);
+        let lo = self.grid.cell(nodes, first - h - reach_m);
+        let hi = (self.grid.cell(nodes, last + h + reach_m) + 1).min(n - 1);
+        Evidence {
+            lo,
+            hi,
+            factors: (run.factor_start, self.factors),
         }
     }
 
@@ -560,11 +856,13 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     }
 }
 
-/// Writes the solver's unary factors sorted by node (a counting sort over the nodes): each
-/// node's anchor towards its prior, then its observation factors, `e = x_k - z_k` with
-/// `z_k = (x_c,k, y'_obs)`. Returns how many were written.
+/// Writes the solver's unary factors of the nodes `first ..` (`nodes` are theirs) sorted by
+/// node (a counting sort over the nodes), numbered from 0 at `first`: each node's anchor
+/// towards its prior, then its observation factors, `e = x_k - z_k` with
+/// `z_k = (x_c,k, y'_obs)`; factors on other nodes are skipped. Returns how many were written.
 fn scatter_unary(
     nodes: &mut [NodeSlot],
+    first: usize,
     sources: &[FactorSlot],
     unary: &mut [Unary],
     anchor_information: f64,
@@ -574,8 +872,9 @@ fn scatter_unary(
     for s in nodes.iter_mut() {
         s.cursor = 1;
     }
+    let local = |f: &FactorSlot| f.node.checked_sub(first);
     for f in sources {
-        if let Some(s) = nodes.get_mut(f.node) {
+        if let Some(s) = local(f).and_then(|k| nodes.get_mut(k)) {
             s.cursor += 1;
         }
     }
@@ -596,10 +895,12 @@ fn scatter_unary(
     let v = 1.0 / (observation_sigma_m * observation_sigma_m);
     let information = Matrix2::new(v, 0.0, 0.0, v);
     for f in sources {
-        if let Some(s) = nodes.get_mut(f.node) {
+        if let Some(k) = local(f)
+            && let Some(s) = nodes.get_mut(k)
+        {
             if let Some(u) = unary.get_mut(s.cursor) {
                 let target = Vector2::new(s.prior.along_m, f.lateral_m);
-                *u = Unary::new(f.node, target, information).with_kernel(kernel);
+                *u = Unary::new(k, target, information).with_kernel(kernel);
             }
             s.cursor += 1;
         }
@@ -627,6 +928,33 @@ fn insert_sorted(run_slots: &mut [ObservationSlot], slot: ObservationSlot) -> us
         tail.rotate_right(1);
     }
     position
+}
+
+/// The prior's step from node `a` to node `b`, the shape factor's `δ`.
+fn prior_delta(a: &NodeSlot, b: &NodeSlot) -> Vector2<f64> {
+    Vector2::new(
+        b.prior.along_m - a.prior.along_m,
+        b.prior.normal_m - a.prior.normal_m,
+    )
+}
+
+/// The shape factor between consecutive nodes `a` and `b`.
+fn shape_factor<const E: usize>(
+    envelope: &Envelope<E>,
+    along_information: f64,
+    a: &NodeSlot,
+    b: &NodeSlot,
+) -> Between {
+    let delta = prior_delta(a, b);
+    // a_lat = y(d + h) - y(d): the lateral shift the catenary allows over one spacing at the
+    // segment's distance from the nearest observation, or a whole spacing with none (the
+    // catenary's own rule beyond its table).
+    let d = nearest::segment_distance_m(a, b).unwrap_or(f64::INFINITY);
+    let a_lat = envelope.segment_allowance_m(d, delta.x);
+    Between::new(
+        delta,
+        Matrix2::new(along_information, 0.0, 0.0, 1.0 / (a_lat * a_lat)),
+    )
 }
 
 fn distance_m(a: &CablePoint, b: &CablePoint) -> f64 {

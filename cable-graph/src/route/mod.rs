@@ -82,6 +82,7 @@ mod map;
 mod nearest;
 mod outcome;
 mod storage;
+mod window;
 
 pub use config::{AnchorCorrelation, RouteMapConfig};
 pub use error::{Capacity, ConfigField, RouteError};

@@ -114,3 +114,51 @@ pub(crate) fn distance_m(nodes: &[NodeSlot], grid: &Grid, along_m: f64) -> Optio
     }
     best.is_finite().then_some(best + outside)
 }
+
+/// Adds `observations` to the bookkeeping that [`rebuild`] made, in time proportional to the
+/// nodes whose nearest observation changes, and never farther than `reach_m` from an added
+/// observation.
+///
+/// From an added observation at `a` the sweep goes outwards node by node and stops at the
+/// first node whose nearest observation is at least as near: `d` is 1-Lipschitz along the
+/// route, so no node beyond it can change either. Nodes more than `reach_m` away are left as
+/// they were: their stored `d` can only be too large, and both the true and the stored one
+/// exceed `reach_m`. With `reach_m` at least the envelope's table length plus two spacings,
+/// `sigma(d)` is `sigma_max` and the shape allowance a whole spacing for either, so every
+/// query answers exactly as after a [`rebuild`] (the map's full solve rebuilds anyway).
+/// Adding an observation twice changes nothing.
+pub(crate) fn insert(
+    nodes: &mut [NodeSlot],
+    observations: &[ObservationSlot],
+    grid: &Grid,
+    reach_m: f64,
+) {
+    for o in observations {
+        let a = grid.clamp(o.point.along_m);
+        let c = grid.cell(nodes, a);
+        let (before, after) = nodes.split_at_mut((c + 1).min(nodes.len()));
+        if let Some(s) = before.last_mut() {
+            s.cell_lo_m = s.cell_lo_m.min(a);
+            s.cell_hi_m = s.cell_hi_m.max(a);
+        }
+        let closer = |s: &mut NodeSlot| {
+            let d = libm::fabs(s.prior.along_m - a);
+            let old = node_distance_m(s).unwrap_or(f64::INFINITY);
+            if d > reach_m || d >= old {
+                return false;
+            }
+            s.nearest_m = a;
+            true
+        };
+        for s in before.iter_mut().rev() {
+            if !closer(s) {
+                break;
+            }
+        }
+        for s in after.iter_mut() {
+            if !closer(s) {
+                break;
+            }
+        }
+    }
+}

@@ -47,6 +47,10 @@ pub struct SolveReport {
     /// Whether the marginal covariances could be computed (always, for a well-posed map; if
     /// not, [`RouteNode::marginal_std_m`] is infinite).
     pub marginals: bool,
+    /// First node of the window that was solved (0 for the full solve).
+    pub window_start: usize,
+    /// Nodes in the window (the route's `n` for the full solve).
+    pub window_len: usize,
 }
 
 /// One node of the route map.
