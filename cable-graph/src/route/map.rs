@@ -743,7 +743,8 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         self.committed = accepted.start + len;
         self.factors = run.factor_start + count;
         self.run = Some(accepted);
-        self.evidence = Some(self.record_evidence(&accepted, position, run.accepted, previous_count, count));
+        self.evidence =
+            Some(self.record_evidence(&accepted, position, run.accepted, previous_count, count));
         match self.solve() {
             Ok(report) => Ok(FilterOutcome::Accepted {
                 run_len: len,

@@ -97,10 +97,7 @@ impl GainBound {
 
     /// Whether `R · Π ĝ ≤ τ` in both lanes.
     pub(crate) fn within(&self, residual: Lanes, tau: f64) -> bool {
-        self.product
-            .iter()
-            .zip(residual)
-            .all(|(p, r)| p * r <= tau)
+        self.product.iter().zip(residual).all(|(p, r)| p * r <= tau)
     }
 }
 
