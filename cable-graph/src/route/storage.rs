@@ -8,16 +8,24 @@
 //!
 //! | slice | length | per entry |
 //! |---|---|---|
-//! | `nodes` | `>= n` | 40 B: prior node and envelope bookkeeping |
+//! | `nodes` | `>= n` | 48 B: prior node, envelope bookkeeping, scatter cursor |
 //! | `estimate` | `>= n` | 16 B |
 //! | `covariance` | `>= n` | 32 B |
 //! | `between` | `>= n - 1` | 48 B |
 //! | `factors` | `F` | 16 B: observation factor sources (node, lateral target) |
 //! | `unary` | `n + F` | 72 B: the solver's factors, `n` anchors and `F` observations |
-//! | `workspace` | `>= n` | 120 B |
+//! | `workspace` | `>= n` | 64 B |
 //! | `observations` | `O` | 24 B |
 //!
-//! About 500 B per node with one observation factor per node.
+//! In all `280 n − 48 + 88 F + 24 O` bytes for `n` nodes, `F` observation factors and `O`
+//! observations ([`RouteStorage::bytes_for`], with the slice lengths from
+//! [`RouteStorage::node_len`], [`RouteStorage::between_len`] and [`RouteStorage::unary_len`];
+//! `tests/route_storage.rs` checks the table against `size_of` of the slot types): about
+//! 370 B per node with one observation factor per node, 2.8 GB for a 1,000 km route of
+//! 10 million nodes before any observation. The windowed re-solve ([`RouteMap::solve`]) uses
+//! no more of it than the full one.
+//!
+//! [`RouteMap::solve`]: super::RouteMap::solve
 //!
 //! The solver layer wants unary factors sorted by node; observation factors come run by run,
 //! so they are kept as sources and scattered into `unary` by node (a counting sort, O(n + F))
@@ -224,6 +232,51 @@ impl<'a> RouteStorage<'a> {
         })
     }
 
+    /// Entries needed in each per-node slice (`nodes`, `estimate`, `covariance`,
+    /// `workspace`) for a route of `nodes` nodes.
+    #[must_use]
+    pub const fn node_len(nodes: usize) -> usize {
+        nodes
+    }
+
+    /// Entries needed in `between` for `nodes` nodes: one shape factor per segment.
+    #[must_use]
+    pub const fn between_len(nodes: usize) -> usize {
+        nodes.saturating_sub(1)
+    }
+
+    /// Entries needed in `unary` for `nodes` nodes and `factors` observation factors: one
+    /// anchor per node and one entry per factor.
+    #[must_use]
+    pub const fn unary_len(nodes: usize, factors: usize) -> usize {
+        nodes.saturating_add(factors)
+    }
+
+    /// Bytes of all slices for a route of `nodes` nodes with capacity for `factors`
+    /// observation factors and `observations` observations (the module docs' table), with
+    /// every slice at its minimum length. Saturates at `usize::MAX`.
+    ///
+    /// ```
+    /// use cable_graph::RouteStorage;
+    /// // A 100 km route at 10 m spacing, one factor per node, 20,000 observations.
+    /// let bytes = RouteStorage::bytes_for(10_001, 10_001, 20_000);
+    /// assert!(bytes < 4 << 20);
+    /// ```
+    #[must_use]
+    pub const fn bytes_for(nodes: usize, factors: usize, observations: usize) -> usize {
+        use core::mem::size_of;
+        let per_node = size_of::<NodeSlot>()
+            + size_of::<Vector2<f64>>()
+            + size_of::<Matrix2<f64>>()
+            + size_of::<NodeScratch>();
+        Self::node_len(nodes)
+            .saturating_mul(per_node)
+            .saturating_add(Self::between_len(nodes).saturating_mul(size_of::<Between>()))
+            .saturating_add(factors.saturating_mul(size_of::<FactorSlot>()))
+            .saturating_add(Self::unary_len(nodes, factors).saturating_mul(size_of::<Unary>()))
+            .saturating_add(observations.saturating_mul(size_of::<ObservationSlot>()))
+    }
+
     /// The largest route (in nodes) this storage holds.
     #[must_use]
     pub fn node_capacity(&self) -> usize {
@@ -249,8 +302,10 @@ impl<'a> RouteStorage<'a> {
 /// Route storage that owns its arrays, for static memory on a microcontroller: `NODES` nodes,
 /// `OBS` observations and `2 NODES` observation factors (the route observed twice over).
 ///
-/// About `610 NODES + 24 OBS` bytes: 100 nodes and 256 observations take about 67 kB. Too big to be a casual stack local for large `NODES`; put it
-/// in a `static` or a `Box`.
+/// `RouteStorage::bytes_for(NODES, 2 NODES, OBS) + 48` bytes (`between` holds `NODES`
+/// entries, one unused): `456 NODES + 24 OBS`, so 100 nodes and 256 observations take about
+/// 52 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
+/// `Box`.
 ///
 /// ```
 /// use cable_graph::RouteBuffers;
