@@ -1,5 +1,5 @@
 //! Calls every entry point that carries `#[no_panic]` (the solver, and `RouteMap`'s
-//! `add_observation`, `end_run`, `solve`, `lateral_m`, `sigma_m` and `start_follow_up`), so
+//! `add_observation`, `end_run`, `solve`, `solve_full`, `lateral_m`, `sigma_m` and `start_follow_up`), so
 //! that a release build with the `no-panic` feature links them and fails if the compiler cannot
 //! prove one panic-free.
 //!
@@ -35,6 +35,7 @@ fn route_map_entry_points_link_without_panics() {
     }
     map.end_run();
     map.solve().unwrap();
+    map.solve_full().unwrap();
     let lateral = map.lateral_m(black_box(21.0)).unwrap();
     let sigma = map.sigma_m(black_box(30.0));
     assert!(lateral.abs() < 3.0 && (3.0..=14.14).contains(&sigma));

@@ -170,9 +170,10 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// cable frame) of the previous one; when it reaches `N_obs` observations it is accepted:
     /// its observations become envelope sources, it is associated with the nodes and the map
     /// is re-solved. Each later observation of the same run is accepted as it comes, and
-    /// re-associates the run and re-solves (one O(n) solve per accepted observation: simple,
-    /// and the map is always current; batching would save solves at the price of a stale map
-    /// during the run).
+    /// re-associates the run and re-solves (one windowed re-solve, [`Self::solve`], per
+    /// accepted observation: the map is always current, within the window tolerance, at a
+    /// cost that does not grow with the route's length; batching would save solves at the
+    /// price of a stale map during the run).
     ///
     /// # Errors
     /// [`RouteError::NonFiniteObservation`], [`RouteError::ObservationOffRoute`] (beyond the

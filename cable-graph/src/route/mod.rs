@@ -18,7 +18,8 @@
 //!   a whole spacing when nothing was seen (the catenary's own rule beyond its table) and is
 //!   floored by `catenary::MIN_ALLOWANCE_FRACTION` so that it stays finite at `d = 0`. The
 //!   shape is therefore stiff next to what was seen and free far from it. Recomputed at every
-//!   solve, as `d_i` changes with every accepted run.
+//!   solve (for the window's segments in a windowed one), as `d_i` changes with every
+//!   accepted run.
 //! * `a_along` (default 0.01 m): nodes keep their along-track spacing. The observations say
 //!   where the cable is across the route; nothing measures where a node is along it, and
 //!   `x_c,k` is the correspondence itself. A tight `a_along` keeps every node at its `x_c` so
@@ -64,13 +65,22 @@
 //! # Solving
 //!
 //! Layer 1's robust Gauss-Newton / Levenberg-Marquardt ([`Solver`](crate::Solver)), starting
-//! from the current estimate, O(n) per iteration, then layer 1's O(n) marginal covariances.
+//! from the current estimate, then layer 1's marginal covariances. During a survey each
+//! accepted observation re-solves only a window about the new evidence
+//! ([`RouteMap::solve`]): the nodes it can move by more than the window tolerance
+//! ([`SolverConfig::window_tolerance_m`](crate::SolverConfig::window_tolerance_m), 1 mm),
+//! found from the shape and anchor informations (the coupling gains of the elimination
+//! decay along the chain; the derivation is in the `window` source module), with the
+//! window's neighbours held. O(w) per iteration for a window of `w` nodes, whatever the
+//! route's length. [`RouteMap::solve_full`] solves the whole chain exactly, O(n) per
+//! iteration: at the end of a survey, and on request.
 //!
 //! # The envelope
 //!
 //! `sigma(x_c) = clamp(y(d), sigma_min, sigma_max)` of the along-route distance `d` to the
 //! nearest accepted observation, and `sigma_max` with none. `d` comes from a distance transform
-//! over the node intervals rebuilt at every solve (module `nearest`), O(1) per query; it is
+//! over the node intervals (module `nearest`), rebuilt by a full solve and updated about each
+//! accepted observation (only as far as the envelope reaches), O(1) per query; it is
 //! exact except when the query point lies between two observations of the same node interval,
 //! where it is overestimated by less than half a spacing (a wider, safe envelope).
 

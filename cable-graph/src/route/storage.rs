@@ -28,8 +28,8 @@
 //! [`RouteMap::solve`]: super::RouteMap::solve
 //!
 //! The solver layer wants unary factors sorted by node; observation factors come run by run,
-//! so they are kept as sources and scattered into `unary` by node (a counting sort, O(n + F))
-//! at every solve, each node's anchor first.
+//! so they are kept as sources and scattered into `unary` by node (a counting sort, O(w + F)
+//! for a window of `w` nodes) at every solve, each node's anchor first.
 
 use cable_frame::CablePoint;
 use nalgebra::{Matrix2, Vector2};
