@@ -180,8 +180,7 @@ proptest! {
         runs in prop::collection::vec(run(), 1..12),
     ) {
         let kernel = [Kernel::Quadratic, Kernel::Cauchy { c: 1.0 }, Kernel::Huber { c: 1.0 }][robust];
-        let (worst, narrowest) = compare(n, spacing_m, prior_lateral_m, kernel, &runs);
-        if std::env::var("WINDOW_STATS").is_ok() { eprintln!("STAT n={n} narrowest={narrowest} worst={worst:.3e}"); }
+        let (worst, _) = compare(n, spacing_m, prior_lateral_m, kernel, &runs);
         prop_assert!(worst <= TOLERANCE_M, "windowed moved {worst} m from the full solve");
     }
 }

@@ -244,10 +244,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     // runs before the optimisations that remove them), so a call to it counts as unwinding.
     #[cfg_attr(feature = "no-panic", inline(always))]
     pub fn solve(&mut self) -> Result<SolveReport, RouteError> {
-        match self.evidence {
-            Some(evidence) => self.solve_about(evidence),
-            None => self.solve_full(),
-        }
+        self.resolve(true)
     }
 
     /// The exact solve of the whole chain from its current estimate (robust Gauss-Newton /
@@ -262,20 +259,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     #[cfg_attr(feature = "no-panic", inline(always))]
     pub fn solve_full(&mut self) -> Result<SolveReport, RouteError> {
-        let n = self.grid.n;
-        let committed = self.committed;
-        let RouteStorage {
-            nodes,
-            observations,
-            ..
-        } = &mut self.storage;
-        let nodes = nodes.get_mut(..n).ok_or(too_small(n))?;
-        nearest::rebuild(
-            nodes,
-            observations.get(..committed).unwrap_or(&[]),
-            &self.grid,
-        );
-        self.solve_range(0, n - 1)
+        self.resolve(false)
     }
 
     /// Sets the window tolerance of [`Self::solve`] (default 1 mm), m.
@@ -292,32 +276,46 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         Ok(())
     }
 
-    /// The windowed re-solve about `evidence` (see [`Self::solve`]).
+    /// The windowed re-solve about the latest evidence (`windowed`, see [`Self::solve`]) or
+    /// the full solve. One call of the solver in one loop: the proofs of the entry points
+    /// need the solver inlined, which several call sites would prevent.
     #[cfg_attr(feature = "no-panic", inline(always))]
-    fn solve_about(&mut self, evidence: Evidence) -> Result<SolveReport, RouteError> {
+    fn resolve(&mut self, windowed: bool) -> Result<SolveReport, RouteError> {
         let n = self.grid.n;
         let tolerance = self.solver.config().window_tolerance_m;
         let tau = 0.5 * tolerance;
-        let residual = self.evidence_residual(&evidence);
+        let evidence = self.evidence.filter(|_| windowed);
+        let residual = evidence.map_or([0.0, 0.0], |e| self.evidence_residual(&e));
         let mut margin = [window::FIRST_MARGIN; 2];
-        // Each round at least doubles a margin, so the loop ends: once both margins exceed
-        // n the window is the whole chain, which the full solve handles.
-        for _ in 0..usize::BITS {
-            let lo = self.window_end(evidence.lo, margin, residual, tau, false);
-            let hi = self.window_end(evidence.hi, margin, residual, tau, true);
-            let (Some((lo, lo_margin)), Some((hi, hi_margin))) = (lo, hi) else {
-                break;
+        // Each windowed round that does not return doubles a margin; once a margin exceeds
+        // n there is no window, and the full solve returns.
+        loop {
+            let window = evidence.and_then(|e| {
+                let (lo, lo_margin) = self.window_end(e.lo, margin, residual, tau, false)?;
+                let (hi, hi_margin) = self.window_end(e.hi, margin, residual, tau, true)?;
+                (hi.saturating_sub(lo) < n / 2).then_some((lo, hi, [lo_margin, hi_margin]))
+            });
+            let (lo, hi) = match window {
+                Some((lo, hi, m)) => {
+                    margin = m;
+                    (lo, hi)
+                }
+                None => {
+                    self.rebuild_nearest();
+                    (0, n - 1)
+                }
             };
-            if hi.saturating_sub(lo) + 1 > n / 2 {
-                break;
-            }
-            margin = [lo_margin, hi_margin];
             let before = (self.estimate_at(lo), self.estimate_at(hi));
             let report = self.solve_range(lo, hi)?;
+            if window.is_none() {
+                return Ok(report);
+            }
             // A window end that moved by more than the tolerance: its held neighbour would
             // have moved about as much, which the bound did not foresee.
             let moved = |old: Option<Vector2<f64>>, new: Option<Vector2<f64>>| match (old, new) {
-                (Some(a), Some(b)) => (a - b).amax() > tolerance,
+                (Some(a), Some(b)) => {
+                    libm::fabs(a.x - b.x) > tolerance || libm::fabs(a.y - b.y) > tolerance
+                }
                 _ => false,
             };
             let grow_lo = lo > 0 && moved(before.0, self.estimate_at(lo));
@@ -332,7 +330,23 @@ impl<'a, const E: usize> RouteMap<'a, E> {
                 margin[1] = margin[1].saturating_mul(2);
             }
         }
-        self.solve_full()
+    }
+
+    /// Rebuilds the envelope bookkeeping from all accepted observations, O(n + m).
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn rebuild_nearest(&mut self) {
+        let n = self.grid.n;
+        let committed = self.committed;
+        let RouteStorage {
+            nodes,
+            observations,
+            ..
+        } = &mut self.storage;
+        nearest::rebuild(
+            nodes.get_mut(..n).unwrap_or(&mut []),
+            observations.get(..committed).unwrap_or(&[]),
+            &self.grid,
+        );
     }
 
     /// The window's end on one side of the evidence edge `edge` (`right`: towards the last
@@ -399,11 +413,13 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         }
     }
 
+    #[cfg_attr(feature = "no-panic", inline(always))]
     fn along_information(&self) -> f64 {
         let a = self.config.along_sigma_m();
         1.0 / (a * a)
     }
 
+    #[cfg_attr(feature = "no-panic", inline(always))]
     fn estimate_at(&self, i: usize) -> Option<Vector2<f64>> {
         self.storage.estimate.get(i).copied()
     }
@@ -862,6 +878,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
 /// node (a counting sort over the nodes), numbered from 0 at `first`: each node's anchor
 /// towards its prior, then its observation factors, `e = x_k - z_k` with
 /// `z_k = (x_c,k, y'_obs)`; factors on other nodes are skipped. Returns how many were written.
+#[cfg_attr(feature = "no-panic", inline(always))]
 fn scatter_unary(
     nodes: &mut [NodeSlot],
     first: usize,
@@ -933,6 +950,7 @@ fn insert_sorted(run_slots: &mut [ObservationSlot], slot: ObservationSlot) -> us
 }
 
 /// The prior's step from node `a` to node `b`, the shape factor's `δ`.
+#[cfg_attr(feature = "no-panic", inline(always))]
 fn prior_delta(a: &NodeSlot, b: &NodeSlot) -> Vector2<f64> {
     Vector2::new(
         b.prior.along_m - a.prior.along_m,
@@ -941,6 +959,7 @@ fn prior_delta(a: &NodeSlot, b: &NodeSlot) -> Vector2<f64> {
 }
 
 /// The shape factor between consecutive nodes `a` and `b`.
+#[cfg_attr(feature = "no-panic", inline(always))]
 fn shape_factor<const E: usize>(
     envelope: &Envelope<E>,
     along_information: f64,
