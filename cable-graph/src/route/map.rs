@@ -284,7 +284,11 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         let n = self.grid.n;
         let tolerance = self.solver.config().window_tolerance_m;
         let tau = 0.5 * tolerance;
-        let evidence = self.evidence.filter(|_| windowed);
+        // Evidence that already spans half the chain with the first margins gets the full
+        // solve at once (a short route, or one the envelope covers).
+        let evidence = self
+            .evidence
+            .filter(|e| windowed && e.hi.saturating_sub(e.lo) + 2 * window::FIRST_MARGIN < n / 2);
         let residual = evidence.map_or([0.0, 0.0], |e| self.evidence_residual(&e));
         let mut margin = [window::FIRST_MARGIN; 2];
         // Each windowed round that does not return doubles a margin; once a margin exceeds
