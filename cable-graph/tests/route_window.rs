@@ -172,6 +172,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn windowed_stays_within_tolerance_of_full(
         n in 2..1500_usize,
         spacing_m in 1.0..12.0_f64,
@@ -198,6 +199,7 @@ fn survey(n: usize, spacing_m: f64, first_m: f64, every_m: f64, count: usize) ->
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn a_survey_uses_windows_narrower_than_the_route() {
     let (n, spacing_m) = (2_000, 10.0);
     let runs = survey(n, spacing_m, 5_000.0, 5.0, 60);
@@ -210,6 +212,7 @@ fn a_survey_uses_windows_narrower_than_the_route() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn observations_at_either_end() {
     for (n, spacing_m) in [(800, 10.0), (300, 2.0)] {
         let at_ends = [0.0, 1.0, 0.0, 1.0].map(|along_fraction| Run {
@@ -229,6 +232,7 @@ fn observations_at_either_end() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn short_routes_are_solved_whole() {
     for n in [2, 3, 40, 100] {
         let runs = [Run {
