@@ -219,9 +219,10 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     }
 
     /// Re-solves the map from its current estimate about the latest accepted evidence: a
-    /// window of nodes around the newest run, derived from the factors so that no node ends
-    /// farther than [`SolverConfig::window_tolerance_m`] (default 1 mm) from where the exact
-    /// solve of the whole chain would put it, the window's neighbours held at their current
+    /// window of nodes around the newest run, derived from the factors so that no node should
+    /// end farther than [`SolverConfig::window_tolerance_m`] (default 1 mm) from where the
+    /// exact solve of the whole chain would put it (property-tested against that solve, run
+    /// after run), the window's neighbours held at their current
     /// estimates (the rule and its derivation are in the `window` module of the source). This
     /// is what every accepted observation does during a survey. Before any run is accepted,
     /// and when the window would cover more than half the chain, it is the full solve

@@ -34,10 +34,15 @@
 //!    right). For `k_j` only the anchors count: a robust observation's weight can be near 0.
 //! 3. **The change at the evidence is bounded by its residuals.** `H` is a diagonally
 //!    dominant M-matrix (its rows sum to the anchors' information, `≥ 0`), so by the discrete
-//!    maximum principle a new quadratic factor moves no node farther than its residual at `x`,
-//!    and a changed shape factor none farther than its own residual: `|Δ*_{e}| ≤ R`, the
-//!    largest residual (per lane) of the run's observation factors and of the shape factors in
-//!    the evidence.
+//!    maximum principle a new quadratic factor moves no node farther than its residual at `x`.
+//!    A shape factor only gets stiffer (a new observation only shortens distances, and the
+//!    allowance grows with distance); a stiffer one is a rank-one update that pulls its two
+//!    nodes together by at most its residual `e_i`, and the Green's function of the chain
+//!    decays away from them, so it moves no node farther than `|e_i|`. Hence `|Δ*_{e}| ≤ R`,
+//!    the largest residual (per lane) of the run's observation factors and of the shape
+//!    factors in the evidence, for one change at a time; for several at once and for robust
+//!    kernels this is not proven, which is what the check after the solve and the property
+//!    tests (`tests/route_window.rs`) are for.
 //!
 //! The window grows (its width beyond the evidence doubling from 16 nodes) until
 //! `R · Π ĝ ≤ τ` on both sides and in both lanes, with `τ` half the tolerance (the other half
