@@ -222,7 +222,9 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// window of nodes around the newest run, derived from the factors so that no node should
     /// end farther than [`SolverConfig::window_tolerance_m`] (default 1 mm) from where the
     /// exact solve of the whole chain would put it (property-tested against that solve, run
-    /// after run), the window's neighbours held at their current
+    /// after run, where the robust cost has one minimum; a run many sigmas off the estimate
+    /// can settle elsewhere than in the full solve, see the `window` module), the window's
+    /// neighbours held at their current
     /// estimates (the rule and its derivation are in the `window` module of the source). This
     /// is what every accepted observation does during a survey. Before any run is accepted,
     /// and when the window would cover more than half the chain, it is the full solve
@@ -291,6 +293,9 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             .evidence
             .filter(|e| windowed && e.hi.saturating_sub(e.lo) + 2 * window::FIRST_MARGIN < n / 2);
         let residual = evidence.map_or([0.0, 0.0], |e| self.evidence_residual(&e));
+        if evidence.is_some() {
+            self.observation_curvature();
+        }
         let mut margin = [window::FIRST_MARGIN; 2];
         // Each windowed round that does not return doubles a margin; once a margin exceeds
         // n there is no window, and the full solve returns.
@@ -383,17 +388,19 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             // From the held node towards the evidence: node j's shape informations on the
             // held side and on the evidence side.
             for step in 0..m {
-                let (outer, inner) = if right {
+                let (j, outer, inner) = if right {
                     let j = held - step;
-                    (j, j.wrapping_sub(1))
+                    (j, j, j.wrapping_sub(1))
                 } else {
                     let j = held + step;
-                    (j.wrapping_sub(1), j)
+                    (j, j.wrapping_sub(1), j)
                 };
+                let observed = self.nodes_slice().get(j).map_or(0.0, |s| s.curvature);
+                let k = self.anchor_information;
                 bound.step(
                     self.shape_information(outer),
                     self.shape_information(inner),
-                    self.anchor_information,
+                    [k, k + observed],
                 );
             }
             if bound.within(residual, tau) {
@@ -427,6 +434,37 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn estimate_at(&self, i: usize) -> Option<Vector2<f64>> {
         self.storage.estimate.get(i).copied()
+    }
+
+    /// Writes each observed node's lateral observation curvature at the current estimate
+    /// (module `window`) into its slot, O(F): `W (ρ'(s) + 2ρ''(s) W e_y²)` summed over its
+    /// observation factors, negative terms (outliers of a Cauchy kernel) counted as 0.
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn observation_curvature(&mut self) {
+        let n = self.grid.n;
+        let sigma = self.config.observation_sigma_m();
+        let w = 1.0 / (sigma * sigma);
+        let kernel = self.config.kernel();
+        let RouteStorage {
+            nodes,
+            estimate,
+            factors,
+            ..
+        } = &mut self.storage;
+        let nodes = nodes.get_mut(..n).unwrap_or(&mut []);
+        let sources = factors.get(..self.factors).unwrap_or(&[]);
+        for f in sources {
+            if let Some(s) = nodes.get_mut(f.node) {
+                s.curvature = 0.0;
+            }
+        }
+        for f in sources {
+            if let (Some(s), Some(x)) = (nodes.get_mut(f.node), estimate.get(f.node)) {
+                let e = Vector2::new(x.x - s.prior.along_m, x.y - f.lateral_m);
+                let (weight, beta) = kernel.weight_curvature(w * e.norm_squared(), true);
+                s.curvature += w * (weight + beta * w * e.y * e.y).max(0.0);
+            }
+        }
     }
 
     /// `R` of the module `window`: per lane, the largest residual at the current estimate of
@@ -634,6 +672,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             .take(n)
         {
             slot.prior.normal_m = x.y;
+            slot.curvature = 0.0;
             *x = Vector2::new(slot.prior.along_m, slot.prior.normal_m);
         }
         self.factors = 0;

@@ -8,7 +8,7 @@
 //!
 //! | slice | length | per entry |
 //! |---|---|---|
-//! | `nodes` | `>= n` | 48 B: prior node, envelope bookkeeping, scatter cursor |
+//! | `nodes` | `>= n` | 56 B: prior node, envelope bookkeeping, solve scratch |
 //! | `estimate` | `>= n` | 16 B |
 //! | `covariance` | `>= n` | 32 B |
 //! | `between` | `>= n - 1` | 48 B |
@@ -17,11 +17,11 @@
 //! | `workspace` | `>= n` | 64 B |
 //! | `observations` | `O` | 24 B |
 //!
-//! In all `280 n − 48 + 88 F + 24 O` bytes for `n` nodes, `F` observation factors and `O`
+//! In all `288 n − 48 + 88 F + 24 O` bytes for `n` nodes, `F` observation factors and `O`
 //! observations ([`RouteStorage::bytes_for`], with the slice lengths from
 //! [`RouteStorage::node_len`], [`RouteStorage::between_len`] and [`RouteStorage::unary_len`];
 //! `tests/route_storage.rs` checks the table against `size_of` of the slot types): about
-//! 370 B per node with one observation factor per node, 2.8 GB for a 1,000 km route of
+//! 380 B per node with one observation factor per node, 2.9 GB for a 1,000 km route of
 //! 10 million nodes before any observation. The windowed re-solve ([`RouteMap::solve`]) uses
 //! no more of it than the full one.
 //!
@@ -50,6 +50,9 @@ pub struct NodeSlot {
     pub(crate) cell_hi_m: f64,
     /// Scatter cursor of the node's block in the sorted unary slice (solve-time scratch).
     pub(crate) cursor: usize,
+    /// Lateral curvature of the node's observation factors at the estimate, 1/m^2 (the
+    /// windowed re-solve's scratch; 0 on a node that never had one).
+    pub(crate) curvature: f64,
 }
 
 impl NodeSlot {
@@ -60,6 +63,7 @@ impl NodeSlot {
         cell_lo_m: f64::INFINITY,
         cell_hi_m: f64::NEG_INFINITY,
         cursor: 0,
+        curvature: 0.0,
     };
 }
 
@@ -303,8 +307,8 @@ impl<'a> RouteStorage<'a> {
 /// `OBS` observations and `2 NODES` observation factors (the route observed twice over).
 ///
 /// `RouteStorage::bytes_for(NODES, 2 NODES, OBS) + 48` bytes (`between` holds `NODES`
-/// entries, one unused): `456 NODES + 24 OBS`, so 100 nodes and 256 observations take about
-/// 52 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
+/// entries, one unused): `464 NODES + 24 OBS`, so 100 nodes and 256 observations take about
+/// 53 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
 /// `Box`.
 ///
 /// ```

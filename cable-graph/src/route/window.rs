@@ -31,7 +31,13 @@
 //!
 //!    started at the held node bounds every gain from it to the evidence, using only the
 //!    factors in between: `|Δ*_b| ≤ Π_{j=b}^{e_lo−1} ĝ_j · |Δ*_{e_lo}|` (mirrored on the
-//!    right). For `k_j` only the anchors count: a robust observation's weight can be near 0.
+//!    right). `k_j` is the anchor's information plus, in the lateral lane, the curvature of
+//!    the node's observation factors at `x` (`W (ρ' + 2ρ'' W e_y²)`, the exact one for a
+//!    quadratic factor, and 0 for a Cauchy outlier whose curvature is negative): an observed
+//!    stretch is as stiff as its shape factors make it, and only its observations make a
+//!    change fade there. Nodes outside the evidence move by less than `R`, so their
+//!    curvature at the optimum is close to the one at `x`; the along lane counts the anchors
+//!    only.
 //! 3. **The change at the evidence is bounded by its residuals.** `H` is a diagonally
 //!    dominant M-matrix (its rows sum to the anchors' information, `≥ 0`), so by the discrete
 //!    maximum principle a new quadratic factor moves no node farther than its residual at `x`.
@@ -50,6 +56,13 @@
 //! well: if a window's end node moved by more than the tolerance (a robust kernel switching
 //! an outlier in or out is not covered by point 3), the window doubles on that side and is
 //! solved again. A window wider than half the chain is replaced by the full solve.
+//!
+//! **Limit.** With a robust kernel, a run many observation sigmas from the estimate is an
+//! outlier at `x`, and the cost has several minima: the full solve may move a long stretch
+//! of route onto the run where the window, whose held ends keep the rest where it was, lets
+//! the kernel reject it (or the other way round). The windowed map can then differ from the
+//! full solve by metres, not millimetres, until the next full solve; the bound above
+//! assumes the convex regime (the property tests keep robust cases within a few sigmas).
 //!
 //! Where the map is stiff (the shape factors next to observations) the gains are close to 1
 //! and the window reaches far; where the route is free (`a_lat` a whole spacing) they are
@@ -82,14 +95,14 @@ impl GainBound {
 
     /// One node further towards the evidence: `outer` is the shape information on the held
     /// side of the node, `inner` the one towards the evidence, `k` the node's unary
-    /// information.
+    /// information (per lane).
     #[inline(always)]
-    pub(crate) fn step(&mut self, outer: Lanes, inner: Lanes, k: f64) {
-        for ((p, g), (o, i)) in self
+    pub(crate) fn step(&mut self, outer: Lanes, inner: Lanes, k: Lanes) {
+        for ((p, g), ((o, i), k)) in self
             .product
             .iter_mut()
             .zip(self.previous.iter_mut())
-            .zip(outer.into_iter().zip(inner))
+            .zip(outer.into_iter().zip(inner).zip(k))
         {
             let d = k + o * (1.0 - *g) + i;
             // A zero or NaN denominator cannot come from validated factors; count it as no
