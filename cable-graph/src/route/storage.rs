@@ -263,8 +263,10 @@ impl<'a> RouteStorage<'a> {
     /// ```
     /// use cable_graph::RouteStorage;
     /// // A 100 km route at 10 m spacing, one factor per node, 20,000 observations.
-    /// let bytes = RouteStorage::bytes_for(10_001, 10_001, 20_000);
-    /// assert!(bytes < 4 << 20);
+    /// let (n, f, o) = (10_001, 10_001, 20_000);
+    /// let bytes = RouteStorage::bytes_for(n, f, o);
+    /// assert_eq!(bytes, 288 * n - 48 + 88 * f + 24 * o); // the module docs' formula
+    /// assert!(bytes < 5 << 20); // under 5 MiB
     /// ```
     #[must_use]
     pub const fn bytes_for(nodes: usize, factors: usize, observations: usize) -> usize {
