@@ -16,7 +16,8 @@
 //! solve). At `S` accepted runs spread over the survey (default 20) the full re-solve of the
 //! whole chain (`solve_full`, what every accepted observation did before the window) is timed
 //! as well, from the same state; at the end, the end-of-survey full solve. Prints one line per
-//! `N`: `n=… runs=… window_median=… window_max=… windowed_median_ms=… windowed_worst_ms=…
+//! `N`: `n=… runs=… window_median=… window_max=… windowed_median_ms=… windowed_p99_ms=…
+//! windowed_worst_ms=…
 //! full_median_ms=… full_worst_ms=… end_full_ms=… max_diff_m=…`, where `max_diff_m` is the
 //! largest change the end-of-survey full solve made to any node (within the tolerance if the
 //! windows were right).
@@ -135,6 +136,14 @@ fn median(v: &mut [f64]) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
+/// The 99th percentile (nearest rank): the worst case without the odd scheduler preemption
+/// of a busy host.
+fn p99(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let rank = (0.99 * v.len() as f64).ceil() as usize;
+    v.get(rank.saturating_sub(1)).copied().unwrap_or(f64::NAN)
+}
+
 fn worst(v: &[f64]) -> f64 {
     v.iter().copied().fold(f64::NAN, f64::max)
 }
@@ -198,11 +207,12 @@ fn survey(n: usize, args: &Args) -> Result<String, String> {
     let ms = 1e3;
     Ok(format!(
         "n={n} runs={runs} window_median={} window_max={} windowed_median_ms={:.4} \
-         windowed_worst_ms={:.4} full_median_ms={:.4} full_worst_ms={:.4} end_full_ms={:.4} \
+         windowed_p99_ms={:.4} windowed_worst_ms={:.4} full_median_ms={:.4} full_worst_ms={:.4} end_full_ms={:.4} \
          max_diff_m={max_diff:.2e}",
         median(&mut windows.clone()),
         worst(&windows),
         ms * median(&mut windowed.clone()),
+        ms * p99(&mut windowed.clone()),
         ms * worst(&windowed),
         ms * median(&mut full.clone()),
         ms * worst(&full),
