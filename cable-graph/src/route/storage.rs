@@ -8,20 +8,28 @@
 //!
 //! | slice | length | per entry |
 //! |---|---|---|
-//! | `nodes` | `>= n` | 40 B: prior node and envelope bookkeeping |
+//! | `nodes` | `>= n` | 56 B: prior node, envelope bookkeeping, solve scratch |
 //! | `estimate` | `>= n` | 16 B |
 //! | `covariance` | `>= n` | 32 B |
 //! | `between` | `>= n - 1` | 48 B |
 //! | `factors` | `F` | 16 B: observation factor sources (node, lateral target) |
 //! | `unary` | `n + F` | 72 B: the solver's factors, `n` anchors and `F` observations |
-//! | `workspace` | `>= n` | 120 B |
+//! | `workspace` | `>= n` | 64 B |
 //! | `observations` | `O` | 24 B |
 //!
-//! About 500 B per node with one observation factor per node.
+//! In all `288 n − 48 + 88 F + 24 O` bytes for `n` nodes, `F` observation factors and `O`
+//! observations ([`RouteStorage::bytes_for`], with the slice lengths from
+//! [`RouteStorage::node_len`], [`RouteStorage::between_len`] and [`RouteStorage::unary_len`];
+//! `tests/route_storage.rs` checks the table against `size_of` of the slot types): about
+//! 380 B per node with one observation factor per node, 2.9 GB for a 1,000 km route of
+//! 10 million nodes before any observation. The windowed re-solve ([`RouteMap::solve`]) uses
+//! no more of it than the full one.
+//!
+//! [`RouteMap::solve`]: super::RouteMap::solve
 //!
 //! The solver layer wants unary factors sorted by node; observation factors come run by run,
-//! so they are kept as sources and scattered into `unary` by node (a counting sort, O(n + F))
-//! at every solve, each node's anchor first.
+//! so they are kept as sources and scattered into `unary` by node (a counting sort, O(w + F)
+//! for a window of `w` nodes) at every solve, each node's anchor first.
 
 use cable_frame::CablePoint;
 use nalgebra::{Matrix2, Vector2};
@@ -42,6 +50,9 @@ pub struct NodeSlot {
     pub(crate) cell_hi_m: f64,
     /// Scatter cursor of the node's block in the sorted unary slice (solve-time scratch).
     pub(crate) cursor: usize,
+    /// Lateral curvature of the node's observation factors at the estimate, 1/m^2 (the
+    /// windowed re-solve's scratch; 0 on a node that never had one).
+    pub(crate) curvature: f64,
 }
 
 impl NodeSlot {
@@ -52,6 +63,7 @@ impl NodeSlot {
         cell_lo_m: f64::INFINITY,
         cell_hi_m: f64::NEG_INFINITY,
         cursor: 0,
+        curvature: 0.0,
     };
 }
 
@@ -224,6 +236,53 @@ impl<'a> RouteStorage<'a> {
         })
     }
 
+    /// Entries needed in each per-node slice (`nodes`, `estimate`, `covariance`,
+    /// `workspace`) for a route of `nodes` nodes.
+    #[must_use]
+    pub const fn node_len(nodes: usize) -> usize {
+        nodes
+    }
+
+    /// Entries needed in `between` for `nodes` nodes: one shape factor per segment.
+    #[must_use]
+    pub const fn between_len(nodes: usize) -> usize {
+        nodes.saturating_sub(1)
+    }
+
+    /// Entries needed in `unary` for `nodes` nodes and `factors` observation factors: one
+    /// anchor per node and one entry per factor.
+    #[must_use]
+    pub const fn unary_len(nodes: usize, factors: usize) -> usize {
+        nodes.saturating_add(factors)
+    }
+
+    /// Bytes of all slices for a route of `nodes` nodes with capacity for `factors`
+    /// observation factors and `observations` observations (the module docs' table), with
+    /// every slice at its minimum length. Saturates at `usize::MAX`.
+    ///
+    /// ```
+    /// use cable_graph::RouteStorage;
+    /// // A 100 km route at 10 m spacing, one factor per node, 20,000 observations.
+    /// let (n, f, o) = (10_001, 10_001, 20_000);
+    /// let bytes = RouteStorage::bytes_for(n, f, o);
+    /// assert_eq!(bytes, 288 * n - 48 + 88 * f + 24 * o); // the module docs' formula
+    /// assert!(bytes < 5 << 20); // under 5 MiB
+    /// ```
+    #[must_use]
+    pub const fn bytes_for(nodes: usize, factors: usize, observations: usize) -> usize {
+        use core::mem::size_of;
+        let per_node = size_of::<NodeSlot>()
+            + size_of::<Vector2<f64>>()
+            + size_of::<Matrix2<f64>>()
+            + size_of::<NodeScratch>();
+        Self::node_len(nodes)
+            .saturating_mul(per_node)
+            .saturating_add(Self::between_len(nodes).saturating_mul(size_of::<Between>()))
+            .saturating_add(factors.saturating_mul(size_of::<FactorSlot>()))
+            .saturating_add(Self::unary_len(nodes, factors).saturating_mul(size_of::<Unary>()))
+            .saturating_add(observations.saturating_mul(size_of::<ObservationSlot>()))
+    }
+
     /// The largest route (in nodes) this storage holds.
     #[must_use]
     pub fn node_capacity(&self) -> usize {
@@ -249,8 +308,10 @@ impl<'a> RouteStorage<'a> {
 /// Route storage that owns its arrays, for static memory on a microcontroller: `NODES` nodes,
 /// `OBS` observations and `2 NODES` observation factors (the route observed twice over).
 ///
-/// About `610 NODES + 24 OBS` bytes: 100 nodes and 256 observations take about 67 kB. Too big to be a casual stack local for large `NODES`; put it
-/// in a `static` or a `Box`.
+/// `RouteStorage::bytes_for(NODES, 2 NODES, OBS) + 48` bytes (`between` holds `NODES`
+/// entries, one unused): `464 NODES + 24 OBS`, so 100 nodes and 256 observations take about
+/// 53 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
+/// `Box`.
 ///
 /// ```
 /// use cable_graph::RouteBuffers;
