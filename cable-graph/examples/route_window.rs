@@ -25,13 +25,13 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{
     FactorSlot, FilterOutcome, NodeScratch, NodeSlot, ObservationSlot, RouteMap, RouteMapConfig,
     RouteSlices, RouteStorage,
 };
-use catenary::{CableParams, Envelope, SigmaLimits};
 use nalgebra::{Matrix2, Vector2};
 
 const USAGE: &str = "usage: route_window [--n N]... [--runs R] [--every-m D] [--full-samples S]";

@@ -2,13 +2,13 @@
 //! each accepted run stays within the window tolerance (1 mm) of one that solves the whole
 //! chain after every accepted observation, run after run, as the tracker feeds it.
 
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{
     FactorSlot, FilterOutcome, Kernel, NodeScratch, NodeSlot, ObservationSlot, RouteError,
     RouteMap, RouteMapConfig, RouteSlices, RouteStorage, SolveReport, SolverConfig,
 };
-use catenary::{CableParams, Envelope, SigmaLimits};
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
 

@@ -359,7 +359,9 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             RouteAction::Keep => {}
             RouteAction::EndRun => self.route.end_run(),
             RouteAction::FinalSolve => {
-                match self.route.solve() {
+                // The end of a survey: the exact solve of the whole route, not the window
+                // about the latest evidence that each accepted run re-solves.
+                match self.route.solve_full() {
                     Ok(_) => route_updated = true,
                     Err(e) => route_error = Some(e),
                 }
