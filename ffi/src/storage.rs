@@ -32,12 +32,11 @@ pub const CT_ENVELOPE_CAPACITY: usize = 2048;
 /// Observation factors per route node (the route observed twice over).
 const FACTORS_PER_NODE: usize = 2;
 
-/// The tracker as the C API holds it.
-pub(crate) type CoreTracker = Tracker<'static, CT_TILE_GRID_SIZE, CT_ENVELOPE_CAPACITY>;
-
 /// What sits at the start of the storage: the tracker and its last step's report.
 pub(crate) struct Handle {
-    pub(crate) tracker: CoreTracker,
+    /// The tracker, with the C API's grid size and envelope capacity; its route map's
+    /// slices are the storage's regions after this header.
+    pub(crate) tracker: Tracker<'static, CT_TILE_GRID_SIZE, CT_ENVELOPE_CAPACITY>,
     pub(crate) last: Option<StepReport>,
     /// The storage's first byte and its length in use, to refuse outputs inside it.
     pub(crate) start: usize,

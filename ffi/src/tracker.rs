@@ -160,7 +160,7 @@ unsafe fn new_tracker(
         }
     };
     let route_storage = RouteStorage::try_new(slices).map_err(route_status)?;
-    let tracker = crate::storage::CoreTracker::try_new(
+    let tracker = cable_search::Tracker::try_new(
         config,
         frame,
         interval,
