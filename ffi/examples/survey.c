@@ -143,12 +143,15 @@ int main(void) {
         prior[i] = (ct_point){.north_m = SPACING_M * i, .east_m = PRIOR_OFFSET_M};
     }
     const size_t needed = ct_tracker_storage_size(NODES, OBSERVATIONS);
-    printf("storage: %zu bytes (header %zu + %d nodes x %zu + %d observations x %zu), "
-           "align %zu\n",
-           needed, (size_t)CT_TRACKER_HEADER_SIZE, NODES, (size_t)CT_TRACKER_NODE_SIZE,
-           OBSERVATIONS, (size_t)CT_TRACKER_OBSERVATION_SIZE, ct_tracker_storage_align());
+    /* unsigned long rather than %zu: newlib as Debian builds it has no C99 formats. */
+    printf("storage: %lu bytes (header %lu + %d nodes x %lu + %d observations x %lu), "
+           "align %lu\n",
+           (unsigned long)needed, (unsigned long)CT_TRACKER_HEADER_SIZE, NODES,
+           (unsigned long)CT_TRACKER_NODE_SIZE, OBSERVATIONS,
+           (unsigned long)CT_TRACKER_OBSERVATION_SIZE,
+           (unsigned long)ct_tracker_storage_align());
     if (needed != sizeof storage) {
-        printf("FAIL: the header's constants give %zu bytes\n", sizeof storage);
+        printf("FAIL: the header's constants give %lu bytes\n", (unsigned long)sizeof storage);
         return 1;
     }
 
@@ -180,8 +183,8 @@ int main(void) {
     int pass = show("initial survey", &first);
     ct_report report;
     if (check(ct_tracker_last_report(tracker, &report), "report")) {
-        printf("  last report: mode %u, route updated %u\n", report.command.mode,
-               report.route_updated);
+        printf("  last report: mode %u, route updated %u\n", (unsigned)report.command.mode,
+               (unsigned)report.route_updated);
     }
     if (!check(ct_tracker_start_follow_up(tracker), "follow-up")) {
         return 1;

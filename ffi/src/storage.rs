@@ -101,7 +101,7 @@ const _: () = {
 
 /// Whether `T` can follow any region without padding and be followed by any region.
 const fn no_padding<T>() -> bool {
-    align_of::<T>() <= CT_TRACKER_ALIGN && size_of::<T>() % CT_TRACKER_ALIGN == 0
+    align_of::<T>() <= CT_TRACKER_ALIGN && size_of::<T>().is_multiple_of(CT_TRACKER_ALIGN)
 }
 
 /// Byte offsets of the regions for `n` nodes and `m` observations, and the total.

@@ -125,23 +125,24 @@ unsafe fn new_tracker(
 
     // SAFETY: the caller's contract: `n` readable points, outside the storage (checked).
     let route = unsafe { slice::from_raw_parts(route, n) };
-    // SAFETY (for every region below): `Layout` places each region inside the first
+    // The regions below are sound because `Layout` places each inside the first
     // `layout.total <= storage_size` bytes of the storage, after the header and disjoint
     // from every other region; `storage` is aligned to `CT_TRACKER_ALIGN`, and every offset
-    // and entry size is a multiple of it (checked at compile time in `storage`); the caller
-    // gives the storage to the tracker alone.
+    // and entry size is a multiple of it (checked at compile time in `storage`); and the
+    // caller gives the storage to the tracker alone.
+    // SAFETY: the world points' region, as just said.
     let world = unsafe { region(storage, layout.world, n, Point2::origin()) };
     for (w, p) in world.iter_mut().zip(route) {
         *w = Point2::new(p.north_m, p.east_m);
     }
     let frame = CableFrame::fit(world).map_err(frame_status)?;
     let interval = frame.prior_interval(world).map_err(frame_status)?;
-    // SAFETY: as above.
+    // SAFETY: the prior's region, as said above.
     let prior_out = unsafe { region(storage, layout.prior, n, CablePoint::default()) };
     let prior = frame
         .resample_into(world, interval, n, prior_out)
         .map_err(frame_status)?;
-    // SAFETY: as above, for each region.
+    // SAFETY: the route map's regions, as said above.
     let slices = unsafe {
         RouteSlices {
             nodes: region(storage, layout.nodes, n, NodeSlot::ZERO),

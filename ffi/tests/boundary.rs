@@ -154,7 +154,7 @@ fn presets_refuse_null_misaligned_and_bad_cameras_without_writing() {
         ..ct_settings::default()
     };
     let mut out = marker;
-    // SAFETY (for every call below): the pointers are null, misaligned or valid; the
+    // SAFETY: for every call below, the pointers are null, misaligned or valid; the
     // function must check them before use.
     unsafe {
         assert_eq!(
@@ -216,10 +216,8 @@ fn presets_refuse_null_misaligned_and_bad_cameras_without_writing() {
     let paper = {
         let mut s = ct_settings::default();
         // SAFETY: valid pointers.
-        assert_eq!(
-            unsafe { ct_settings_paper_method(&camera(), &mut s) },
-            CT_OK
-        );
+        let status = unsafe { ct_settings_paper_method(&camera(), &mut s) };
+        assert_eq!(status, CT_OK);
         s
     };
     assert_eq!((paper.improvements, paper.ilos_gain_mps), (0, 0.0));
@@ -368,9 +366,8 @@ fn construction_refuses_bad_pointers_and_lengths_without_writing() {
             CT_NULL_POINTER,
         ),
         (
-            // SAFETY: one byte into the buffer.
             new(
-                unsafe { base.add(1) },
+                base.wrapping_add(1),
                 size,
                 &settings,
                 r,
@@ -381,12 +378,11 @@ fn construction_refuses_bad_pointers_and_lengths_without_writing() {
             CT_MISALIGNED,
         ),
         (
-            // SAFETY: one byte into the route.
             new(
                 base,
                 size,
                 &settings,
-                unsafe { r.cast::<u8>().add(1).cast() },
+                r.cast::<u8>().wrapping_add(1).cast(),
                 NODES,
                 16,
                 &mut out,
@@ -419,10 +415,16 @@ fn construction_refuses_bad_pointers_and_lengths_without_writing() {
             CT_OVERLAP,
         ),
         (
-            // SAFETY: `out` inside the storage, aligned.
-            new(base, size, &settings, r, NODES, 16, unsafe {
-                base.add(64).cast()
-            }),
+            // `out` inside the storage, aligned.
+            new(
+                base,
+                size,
+                &settings,
+                r,
+                NODES,
+                16,
+                base.wrapping_add(64).cast(),
+            ),
             CT_OVERLAP,
         ),
         (
@@ -450,7 +452,7 @@ fn a_refused_step_changes_nothing() {
     let t = tracker(&mut storage);
     let mut command = SENTINEL;
     let mut report = ct_report::default();
-    // SAFETY (for every call below): the pointers are null, misaligned, inside the storage
+    // SAFETY: for every call below, the pointers are null, misaligned, inside the storage
     // or valid; the functions must check them before use.
     unsafe {
         assert_eq!(ct_tracker_last_report(t, &mut report), CT_NO_REPORT);
@@ -559,7 +561,7 @@ fn reads_refuse_short_arrays_and_bad_pointers_without_writing() {
     let mut nodes = vec![marker; NODES + 1];
     let mut len = 12345usize;
     let mut mode = 77u32;
-    // SAFETY (for every call below): the pointers are null, inside the storage or valid, and
+    // SAFETY: for every call below, the pointers are null, inside the storage or valid, and
     // the capacities are the arrays' lengths or shorter.
     unsafe {
         assert_eq!(
@@ -639,7 +641,7 @@ fn random_steps_return_a_known_status_and_write_only_on_success() {
     let mut time = 0.0;
     let (mut ok, mut refused) = (0, 0);
     for _ in 0..20_000 {
-        let good = rng.next() % 2 == 0;
+        let good = rng.next().is_multiple_of(2);
         let step_time = if good { time + 0.1 } else { rng.number(100.0) };
         let p = ct_pose {
             north_m: if good {
@@ -660,7 +662,7 @@ fn random_steps_return_a_known_status_and_write_only_on_success() {
                 core::array::from_fn(|c| ((tiles >> (3 * r + c)) & 1) as u8 * 255)
             }),
         };
-        let with_frame = rng.next() % 3 == 0;
+        let with_frame = rng.next().is_multiple_of(3);
         let mut command = SENTINEL;
         // SAFETY: valid pointers.
         let status = unsafe {

@@ -35,3 +35,8 @@ void Reset_Handler(void) {
 
 /* A fault (none is expected) ends the emulation with a failure. */
 void Fault_Handler(void) { exit(99); }
+
+/* newlib's exit runs __libc_fini_array, which calls _fini; with no C++ static objects and
+ * -nostartfiles there is nothing to do. */
+void _init(void) {}
+void _fini(void) {}
