@@ -17,10 +17,13 @@
 //!   nothing.
 //! * **No panics across the boundary.** `catch_unwind` does not exist without `std`, so the
 //!   code is built not to panic: no unchecked indexing, no unwrap, checked arithmetic where a
-//!   length comes from the caller, and the library's steps are proven panic-free (the
-//!   `no-panic` feature, `tests/no_panic.rs`). On bare metal the crate is `no_std` with
-//!   `panic = "abort"` (the target's default), and its panic handler parks the core; on a
-//!   host a panic in an `extern "C"` function aborts the process rather than unwinding into C.
+//!   length comes from the caller. The run-time entry points (`ct_tracker_step`, the reads,
+//!   `ct_tracker_start_follow_up`, `ct_status_name`, the size queries) are proven
+//!   panic-free at link time (the `no-panic` feature, `tests/no_panic.rs`); the set-up calls
+//!   (`ct_tracker_new`, the settings presets) are not proven. On bare metal the crate is
+//!   `no_std` with `panic = "abort"` (the target's default), and its panic handler parks the
+//!   core; on a host a panic in an `extern "C"` function aborts the process rather than
+//!   unwinding into C.
 //! * **Plain data.** Every input and output is `#[repr(C)]`; flags are bytes (0 off, other
 //!   values on) and enumerations `uint32_t` constants, so no value C can write is invalid.
 //!

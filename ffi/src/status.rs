@@ -116,6 +116,7 @@ pub const CT_INVALID_DETECTOR_RATIO: ct_status = 132;
 /// The status's constant name and meaning, as a static NUL-terminated string (never null;
 /// an unknown value gives `"unknown status"`).
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub extern "C" fn ct_status_name(status: ct_status) -> *const c_char {
     let name: &'static core::ffi::CStr = match status {
         CT_OK => c"CT_OK: success",

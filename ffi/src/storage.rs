@@ -179,12 +179,14 @@ impl Layout {
 /// `CT_TRACKER_HEADER_SIZE + n_nodes CT_TRACKER_NODE_SIZE + n_observations
 /// CT_TRACKER_OBSERVATION_SIZE`. 0 for fewer than two nodes or a size that overflows.
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub extern "C" fn ct_tracker_storage_size(n_nodes: usize, n_observations: usize) -> usize {
     Layout::new(n_nodes, n_observations).map_or(0, |l| l.total)
 }
 
 /// The alignment the storage needs, bytes: [`CT_TRACKER_ALIGN`].
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub extern "C" fn ct_tracker_storage_align() -> usize {
     CT_TRACKER_ALIGN
 }

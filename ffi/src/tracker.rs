@@ -375,6 +375,7 @@ fn report(frame: &CableFrame, r: &StepReport) -> ct_report {
 /// `tracker` is null or a live handle from `ct_tracker_new`; `out` is null or a writable
 /// `uint32_t`.
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub unsafe extern "C" fn ct_tracker_mode(tracker: *const ct_tracker, out: *mut u32) -> ct_status {
     // SAFETY: the caller's contract: null or a live handle.
     let handle = match unsafe { handle_ref(tracker) } {
@@ -400,6 +401,7 @@ pub unsafe extern "C" fn ct_tracker_mode(tracker: *const ct_tracker, out: *mut u
 /// Returns `CT_NOT_DONE` in any other mode (nothing changes), `CT_INTERNAL` if the route map
 /// cannot recompute its marginals (not expected).
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub unsafe extern "C" fn ct_tracker_start_follow_up(tracker: *mut ct_tracker) -> ct_status {
     // SAFETY: the caller's contract: null or a live handle.
     match unsafe { handle(tracker) } {
@@ -417,6 +419,7 @@ pub unsafe extern "C" fn ct_tracker_start_follow_up(tracker: *mut ct_tracker) ->
 /// `tracker` is null or a live handle from `ct_tracker_new`; `out` is null or a writable
 /// `size_t`.
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub unsafe extern "C" fn ct_tracker_route_len(
     tracker: *const ct_tracker,
     out: *mut usize,
@@ -447,6 +450,7 @@ pub unsafe extern "C" fn ct_tracker_route_len(
 /// Returns `CT_BAD_LENGTH` if `capacity` is below the number of nodes, `CT_OVERLAP` if an
 /// output lies inside the storage; nothing is written on error.
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub unsafe extern "C" fn ct_tracker_route(
     tracker: *const ct_tracker,
     out: *mut ct_route_node,
@@ -507,6 +511,7 @@ unsafe fn route(
 ///
 /// Returns `CT_NO_REPORT` before the first successful step.
 #[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub unsafe extern "C" fn ct_tracker_last_report(
     tracker: *const ct_tracker,
     out: *mut ct_report,
