@@ -640,7 +640,9 @@ fn random_steps_return_a_known_status_and_write_only_on_success() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut time = 0.0;
     let (mut ok, mut refused) = (0, 0);
-    for _ in 0..20_000 {
+    // Miri (the aliasing and alignment checks of the pointer handling) is far slower.
+    let rounds = if cfg!(miri) { 200 } else { 20_000 };
+    for _ in 0..rounds {
         let good = rng.next().is_multiple_of(2);
         let step_time = if good { time + 0.1 } else { rng.number(100.0) };
         let p = ct_pose {
@@ -689,7 +691,7 @@ fn random_steps_return_a_known_status_and_write_only_on_success() {
         }
     }
     assert!(
-        ok > 1000 && refused > 1000,
+        ok > rounds / 20 && refused > rounds / 20,
         "{ok} accepted, {refused} refused"
     );
 }
