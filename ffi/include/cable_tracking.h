@@ -46,16 +46,16 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 17904
+#define CT_TRACKER_HEADER_SIZE 17968
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 17768
+#define CT_TRACKER_HEADER_SIZE 17800
 #endif
 
 // Bytes of storage per route node.
-#define CT_TRACKER_NODE_SIZE 488
+#define CT_TRACKER_NODE_SIZE 496
 
 // Bytes of storage per observation.
 #define CT_TRACKER_OBSERVATION_SIZE 24

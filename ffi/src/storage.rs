@@ -48,13 +48,13 @@ pub const CT_TRACKER_ALIGN: usize = 8;
 
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "64")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 17904;
+pub const CT_TRACKER_HEADER_SIZE: usize = 17968;
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "32")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 17768;
+pub const CT_TRACKER_HEADER_SIZE: usize = 17800;
 
 /// Bytes of storage per route node.
-pub const CT_TRACKER_NODE_SIZE: usize = 488;
+pub const CT_TRACKER_NODE_SIZE: usize = 496;
 
 /// Bytes of storage per observation.
 pub const CT_TRACKER_OBSERVATION_SIZE: usize = 24;
