@@ -27,6 +27,9 @@ pub struct PilotInput<'a> {
     pub pose: Pose2,
     /// A classifier result that arrived at this step.
     pub frame: Option<&'a Frame>,
+    /// The navigation estimate was reset at this step (a known step change of the
+    /// navigation error). No pilot uses it yet: the tracker's step input has no such field.
+    pub nav_reset: bool,
 }
 
 /// One control step's output.
@@ -62,7 +65,8 @@ pub trait Autopilot {
     /// One control step.
     ///
     /// # Errors
-    /// A message when the pilot rejects its input; the loop stops the survey with it.
+    /// A message when the pilot rejects its input; the loop counts the refusal and goes on
+    /// with the last command.
     fn step(&mut self, input: &PilotInput<'_>) -> Result<PilotOutput, String>;
 
     /// The current route estimate, if the pilot keeps one.

@@ -5,6 +5,7 @@ pub mod autopilot;
 pub mod camera;
 pub mod cli;
 pub mod detector;
+pub mod faults;
 pub mod metrics;
 pub mod mower;
 pub mod output;

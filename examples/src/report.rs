@@ -8,6 +8,7 @@ use tabled::builder::Builder;
 use tabled::settings::style::HorizontalLine;
 use tabled::settings::{Alignment, Span, Style};
 
+use crate::faults::FaultCounts;
 use crate::metrics::Metrics;
 use crate::run::{Setup, Trial};
 
@@ -78,7 +79,16 @@ pub struct Summary {
     /// Mean per-run wall time, s.
     #[serde(rename = "wall_s_per_run")]
     pub wall_s: f64,
-    /// Surveys stopped by a pilot error, with the first message.
+    /// Faults injected, per kind, summed over every survey (tracker and lawnmower) of every
+    /// run.
+    pub faults_injected: FaultCounts,
+    /// Steps the pilots refused with an error, summed over every survey of every run (the
+    /// surveys went on).
+    pub faults_refused: usize,
+    /// The first refusal's message.
+    #[serde(skip)]
+    pub first_refusal: Option<String>,
+    /// Surveys stopped by an error, with the first message.
     #[serde(skip)]
     pub errors: (usize, Option<String>),
     /// Observations per tracker survey (mean) and the share whose image truly held cable.
@@ -134,12 +144,19 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
     let frames: usize = tracker_surveys.iter().map(|s| s.frames).sum();
     let frames_cable: usize = tracker_surveys.iter().map(|s| s.frames_with_cable).sum();
     let errors: Vec<&String> = surveys().filter_map(|s| s.error.as_ref()).collect();
+    let mut faults_injected = FaultCounts::default();
+    for s in surveys() {
+        faults_injected.add(&s.faults);
+    }
     Summary {
         scenario: setup.scenario.name.clone(),
         runs: trials.len(),
         seed,
         metrics,
         timed_out: surveys().filter(|s| s.timed_out).count(),
+        faults_injected,
+        faults_refused: surveys().map(|s| s.refused).sum(),
+        first_refusal: surveys().find_map(|s| s.first_refusal.clone()),
         errors: (errors.len(), errors.first().map(|s| (*s).clone())),
         wall_s: trials.iter().map(|t| t.wall_s).sum::<f64>() / trials.len().max(1) as f64,
         observations: (obs as f64 / ns, obs_true as f64 / obs.max(1) as f64),
@@ -287,6 +304,22 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
             "WARNING: {} survey(s) stopped at the time limit.",
             s.timed_out
         );
+    }
+    if s.faults_injected.total() > 0 || s.faults_refused > 0 {
+        let f = &s.faults_injected;
+        let _ = writeln!(
+            out,
+            "Faults injected over all surveys: {} navigation outlier(s), {} navigation reset(s), {} classifier stall(s), {} duplicated and {} out-of-order result(s); {} step(s) refused by the pilot.",
+            f.nav_outlier,
+            f.nav_reset,
+            f.classifier_stall,
+            f.duplicate_frame,
+            f.out_of_order_frame,
+            s.faults_refused
+        );
+    }
+    if let Some(m) = &s.first_refusal {
+        let _ = writeln!(out, "First refusal: {m}");
     }
     if let (n, Some(m)) = &s.errors {
         let _ = writeln!(out, "WARNING: {n} survey(s) stopped by an error, e.g.: {m}");

@@ -7,15 +7,21 @@
 //! its tiles one processing period later, with the estimated pose at which the image was
 //! taken; the autopilot steps on the current estimated pose (and the result, if one
 //! arrived); the vehicle then moves for `dt`.
+//!
+//! The scenario's `[faults]` ([`crate::faults`]) act on what the pilot is handed: the
+//! estimated pose (also the one recorded with an image), the delivered results and the time.
+//! A step the pilot refuses with an error does not end the survey: the vehicle keeps its last
+//! command (its current heading before the first one) and the refusal is counted.
 
 use cable_frame::{CableFrame, SurveyInterval};
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::autopilot::{Autopilot, Frame, PilotInput, RouteRow};
+use crate::autopilot::{Autopilot, Frame, PilotInput, PilotOutput, RouteRow};
 use crate::camera::CameraModel;
 use crate::detector::{self, DerivedRates};
+use crate::faults::{FaultCounts, Faults};
 use crate::metrics::Coverage;
 use crate::scenario::{Direction, Scenario};
 use crate::vehicle::Vehicle;
@@ -125,8 +131,16 @@ pub struct SurveyOutcome {
     pub observations: Vec<ObsRow>,
     /// The route estimate at the end, if the pilot keeps one.
     pub route: Option<Vec<RouteRow>>,
-    /// The pilot's error, if it stopped the survey.
+    /// The error that stopped the survey (a vehicle state that became non-finite).
     pub error: Option<String>,
+    /// Steps the pilot refused with an error (the survey went on).
+    pub refused: usize,
+    /// The first refusal's message.
+    pub first_refusal: Option<String>,
+    /// Faults injected during this survey.
+    pub faults: FaultCounts,
+    /// Times of the steps whose navigation estimate was reset, s.
+    pub nav_resets_s: Vec<f64>,
 }
 
 impl SurveyOutcome {
@@ -142,16 +156,23 @@ pub struct Streams {
     pub nav: ChaCha8Rng,
     /// Classifier draws.
     pub det: ChaCha8Rng,
+    /// Fault draws and state.
+    pub faults: Faults,
 }
 
 impl Streams {
-    /// Streams `2k` and `2k + 1` of the ChaCha8 generator seeded with `seed`.
+    /// Streams `2k` and `2k + 1` of the ChaCha8 generator seeded with `seed`, and the
+    /// faults' own stream ([`Faults::new`]).
     pub fn new(seed: u64, k: u64) -> Self {
         let mut nav = ChaCha8Rng::seed_from_u64(seed);
         nav.set_stream(2 * k);
         let mut det = ChaCha8Rng::seed_from_u64(seed);
         det.set_stream(2 * k + 1);
-        Self { nav, det }
+        Self {
+            nav,
+            det,
+            faults: Faults::new(seed, k),
+        }
     }
 }
 
@@ -182,7 +203,15 @@ pub fn fly(
         observations: Vec::new(),
         route: None,
         error: None,
+        refused: 0,
+        first_refusal: None,
+        faults: FaultCounts::default(),
+        nav_resets_s: Vec::new(),
     };
+    let faults = &sc.faults;
+    streams.faults.start_survey();
+    let counts_before = streams.faults.counts;
+    let mut last_heading: Option<f64> = None;
     let mut next_capture = t0_s;
     let mut next_log = t0_s;
     let mut latest: Option<(Frame, bool)> = None;
@@ -191,7 +220,11 @@ pub fn fly(
     let mut step: u64 = 0;
     loop {
         let t = t0_s + step as f64 * dt;
-        let (truth, est) = match (vehicle.true_pose(), vehicle.estimated_pose()) {
+        let nav_reset = streams.faults.navigation(faults, t);
+        let estimated = vehicle
+            .estimated_pose()
+            .and_then(|e| streams.faults.pose(&e));
+        let (truth, est) = match (vehicle.true_pose(), estimated) {
             (Ok(a), Ok(b)) => (a, b),
             _ => {
                 out.error = Some("vehicle state became non-finite".into());
@@ -220,6 +253,7 @@ pub fn fly(
             delivered = Some((frame, cable));
             pending = None;
         }
+        let delivered = streams.faults.deliver(faults, t, delivered);
         if pending.is_none()
             && let Some((frame, cable)) = latest.take()
         {
@@ -231,16 +265,30 @@ pub fn fly(
                 out.frames_with_cable += 1;
             }
         }
+        if nav_reset {
+            out.nav_resets_s.push(t);
+        }
         let input = PilotInput {
-            time_s: t,
+            time_s: streams.faults.time(faults, t, dt),
             pose: est,
             frame: delivered.as_ref().map(|d| &d.0),
+            nav_reset,
         };
         let cmd = match pilot.step(&input) {
-            Ok(c) => c,
+            Ok(c) => {
+                last_heading = Some(c.heading_rad);
+                c
+            }
             Err(e) => {
-                out.error = Some(e);
-                break;
+                out.refused += 1;
+                out.first_refusal.get_or_insert(e);
+                PilotOutput {
+                    heading_rad: last_heading.unwrap_or(est.heading_rad()),
+                    done: false,
+                    mode: "refused",
+                    observation: None,
+                    route_updated: false,
+                }
             }
         };
         if let Some(p) = cmd.observation {
@@ -282,6 +330,7 @@ pub fn fly(
     out.duration_s = step as f64 * dt;
     out.distance_m = vehicle.distance_m - d0;
     out.route = pilot.route();
+    out.faults = streams.faults.counts.since(&counts_before);
     out
 }
 

@@ -60,6 +60,9 @@ pub struct Scenario {
     /// Output settings.
     #[serde(default)]
     pub output: OutputConfig,
+    /// Injected faults (none by default).
+    #[serde(default)]
+    pub faults: FaultsConfig,
 }
 
 fn default_seed() -> u64 {
@@ -356,6 +359,94 @@ impl Default for OutputConfig {
     }
 }
 
+/// Faults injected between the world and the pilot (see `faults.rs`); every key is optional
+/// and off when absent.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct FaultsConfig {
+    /// Mean interval between navigation outliers (Poisson arrivals), seconds.
+    pub nav_outlier_interval_s: Option<f64>,
+    /// Magnitude of an outlier, metres (random direction; one step only).
+    pub nav_outlier_m: Option<f64>,
+    /// Mean interval between navigation resets (Poisson arrivals), seconds.
+    pub nav_reset_interval_s: Option<f64>,
+    /// Magnitude of a reset's persistent jump, metres (random direction).
+    pub nav_reset_m: Option<f64>,
+    /// Mean interval between classifier stalls (Poisson arrivals), seconds.
+    pub classifier_stall_interval_s: Option<f64>,
+    /// Length of a stall, seconds.
+    pub classifier_stall_s: Option<f64>,
+    /// Fraction of classifier results delivered twice (again at the next step).
+    pub duplicate_frame_fraction: Option<f64>,
+    /// Fraction of classifier results delivered after the next one.
+    pub out_of_order_frame_fraction: Option<f64>,
+    /// Standard deviation of the jitter of the time handed to the pilot, seconds.
+    pub time_jitter_s: Option<f64>,
+}
+
+impl FaultsConfig {
+    /// Whether any fault is configured.
+    pub fn any(&self) -> bool {
+        *self != Self::default()
+    }
+
+    fn validate(&self, dt_s: f64) -> Result<(), ScenarioError> {
+        let f = |v: Option<f64>| v.is_none_or(|v| v.is_finite() && v >= 0.0);
+        for (key, v) in [
+            ("nav_outlier_m", self.nav_outlier_m),
+            ("nav_reset_m", self.nav_reset_m),
+            ("classifier_stall_s", self.classifier_stall_s),
+            ("time_jitter_s", self.time_jitter_s),
+        ] {
+            check(f(v), &format!("faults.{key} must be finite and >= 0"))?;
+        }
+        for (key, v) in [
+            ("duplicate_frame_fraction", self.duplicate_frame_fraction),
+            (
+                "out_of_order_frame_fraction",
+                self.out_of_order_frame_fraction,
+            ),
+        ] {
+            check(
+                v.is_none_or(is_prob),
+                &format!("faults.{key} must be in [0, 1]"),
+            )?;
+        }
+        for (interval, i, magnitude, m) in [
+            (
+                "nav_outlier_interval_s",
+                self.nav_outlier_interval_s,
+                "nav_outlier_m",
+                self.nav_outlier_m,
+            ),
+            (
+                "nav_reset_interval_s",
+                self.nav_reset_interval_s,
+                "nav_reset_m",
+                self.nav_reset_m,
+            ),
+            (
+                "classifier_stall_interval_s",
+                self.classifier_stall_interval_s,
+                "classifier_stall_s",
+                self.classifier_stall_s,
+            ),
+        ] {
+            check(
+                i.is_none_or(|i| i.is_finite() && i >= dt_s),
+                &format!("faults.{interval} must be finite and at least sim.dt_s (a control step)"),
+            )?;
+            check(
+                i.is_some() == m.is_some(),
+                &format!(
+                    "faults.{interval} and faults.{magnitude} go together: give both or neither"
+                ),
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// A scenario that could not be read.
 #[derive(Debug)]
 pub enum ScenarioError {
@@ -575,6 +666,7 @@ impl Scenario {
             pos(self.output.trajectory_period_s),
             "output.trajectory_period_s must be > 0",
         )?;
+        self.faults.validate(self.sim.dt_s)?;
         // The cable and the tracker are checked by the libraries that use them, once: the
         // settings they are built into name the field they refuse.
         let camera = CameraModel::new(cam.hfov_deg, cam.vfov_deg, v.altitude_m)
