@@ -3,7 +3,7 @@
 
 use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
 
-const SHIPPED: [(&str, &str); 5] = [
+const SHIPPED: [(&str, &str); 6] = [
     ("field-trial", include_str!("../scenarios/field-trial.toml")),
     (
         "field-trial-lwp6",
@@ -18,6 +18,10 @@ const SHIPPED: [(&str, &str); 5] = [
         include_str!("../scenarios/sim-2fp-25fn.toml"),
     ),
     ("cable-100km", include_str!("../scenarios/cable-100km.toml")),
+    (
+        "field-trial-faults",
+        include_str!("../scenarios/field-trial-faults.toml"),
+    ),
 ];
 
 #[test]
