@@ -35,6 +35,16 @@ const KEYS: [&str; 25] = [
     "wall_s_per_run",
 ];
 
+/// The keys added for fault injection, and the kinds counted.
+const FAULT_KEYS: [&str; 2] = ["faults_injected", "faults_refused"];
+const FAULT_KINDS: [&str; 5] = [
+    "classifier_stall",
+    "duplicate_frame",
+    "nav_outlier",
+    "nav_reset",
+    "out_of_order_frame",
+];
+
 fn two_trials() -> (Setup, Vec<Trial>) {
     let setup = Setup::new(Scenario::field_trial().unwrap()).unwrap();
     let trials = (1..=2).map(|s| run_trial(&setup, s).unwrap()).collect();
@@ -47,8 +57,29 @@ fn json_summary_is_flat_in_percent() {
     let summary = summarise(&setup, &trials, 1);
     let v = json(&summary).unwrap();
     let obj = v.as_object().unwrap();
-    let keys: Vec<&str> = obj.keys().map(String::as_str).collect();
+    // The keys it has always printed, unchanged, and the fault counts beside them.
+    let keys: Vec<&str> = obj
+        .keys()
+        .map(String::as_str)
+        .filter(|k| !FAULT_KEYS.contains(k))
+        .collect();
     assert_eq!(keys, KEYS);
+    assert_eq!(obj.len(), KEYS.len() + FAULT_KEYS.len());
+    let kinds: Vec<&str> = obj["faults_injected"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(kinds, FAULT_KINDS);
+    assert!(
+        obj["faults_injected"]
+            .as_object()
+            .unwrap()
+            .values()
+            .all(|v| v == 0)
+    );
+    assert_eq!(obj["faults_refused"], 0);
     assert_eq!(obj["runs"], 2);
     assert_eq!(obj["seed"], 1);
     assert_eq!(obj["scenario"], "field-trial");
@@ -92,4 +123,32 @@ fn table_rows_line_up() {
     assert_eq!(bars(grid[1]) + 2, bars(grid[2]), "{text}");
     assert!(grid[1].contains("Inspection efficiency (%)"));
     assert!(text.contains(" ± "), "two runs show mean ± sd: {text}");
+}
+
+#[test]
+fn injected_faults_are_summed_and_printed() {
+    let text = include_str!("../scenarios/field-trial-faults.toml");
+    let setup = Setup::new(Scenario::from_toml(text).unwrap()).unwrap();
+    let trials: Vec<Trial> = (1..=2).map(|s| run_trial(&setup, s).unwrap()).collect();
+    let summary = summarise(&setup, &trials, 1);
+    let surveys = || {
+        trials
+            .iter()
+            .flat_map(|t| [&t.initial, &t.follow_up, &t.lawnmower])
+            .flatten()
+    };
+    let stalls: usize = surveys().map(|s| s.faults.classifier_stall).sum();
+    let refused: usize = surveys().map(|s| s.refused).sum();
+    assert!(stalls > 0);
+    let v = json(&summary).unwrap();
+    assert_eq!(v["faults_injected"]["classifier_stall"], stalls);
+    assert_eq!(v["faults_refused"], refused);
+    let printed = table(&setup, &summary);
+    assert!(
+        printed.contains(&format!("{stalls} classifier stall(s)")),
+        "{printed}"
+    );
+    // Without faults the line is not printed.
+    let (setup, trials) = two_trials();
+    assert!(!table(&setup, &summarise(&setup, &trials, 1)).contains("Faults injected"));
 }
