@@ -79,13 +79,13 @@ pub struct Summary {
     /// Mean per-run wall time, s.
     #[serde(rename = "wall_s_per_run")]
     pub wall_s: f64,
-    /// Faults injected, per kind, summed over every survey (tracker and lawnmower) of every
-    /// run.
+    /// Faults injected into the tracker's surveys (initial and follow-up), per kind, summed
+    /// over the runs (the lawnmower's are in its [`crate::run::SurveyOutcome::faults`]).
     pub faults_injected: FaultCounts,
-    /// Steps the pilots refused with an error, summed over every survey of every run (the
+    /// Steps the tracker refused with an error, summed over its surveys of every run (the
     /// surveys went on).
     pub faults_refused: usize,
-    /// The first refusal's message.
+    /// The first message of a step the tracker refused.
     #[serde(skip)]
     pub first_refusal: Option<String>,
     /// Surveys stopped by an error, with the first message.
@@ -145,7 +145,7 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
     let frames_cable: usize = tracker_surveys.iter().map(|s| s.frames_with_cable).sum();
     let errors: Vec<&String> = surveys().filter_map(|s| s.error.as_ref()).collect();
     let mut faults_injected = FaultCounts::default();
-    for s in surveys() {
+    for s in &tracker_surveys {
         faults_injected.add(&s.faults);
     }
     Summary {
@@ -155,8 +155,8 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
         metrics,
         timed_out: surveys().filter(|s| s.timed_out).count(),
         faults_injected,
-        faults_refused: surveys().map(|s| s.refused).sum(),
-        first_refusal: surveys().find_map(|s| s.first_refusal.clone()),
+        faults_refused: tracker_surveys.iter().map(|s| s.refused).sum(),
+        first_refusal: tracker_surveys.iter().find_map(|s| s.first_refusal.clone()),
         errors: (errors.len(), errors.first().map(|s| (*s).clone())),
         wall_s: trials.iter().map(|t| t.wall_s).sum::<f64>() / trials.len().max(1) as f64,
         observations: (obs as f64 / ns, obs_true as f64 / obs.max(1) as f64),
@@ -309,7 +309,7 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
         let f = &s.faults_injected;
         let _ = writeln!(
             out,
-            "Faults injected over all surveys: {} navigation outlier(s), {} navigation reset(s), {} classifier stall(s), {} duplicated and {} out-of-order result(s); {} step(s) refused by the pilot.",
+            "Faults injected into the tracker's surveys: {} navigation outlier(s), {} navigation reset(s), {} classifier stall(s), {} duplicated and {} out-of-order result(s); {} step(s) refused by the tracker.",
             f.nav_outlier,
             f.nav_reset,
             f.classifier_stall,
@@ -319,7 +319,7 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
         );
     }
     if let Some(m) = &s.first_refusal {
-        let _ = writeln!(out, "First refusal: {m}");
+        let _ = writeln!(out, "First step the tracker refused: {m}");
     }
     if let (n, Some(m)) = &s.errors {
         let _ = writeln!(out, "WARNING: {n} survey(s) stopped by an error, e.g.: {m}");

@@ -87,7 +87,7 @@ pub struct TrajRow {
     pub time_s: f64,
     /// True position.
     pub truth: Point2<f64>,
-    /// Estimated position.
+    /// Estimated position, as handed to the pilot (with any injected navigation fault).
     pub estimate: Point2<f64>,
     /// True heading, rad.
     pub heading_rad: f64,

@@ -134,7 +134,7 @@ fn injected_faults_are_summed_and_printed() {
     let surveys = || {
         trials
             .iter()
-            .flat_map(|t| [&t.initial, &t.follow_up, &t.lawnmower])
+            .flat_map(|t| [&t.initial, &t.follow_up])
             .flatten()
     };
     let stalls: usize = surveys().map(|s| s.faults.classifier_stall).sum();
