@@ -477,3 +477,69 @@ fn bad_fault_keys_are_refused_with_their_names() {
     );
     assert!(Scenario::from_toml(&ok).is_ok());
 }
+
+/// A pilot that flies a line and records the times it is handed.
+struct Recording {
+    line: LinePilot,
+    times: Vec<f64>,
+}
+
+impl Autopilot for Recording {
+    fn step(&mut self, input: &PilotInput<'_>) -> Result<PilotOutput, String> {
+        self.times.push(input.time_s);
+        self.line.step(input)
+    }
+}
+
+#[test]
+fn jittered_time_strictly_increases_in_the_loop_and_across_surveys() {
+    let text = format!("{FIELD_TRIAL_TOML}\n[faults]\ntime_jitter_s = 0.5\n");
+    let setup = Setup::new(Scenario::from_toml(&text).unwrap_or_else(|e| panic!("{e}")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (p, q) = (
+        setup.world.site.to_world(0.0, 0.0),
+        setup.world.site.to_world(30.0, 0.0),
+    );
+    let mut streams = Streams::new(2, 0);
+    let mut v = Vehicle::new(
+        setup.scenario.vehicle,
+        setup.scenario.navigation,
+        p.x,
+        p.y,
+        (q.y - p.y).atan2(q.x - p.x),
+        &mut streams.nav,
+    );
+    let mut there = Recording {
+        line: LinePilot::new(p, q, 3.0),
+        times: Vec::new(),
+    };
+    let first = fly(&setup, &mut v, &mut there, &mut streams, 0.0, 1e4);
+    // Back along the line, continuing the clock as the follow-up survey does: its first step
+    // has the time of the first survey's last.
+    let mut back = Recording {
+        line: LinePilot::new(q, p, 3.0),
+        times: Vec::new(),
+    };
+    fly(
+        &setup,
+        &mut v,
+        &mut back,
+        &mut streams,
+        first.duration_s,
+        1e4,
+    );
+    let times: Vec<f64> = there.times.iter().chain(&back.times).copied().collect();
+    assert!(times.len() > 1000, "{}", times.len());
+    let dt = setup.scenario.sim.dt_s;
+    for w in times.windows(2) {
+        if let [a, b] = w {
+            assert!(*b > *a, "time went from {a} to {b}");
+        }
+    }
+    // And it was jittered: most steps are not exactly one step apart.
+    let off = times
+        .windows(2)
+        .filter(|w| matches!(w, [a, b] if (b - a - dt).abs() > 1e-6))
+        .count();
+    assert!(off > times.len() / 2, "{off}");
+}
