@@ -27,7 +27,7 @@
 //! advance = 2 sigma / tan(beta)
 //! ```
 //!
-//! along `x_c` (34.6 m for `sigma = 3 m`, `beta = 30 deg`; 23.7 m for `sigma = 14.14 m`,
+//! along `x_c` (10.4 m for `sigma = 3 m`, `beta = 30 deg`; 23.7 m for `sigma = 14.14 m`,
 //! `beta = 50 deg`); the leg length is `2 sigma / sin(beta)`. The paper uses the envelope
 //! at each waypoint; this planner uses `sigma` at the leg's *start*, which is known when
 //! the leg is planned, keeps a leg a single straight line at a single angle, and equals the
