@@ -8,6 +8,7 @@ use core::fmt;
 
 /// Which kind of input an [`Error`] refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Input {
     /// A node estimate (the `nodes` slice given to a solve).
     Node,
@@ -37,6 +38,7 @@ impl fmt::Display for Input {
 ///
 /// Small and `Copy`, so that firmware can store or forward it freely.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Error {
     /// A chain needs at least two nodes (one between factor).
     TooFewNodes {

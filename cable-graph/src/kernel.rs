@@ -63,6 +63,7 @@ pub enum RobustHessian {
 
 /// The loss applied to the squared whitened residual `s = eᵀ W e` of a unary factor.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
 pub enum Kernel {
     /// Plain least squares: `ρ(s) = s`.
     #[default]

@@ -31,6 +31,11 @@ pub mod solver;
 pub mod sweep;
 pub mod workspace;
 
+/// The `nalgebra` that this crate's API is written in (factors and estimates as
+/// [`Vector2`](nalgebra::Vector2) and [`Matrix2`](nalgebra::Matrix2)), re-exported so that a
+/// caller builds factors and storage without pinning the same version by hand.
+pub use nalgebra;
+
 pub use block_tridiagonal::marginal_covariances;
 pub use error::{Error, Input};
 pub use factors::{Between, Unary};

@@ -2,6 +2,7 @@
 
 /// Which convergence test was met.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Criterion {
     /// `max |∂F/∂x| < gradient_tolerance` at the final estimate.
     Gradient,
@@ -11,6 +12,7 @@ pub enum Criterion {
 
 /// Why a solve stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Termination {
     /// Converged by the given test.
     Converged(Criterion),

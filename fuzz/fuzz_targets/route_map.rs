@@ -167,6 +167,7 @@ fuzz_target!(|input: Input| {
                         FilterOutcome::NewRun => {
                             assert_eq!(map.current_run().0, 1);
                         }
+                        other => panic!("an outcome this target does not check: {other:?}"),
                     }
                 }
                 result.map(|o| match o {

@@ -11,6 +11,11 @@ pub mod recovery;
 pub mod tracker;
 pub mod zigzag;
 
+/// The `nalgebra` that the crates below this one are written in (a prior's
+/// [`Point2`](nalgebra::Point2), say), re-exported so that a caller does not pin the same
+/// version by hand.
+pub use cable_frame::nalgebra;
+
 pub use corridor::{Corridor, SampledCorridor, UniformCorridor};
 pub use error::Error;
 pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};

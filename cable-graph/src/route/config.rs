@@ -13,6 +13,7 @@ use crate::Kernel;
 /// observation run (the paper's map moved all the way). See the module docs of
 /// [`route`](super) for the numbers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
 pub enum AnchorCorrelation {
     /// Every node's anchor has information `1 / sigma_anchor^2`: the literal reading.
     Independent,

@@ -9,6 +9,7 @@ use core::fmt;
 
 /// Which storage slice or capacity an error refers to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Capacity {
     /// Per-node slices (node slots, estimates, covariances, workspace, between factors).
     Nodes,
@@ -30,6 +31,7 @@ impl fmt::Display for Capacity {
 
 /// A [`RouteMapConfig`](super::RouteMapConfig) field, for error messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum ConfigField {
     /// Observation position standard deviation.
     ObservationSigma,
@@ -67,6 +69,7 @@ impl fmt::Display for ConfigField {
 
 /// Why a route map operation was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum RouteError {
     /// A configuration value out of its range.
     InvalidConfig(ConfigField),

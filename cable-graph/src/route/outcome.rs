@@ -6,6 +6,7 @@ use crate::Report;
 
 /// What the consecutive-observation filter did with an observation.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum FilterOutcome {
     /// The observation continues a run that is still shorter than `N_obs`: stored, not yet
     /// used by the map.

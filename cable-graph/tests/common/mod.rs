@@ -149,6 +149,7 @@ pub fn dense(chain: &Chain, x: &[Vector2<f64>]) -> (f64, DVector<f64>, DMatrix<f
                 }
             }
             Kernel::Cauchy { c } => (c * c * (1.0 + s / (c * c)).ln(), 1.0 / (1.0 + s / (c * c))),
+            other => panic!("the dense reference has no formula for {other:?}"),
         };
         cost += 0.5 * rho;
         let we = w * e * weight;

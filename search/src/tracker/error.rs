@@ -66,6 +66,7 @@ impl fmt::Display for Field {
 
 /// Why the tracker refused its settings, a construction or a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum TrackerError {
     /// A time, pose or observation is NaN or infinite (or overflows in the cable frame).
     NonFinite,

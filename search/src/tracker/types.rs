@@ -8,6 +8,7 @@ use cable_graph::{FilterOutcome, RouteError};
 
 /// The tracker's mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Mode {
     /// Zig-zag inside the envelope about the estimated route.
     Search,
