@@ -45,11 +45,19 @@ pub struct BodyPoint {
 }
 
 /// A validated downward camera: its footprint at the current altitude and its mount offset.
+///
+/// With the `serde` feature it is written as `{ hfov_rad, vfov_rad, altitude_m, mount }`,
+/// the arguments it was built from, and read back through [`Camera::try_new`] and
+/// [`Camera::with_mount_offset`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     width_m: f32,
     height_m: f32,
     mount: BodyPoint,
+    /// The construction arguments, kept so that the camera can be written back as them.
+    hfov_rad: f32,
+    vfov_rad: f32,
+    altitude_m: f32,
 }
 
 impl Camera {
@@ -83,6 +91,9 @@ impl Camera {
             width_m,
             height_m,
             mount: BodyPoint::default(),
+            hfov_rad,
+            vfov_rad,
+            altitude_m,
         })
     }
 
@@ -128,6 +139,24 @@ impl Camera {
     #[must_use]
     pub fn mount_offset(&self) -> BodyPoint {
         self.mount
+    }
+
+    /// The horizontal (athwartships) field of view it was built with, rad.
+    #[must_use]
+    pub fn hfov_rad(&self) -> f32 {
+        self.hfov_rad
+    }
+
+    /// The vertical (fore-aft) field of view it was built with, rad.
+    #[must_use]
+    pub fn vfov_rad(&self) -> f32 {
+        self.vfov_rad
+    }
+
+    /// The altitude above the seabed it was built for, m.
+    #[must_use]
+    pub fn altitude_m(&self) -> f32 {
+        self.altitude_m
     }
 
     /// The fore-aft and athwartships size of one tile of an `N x N` grid, metres.

@@ -1,6 +1,9 @@
-//! `serde` support (feature `serde`): the detector configuration and the cable-frame
-//! observation deserialise through their checked constructors, so a bad file is refused
-//! with the same [`Error`](crate::Error) as bad code.
+//! `serde` support (feature `serde`): the camera, the detector configuration and the
+//! cable-frame observation deserialise through their checked constructors, so a bad file is
+//! refused with the same [`Error`](crate::Error) as bad code.
+//!
+//! `Camera` is written as `{ hfov_rad, vfov_rad, altitude_m, mount }` and read back through
+//! `try_new` and `with_mount_offset`.
 //!
 //! `DetectorConfig` is written as `{ min_tiles, max_rms_residual_m, max_eigen_ratio }` and
 //! `CableObservation` as `{ position, bearing_rad, direction, quality }`, the arguments of
@@ -12,7 +15,7 @@ use cable_frame::CablePoint;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::{CableObservation, DetectorConfig, FitQuality, SurveyDirection};
+use crate::{BodyPoint, CableObservation, Camera, DetectorConfig, FitQuality, SurveyDirection};
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -66,5 +69,35 @@ impl<'de> Deserialize<'de> for CableObservation {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let r = ObservationRepr::deserialize(deserializer)?;
         Self::try_new(r.position, r.bearing_rad, r.direction, r.quality).map_err(D::Error::custom)
+    }
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraRepr {
+    hfov_rad: f32,
+    vfov_rad: f32,
+    altitude_m: f32,
+    mount: BodyPoint,
+}
+
+impl Serialize for Camera {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        CameraRepr {
+            hfov_rad: self.hfov_rad(),
+            vfov_rad: self.vfov_rad(),
+            altitude_m: self.altitude_m(),
+            mount: self.mount_offset(),
+        }
+        .serialize(serializer)
+    }
+}
+
+impl<'de> Deserialize<'de> for Camera {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let r = CameraRepr::deserialize(deserializer)?;
+        Self::try_new(r.hfov_rad, r.vfov_rad, r.altitude_m)
+            .and_then(|camera| camera.with_mount_offset(r.mount.forward_m, r.mount.starboard_m))
+            .map_err(D::Error::custom)
     }
 }

@@ -1,7 +1,7 @@
 //! The `serde` feature: round trips, and a bad file refused with the constructor's error.
 #![cfg(feature = "serde")]
 
-use cable_detect_tiles::{CableObservation, DetectorConfig, FitQuality, SurveyDirection};
+use cable_detect_tiles::{CableObservation, Camera, DetectorConfig, FitQuality, SurveyDirection};
 use cable_frame::CablePoint;
 
 #[test]
@@ -54,5 +54,33 @@ fn a_bad_file_gives_the_constructors_error() {
     let expected = DetectorConfig::try_new(2, 0.35, 1.5)
         .unwrap_err()
         .to_string();
+    assert!(message.contains(&expected), "{message} vs {expected}");
+}
+
+#[test]
+fn the_camera_is_written_as_its_construction_arguments() {
+    let camera = Camera::try_new(1.0, 0.75, 2.0)
+        .unwrap()
+        .with_mount_offset(0.5, -0.25)
+        .unwrap();
+    let text = serde_json::to_string(&camera).unwrap();
+    assert_eq!(
+        text,
+        r#"{"hfov_rad":1.0,"vfov_rad":0.75,"altitude_m":2.0,"mount":{"forward_m":0.5,"starboard_m":-0.25}}"#
+    );
+    let back = serde_json::from_str::<Camera>(&text).unwrap();
+    assert_eq!(back, camera);
+    assert_eq!(back.width_m(), camera.width_m());
+}
+
+#[test]
+fn a_bad_camera_gives_the_constructors_error() {
+    let bad = r#"{"hfov_rad":1.0,"vfov_rad":0.75,"altitude_m":-2.0,"mount":{"forward_m":0.0,"starboard_m":0.0}}"#;
+    let message = serde_json::from_str::<Camera>(bad).unwrap_err().to_string();
+    let expected = Camera::try_new(1.0, 0.75, -2.0).unwrap_err().to_string();
+    assert!(message.contains(&expected), "{message} vs {expected}");
+    let bad = r#"{"hfov_rad":4.0,"vfov_rad":0.75,"altitude_m":2.0,"mount":{"forward_m":0.0,"starboard_m":0.0}}"#;
+    let message = serde_json::from_str::<Camera>(bad).unwrap_err().to_string();
+    let expected = Camera::try_new(4.0, 0.75, 2.0).unwrap_err().to_string();
     assert!(message.contains(&expected), "{message} vs {expected}");
 }
