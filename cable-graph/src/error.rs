@@ -8,6 +8,8 @@ use core::fmt;
 
 /// Which kind of input an [`Error`] refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Input {
     /// A node estimate (the `nodes` slice given to a solve).
@@ -38,6 +40,8 @@ impl fmt::Display for Input {
 ///
 /// Small and `Copy`, so that firmware can store or forward it freely.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Error {
     /// A chain needs at least two nodes (one between factor).

@@ -51,6 +51,8 @@
 
 /// Which Hessian approximation the solver uses for robust unary factors (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum RobustHessian {
     /// `ρ'(s) W`: plain iteratively reweighted least squares.
     Irls,
@@ -63,6 +65,8 @@ pub enum RobustHessian {
 
 /// The loss applied to the squared whitened residual `s = eᵀ W e` of a unary factor.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Kernel {
     /// Plain least squares: `ρ(s) = s`.

@@ -27,6 +27,8 @@ pub mod kernel;
 pub mod problem;
 pub mod report;
 pub mod route;
+#[cfg(feature = "serde")]
+mod serde_impls;
 pub mod solver;
 pub mod sweep;
 pub mod workspace;

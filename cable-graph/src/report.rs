@@ -2,6 +2,8 @@
 
 /// Which convergence test was met.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Criterion {
     /// `max |∂F/∂x| < gradient_tolerance` at the final estimate.
@@ -12,6 +14,8 @@ pub enum Criterion {
 
 /// Why a solve stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Termination {
     /// Converged by the given test.
@@ -35,6 +39,8 @@ impl Termination {
 
 /// The outcome of a solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Report {
     /// Linear solves (factorisation + substitution) done, accepted or not. A linear problem
     /// reports 1: one Gauss-Newton step is exact, and the gradient test at the new point

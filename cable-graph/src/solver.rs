@@ -59,6 +59,8 @@ use crate::workspace::{NodeScratch, Workspace};
 
 /// The optimisation method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Method {
     /// Full Gauss-Newton steps (iteratively reweighted for robust kernels), never damped.
     GaussNewton,
@@ -69,6 +71,9 @@ pub enum Method {
 
 /// Solver settings. Build a [`Solver`] from them with [`Solver::try_new`], which checks them.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SolverConfig {
     /// Gauss-Newton or Levenberg-Marquardt.
     pub method: Method,

@@ -13,6 +13,8 @@ use crate::Kernel;
 /// observation run (the paper's map moved all the way). See the module docs of
 /// [`route`](super) for the numbers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum AnchorCorrelation {
     /// Every node's anchor has information `1 / sigma_anchor^2`: the literal reading.
@@ -39,6 +41,9 @@ pub enum AnchorCorrelation {
 /// # Ok::<(), RouteError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct RouteMapSettings {
     /// Observation position standard deviation (both axes), m (finite, positive).
     pub observation_sigma_m: f64,
@@ -126,6 +131,7 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
 /// [`RouteMapConfig::paper_trial`]) and refine with the `with_*` methods, each of which
 /// validates its argument.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct RouteMapConfig {
     observation_sigma_m: f64,
     d_obs_m: f64,
@@ -257,6 +263,28 @@ impl RouteMapConfig {
             along_sigma_m,
             ..self
         })
+    }
+
+    /// The settings this configuration holds: [`RouteMapSettings::build`] of them gives it
+    /// back.
+    ///
+    /// ```
+    /// use cable_graph::RouteMapConfig;
+    /// let config = RouteMapConfig::paper_trial();
+    /// assert_eq!(config.settings().build(), Ok(config));
+    /// ```
+    #[must_use]
+    pub fn settings(&self) -> RouteMapSettings {
+        RouteMapSettings {
+            observation_sigma_m: self.observation_sigma_m,
+            d_obs_m: self.d_obs_m,
+            n_obs: self.n_obs,
+            kernel: self.kernel,
+            max_iterations: self.max_iterations,
+            anchor_sigma_m: self.anchor_sigma_m,
+            anchor_correlation: self.anchor_correlation,
+            along_sigma_m: self.along_sigma_m,
+        }
     }
 
     /// Observation position standard deviation (both axes), m.

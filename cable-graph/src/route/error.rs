@@ -9,6 +9,8 @@ use core::fmt;
 
 /// Which storage slice or capacity an error refers to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Capacity {
     /// Per-node slices (node slots, estimates, covariances, workspace, between factors).
@@ -31,6 +33,8 @@ impl fmt::Display for Capacity {
 
 /// A [`RouteMapConfig`](super::RouteMapConfig) field, for error messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum ConfigField {
     /// Observation position standard deviation.
@@ -69,6 +73,8 @@ impl fmt::Display for ConfigField {
 
 /// Why a route map operation was refused.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum RouteError {
     /// A configuration value out of its range.

@@ -6,6 +6,8 @@ use crate::Report;
 
 /// What the consecutive-observation filter did with an observation.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum FilterOutcome {
     /// The observation continues a run that is still shorter than `N_obs`: stored, not yet
@@ -38,6 +40,8 @@ impl FilterOutcome {
 
 /// The outcome of a route solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct SolveReport {
     /// The solver layer's report (iterations, costs, termination).
     pub solver: Report,
@@ -56,6 +60,8 @@ pub struct SolveReport {
 
 /// One node of the route map.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct RouteNode {
     /// The prior node (for a follow-up survey: the previous survey's estimate).
     pub prior: CablePoint,
