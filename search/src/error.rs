@@ -6,6 +6,7 @@ use core::fmt;
 /// What went wrong. Every fallible function leaves the state it was called on unchanged
 /// when it returns one of these.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Error {
     /// An input was NaN or infinite (pose, position, time step, parameter).

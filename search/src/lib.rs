@@ -8,6 +8,8 @@ mod error;
 pub mod lawnmower;
 pub mod los;
 pub mod recovery;
+#[cfg(feature = "serde")]
+mod serde_impls;
 pub mod tracker;
 pub mod zigzag;
 

@@ -9,6 +9,8 @@ use core::fmt;
 /// A [`TrackerSettings`](super::TrackerSettings) field, for [`TrackerError::InvalidConfig`]:
 /// its `Display` is the field's path in the settings and the range it must lie in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Field {
     /// `guidance.waypoint_distance_m`, `L_wp`: finite and positive.
@@ -66,6 +68,7 @@ impl fmt::Display for Field {
 
 /// Why the tracker refused its settings, a construction or a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum TrackerError {
     /// A time, pose or observation is NaN or infinite (or overflows in the cable frame).
@@ -85,6 +88,9 @@ pub enum TrackerError {
     Route(cable_graph::RouteError),
     /// The catenary refused the cable parameters or the envelope.
     Catenary(cable_catenary::Error),
+    /// The cable frame could not be fitted to the prior route, or the prior could not be
+    /// resampled into it ([`Tracker::from_prior`](super::Tracker::from_prior)).
+    Frame(cable_frame::Error),
 }
 
 impl fmt::Display for TrackerError {
@@ -101,6 +107,7 @@ impl fmt::Display for TrackerError {
             Self::InvalidConfig(field) => write!(f, "tracker settings: {field}"),
             Self::Route(e) => write!(f, "route map: {e}"),
             Self::Catenary(e) => write!(f, "catenary: {e}"),
+            Self::Frame(e) => write!(f, "cable frame: {e}"),
         }
     }
 }
@@ -110,6 +117,12 @@ impl core::error::Error for TrackerError {}
 impl From<cable_graph::RouteError> for TrackerError {
     fn from(e: cable_graph::RouteError) -> Self {
         Self::Route(e)
+    }
+}
+
+impl From<cable_frame::Error> for TrackerError {
+    fn from(e: cable_frame::Error) -> Self {
+        Self::Frame(e)
     }
 }
 

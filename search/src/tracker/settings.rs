@@ -29,6 +29,8 @@ use crate::ReturnConfig;
 /// # Ok::<(), Box<dyn core::error::Error>>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct TrackerSettings {
     /// The paper's guidance: waypoint distance, LOS, zig-zag, return to route.
     pub guidance: GuidanceSettings,
@@ -53,6 +55,8 @@ pub struct TrackerSettings {
 
 /// The paper's guidance settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct GuidanceSettings {
     /// `L_wp`: the distance from an observation to its cable-following waypoint along the
     /// followed bearing, m (finite, positive).
@@ -67,6 +71,8 @@ pub struct GuidanceSettings {
 
 /// LOS / ILOS steering settings ([`IlosConfig`](crate::IlosConfig)).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct LosSettings {
     /// `Delta`: the LOS lookahead distance along the segment, m (finite, positive).
     pub lookahead_m: f64,
@@ -78,6 +84,8 @@ pub struct LosSettings {
 /// Zig-zag angles ([`ZigZagConfig`](crate::ZigZagConfig)): `beta` grows from `beta_min` at
 /// `sigma_min` to `beta_max` at `sigma_max`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ZigZagSettings {
     /// `beta_min`, rad, in `(0, pi/2)`, at most `beta_max`.
     pub beta_min_rad: f64,
@@ -87,6 +95,8 @@ pub struct ZigZagSettings {
 
 /// Return-to-route settings ([`ReturnConfig`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ReturnSettings {
     /// Return when more than this far beyond the envelope, m (finite, non-negative).
     pub threshold_m: f64,
@@ -97,6 +107,8 @@ pub struct ReturnSettings {
 /// This crate's changes to the paper's method, each measured (module docs of the tracker,
 /// changes 2 to 4 and 6; change 5 is [`LosSettings::kappa_mps`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Improvements {
     /// Change 2: the standard deviation of the cable's direction about the estimated
     /// route's tangent, the prior of the bearing fusion, rad (positive, not NaN;
@@ -115,6 +127,8 @@ pub struct Improvements {
 
 /// The acquisition sweep (change 6 of the tracker's module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Acquisition {
     /// The fixed zig angle of the acquisition legs, rad, in `(0, pi/2)`.
     pub beta_rad: f64,

@@ -8,6 +8,8 @@ use cable_graph::{FilterOutcome, RouteError};
 
 /// The tracker's mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum Mode {
     /// Zig-zag inside the envelope about the estimated route.
@@ -69,6 +71,8 @@ pub struct StepInput<const N: usize> {
 
 /// The guidance command.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Command {
     /// The mode that produced it.
     pub mode: Mode,
@@ -88,6 +92,7 @@ pub struct Command {
 
 /// What one step did.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct StepReport {
     /// The command.
     pub command: Command,
@@ -100,4 +105,21 @@ pub struct StepReport {
     /// A route map refusal that the tracker absorbed (an observation beyond the route ends,
     /// full storage): guidance went on without it.
     pub route_error: Option<RouteError>,
+}
+
+/// By hand: the observation is logged as its position and bearing.
+#[cfg(feature = "defmt")]
+impl defmt::Format for StepReport {
+    fn format(&self, f: defmt::Formatter<'_>) {
+        let observation = self.observation.map(|o| (o.position(), o.bearing_rad()));
+        defmt::write!(
+            f,
+            "StepReport {{ command: {}, observation: {}, route_updated: {}, filter: {}, route_error: {} }}",
+            self.command,
+            observation,
+            self.route_updated,
+            self.filter,
+            self.route_error
+        );
+    }
 }
