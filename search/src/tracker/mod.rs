@@ -137,6 +137,7 @@ mod phase;
 mod route_corridor;
 mod search;
 mod settings;
+mod start;
 mod types;
 
 pub use config::TrackerConfig;
@@ -147,4 +148,5 @@ pub use settings::{
     Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,
     ZigZagSettings,
 };
+pub use start::RouteStorageLengths;
 pub use types::{Command, FrameResult, Mode, StepInput, StepReport};
