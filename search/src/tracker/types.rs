@@ -69,6 +69,30 @@ pub struct StepInput<const N: usize> {
     pub frame: Option<FrameResult<N>>,
 }
 
+impl<const N: usize> FrameResult<N> {
+    /// The result `tiles` of the image taken at `pose_at_image`.
+    #[must_use]
+    pub const fn new(pose_at_image: Pose2, tiles: TileGrid<N>) -> Self {
+        Self {
+            pose_at_image,
+            tiles,
+        }
+    }
+}
+
+impl<const N: usize> StepInput<N> {
+    /// The input at `time_s` with the vehicle at `pose` and, if one arrived, a classifier
+    /// result `frame`.
+    #[must_use]
+    pub const fn new(time_s: f64, pose: Pose2, frame: Option<FrameResult<N>>) -> Self {
+        Self {
+            time_s,
+            pose,
+            frame,
+        }
+    }
+}
+
 /// The guidance command.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
