@@ -1,7 +1,8 @@
 //! Writes the memory layout as `memory.x` where cortex-m-rt's link.x finds it: the
 //! STM32F4-like part's (memory/stm32f4.x), or QEMU's mps2-an386 board's with the `qemu`
 //! feature (memory/qemu-mps2-an386.x). The layouts live in memory/, not next to Cargo.toml,
-//! because the linker looks in the package directory before this search path.
+//! because the linker looks in the package directory before this search path. With the
+//! `defmt` feature it also links defmt's `defmt.x`.
 
 use std::env;
 use std::fs;
@@ -16,6 +17,10 @@ fn main() {
     };
     fs::write(out.join("memory.x"), layout).expect("write memory.x");
     println!("cargo:rustc-link-search={}", out.display());
+    // defmt's linker script (its log strings' section), for the `defmt` feature.
+    if env::var_os("CARGO_FEATURE_DEFMT").is_some() {
+        println!("cargo:rustc-link-arg=-Tdefmt.x");
+    }
     println!("cargo:rerun-if-changed=memory");
     println!("cargo:rerun-if-changed=build.rs");
 }

@@ -14,6 +14,10 @@
 //! anything that allocates fails), no `std`, and the whole state in `.data`/`.bss`. The
 //! numbers (flash, RAM, largest stack frames) are in the CI log and the workspace README.
 //!
+//! With the `defmt` feature it logs every change of mode (the step's report) and each
+//! survey's outcome through `defmt` over RTT (`cargo build --release --features defmt`; a
+//! probe with `probe-rs run` or `defmt-print` shows them).
+//!
 //! With the `qemu` feature the same program is linked for QEMU's `mps2-an386` board
 //! (memory/qemu-mps2-an386.x) and reports both surveys over semihosting, ending the emulation with a
 //! pass or fail exit status (src/qemu.rs):
@@ -28,6 +32,13 @@
 
 #[cfg(feature = "qemu")]
 mod qemu;
+
+// The defmt logger: RTT, drained by a debug probe; its buffer is guarded by cortex-m's
+// single-core critical section (linked only through this use).
+#[cfg(feature = "defmt")]
+use cortex_m as _;
+#[cfg(feature = "defmt")]
+use defmt_rtt as _;
 
 use cable_catenary::CableParams;
 use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
@@ -65,6 +76,8 @@ const MAX_STEPS: u32 = 6000;
 /// no unwinding, this is the only panic path, and the tracker's code has none reachable.)
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo<'_>) -> ! {
+    #[cfg(feature = "defmt")]
+    defmt::error!("panic");
     #[cfg(feature = "qemu")]
     qemu::panicked();
     #[cfg(not(feature = "qemu"))]
@@ -79,6 +92,7 @@ fn park() -> ! {
 
 /// What a run produced, kept observable so that the optimiser cannot drop the work.
 #[derive(Clone, Copy, Debug, Default)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
 struct Outcome {
     steps: u32,
     end_time_s: f64,
@@ -97,12 +111,16 @@ fn main() -> ! {
         park()
     };
     let first = survey(tracker, 0.0);
+    #[cfg(feature = "defmt")]
+    defmt::info!("initial survey: {}", first);
     core::hint::black_box(first);
     // The follow-up goes on in the same time line: the tracker refuses a time that runs back.
     let second = tracker
         .start_follow_up()
         .ok()
         .map(|()| survey(tracker, first.end_time_s + DT_S));
+    #[cfg(feature = "defmt")]
+    defmt::info!("follow-up survey: {}", second);
     core::hint::black_box(second);
     #[cfg(feature = "qemu")]
     qemu::report(&first, second.as_ref());
@@ -161,6 +179,8 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) ->
     let camera = tracker.config().camera();
     let mut pending: Option<FrameResult<TILES>> = None;
     let mut outcome = Outcome::default();
+    #[cfg(feature = "defmt")]
+    let mut last_mode = tracker.mode();
     for step in 0..MAX_STEPS {
         let time_s = start_time_s + f64::from(step) * DT_S;
         // An image is taken every STEPS_PER_IMAGE steps; its tiles arrive one image later.
@@ -181,6 +201,14 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) ->
         }) else {
             break;
         };
+        #[cfg(feature = "defmt")]
+        if step == 0 || report.command.mode != last_mode {
+            defmt::info!("t = {} s: {}", time_s, report);
+        }
+        #[cfg(feature = "defmt")]
+        {
+            last_mode = report.command.mode;
+        }
         outcome.steps = step + 1;
         outcome.end_time_s = time_s;
         if report.command.mode == Mode::Done {
