@@ -8,7 +8,9 @@ use cable_detect_tiles::Camera;
 use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
-use cable_search::{FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerSettings};
+use cable_search::{
+    FrameResult, Mode, RouteStorageLengths, StepInput, Tracker, TrackerConfig, TrackerSettings,
+};
 use nalgebra::{Matrix2, Vector2};
 
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput, RouteRow};
@@ -80,16 +82,19 @@ struct Buffers {
 }
 
 impl Buffers {
+    /// Storage for `n` nodes, one observation factor per node, and `observations`
+    /// observations.
     fn new(n: usize, observations: usize) -> Self {
+        let lengths = RouteStorageLengths::new(n, n, observations);
         Self {
-            nodes: vec![NodeSlot::ZERO; n],
-            estimate: vec![Vector2::zeros(); n],
-            covariance: vec![Matrix2::zeros(); n],
-            between: vec![BETWEEN_ZERO; n],
-            factors: vec![FactorSlot::ZERO; n],
-            unary: vec![UNARY_ZERO; 2 * n],
-            workspace: vec![NodeScratch::ZERO; n],
-            observations: vec![ObservationSlot::ZERO; observations],
+            nodes: vec![NodeSlot::ZERO; lengths.nodes],
+            estimate: vec![Vector2::zeros(); lengths.estimate],
+            covariance: vec![Matrix2::zeros(); lengths.covariance],
+            between: vec![BETWEEN_ZERO; lengths.between],
+            factors: vec![FactorSlot::ZERO; lengths.factors],
+            unary: vec![UNARY_ZERO; lengths.unary],
+            workspace: vec![NodeScratch::ZERO; lengths.workspace],
+            observations: vec![ObservationSlot::ZERO; lengths.observations],
         }
     }
 
