@@ -24,6 +24,7 @@ const PRIOR: [Point2<f64>; 4] = [
 ];
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn from_prior_steps_as_the_hand_assembled_tracker() {
     let mut a = Box::new(RouteBuffers::<60, 64>::new());
     let mut nodes = [CablePoint::default(); 60];
