@@ -65,8 +65,10 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
 /// The length of each slice of a [`RouteStorage`] (the fields of
 /// [`RouteSlices`](cable_graph::RouteSlices)) for a route of `nodes` nodes with room for
 /// `observation_factors` observation factors and `observations` observations, and the bytes
-/// they take. For a host, where each slice is a `Vec`; on a microcontroller
-/// [`RouteBuffers`](cable_graph::RouteBuffers) holds them in one `static`.
+/// they take: [`RouteStorage::node_len`], [`RouteStorage::between_len`] and
+/// [`RouteStorage::unary_len`] gathered in one value. For a host, where each slice is a
+/// `Vec`; on a microcontroller [`RouteBuffers`](cable_graph::RouteBuffers) holds them in one
+/// `static`.
 ///
 /// ```
 /// use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
@@ -94,11 +96,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
 /// })?;
 /// assert_eq!(storage.node_capacity(), 100_000);
 /// assert_eq!(storage.factor_capacity(100_000), 200_000);
-/// // The same bytes as the owned buffers of a microcontroller's route.
-/// assert_eq!(
-///     RouteStorageLengths::for_route(100, 256).bytes(),
-///     size_of::<cable_graph::RouteBuffers<100, 256>>(),
-/// );
+/// assert_eq!(LENGTHS.bytes(), RouteStorage::bytes_for(100_000, 200_000, 10_000));
 /// # Ok::<(), cable_graph::RouteError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -109,7 +107,7 @@ pub struct RouteStorageLengths {
     pub estimate: usize,
     /// `covariance`: one per node.
     pub covariance: usize,
-    /// `between`: one per node (a chain has one fewer; the last is unused).
+    /// `between`: one per segment, one fewer than the nodes.
     pub between: usize,
     /// `factors`: one per observation factor.
     pub factors: usize,
@@ -126,14 +124,15 @@ impl RouteStorageLengths {
     /// `observations` observations (saturating at `usize::MAX`).
     #[must_use]
     pub const fn new(nodes: usize, observation_factors: usize, observations: usize) -> Self {
+        let per_node = RouteStorage::node_len(nodes);
         Self {
-            nodes,
-            estimate: nodes,
-            covariance: nodes,
-            between: nodes,
+            nodes: per_node,
+            estimate: per_node,
+            covariance: per_node,
+            between: RouteStorage::between_len(nodes),
             factors: observation_factors,
-            unary: nodes.saturating_add(observation_factors),
-            workspace: nodes,
+            unary: RouteStorage::unary_len(nodes, observation_factors),
+            workspace: per_node,
             observations,
         }
     }
@@ -146,7 +145,8 @@ impl RouteStorageLengths {
         Self::new(nodes, nodes.saturating_mul(2), observations)
     }
 
-    /// The bytes the slices take (saturating at `usize::MAX`).
+    /// The bytes the slices take (saturating at `usize::MAX`): for lengths from
+    /// [`Self::new`], [`RouteStorage::bytes_for`] of the same counts.
     #[must_use]
     pub const fn bytes(&self) -> usize {
         use core::mem::size_of;
