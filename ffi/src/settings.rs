@@ -217,6 +217,9 @@ fn from_library(s: &TrackerSettings, camera: ct_camera) -> ct_settings {
         Kernel::Quadratic => (CT_KERNEL_QUADRATIC, 1.0),
         Kernel::Huber { c } => (CT_KERNEL_HUBER, c),
         Kernel::Cauchy { c } => (CT_KERNEL_CAUCHY, c),
+        // The presets use none of the kernels the C ABI has no constant for (Kernel is
+        // non-exhaustive): a new one needs its CT_KERNEL_ constant before a preset uses it.
+        _ => (CT_KERNEL_QUADRATIC, 1.0),
     };
     ct_settings {
         waypoint_distance_m: g.waypoint_distance_m,
@@ -244,6 +247,8 @@ fn from_library(s: &TrackerSettings, camera: ct_camera) -> ct_settings {
         anchor_correlation: match s.route.anchor_correlation {
             AnchorCorrelation::Independent => CT_ANCHOR_INDEPENDENT,
             AnchorCorrelation::CatenaryLength => CT_ANCHOR_CATENARY_LENGTH,
+            // As for the kernel: the presets use only the two above.
+            _ => CT_ANCHOR_CATENARY_LENGTH,
         },
         along_sigma_m: s.route.along_sigma_m,
         sigma_min_m: s.limits.min_m(),

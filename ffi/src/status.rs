@@ -240,6 +240,8 @@ pub(crate) fn tracker_status(error: TrackerError) -> ct_status {
         TrackerError::InvalidConfig(field) => field_status(field),
         TrackerError::Route(e) => route_status(e),
         TrackerError::Catenary(e) => catenary_status(e),
+        TrackerError::Frame(e) => frame_status(e),
+        _ => CT_INTERNAL,
     }
 }
 
@@ -273,6 +275,7 @@ pub(crate) fn route_status(error: RouteError) -> ct_status {
             ConfigField::AnchorSigma => CT_INVALID_ANCHOR_SIGMA,
             ConfigField::AlongSigma => CT_INVALID_ALONG_SIGMA,
             ConfigField::SigmaMax => CT_INVALID_SIGMA_MAX,
+            _ => CT_INVALID_SETTINGS,
         },
         RouteError::NonFiniteObservation | RouteError::NonFinitePrior { .. } => CT_NON_FINITE,
         RouteError::TooFewNodes => CT_BAD_LENGTH,
@@ -285,6 +288,7 @@ pub(crate) fn route_status(error: RouteError) -> ct_status {
         RouteError::ObservationOffRoute | RouteError::TimeReversed | RouteError::Solver(_) => {
             CT_INTERNAL
         }
+        _ => CT_INTERNAL,
     }
 }
 

@@ -336,6 +336,8 @@ fn mode_code(mode: Mode) -> u32 {
         Mode::Follow => CT_MODE_FOLLOW,
         Mode::Return => CT_MODE_RETURN,
         Mode::Done => CT_MODE_DONE,
+        // Mode is non-exhaustive: a new mode needs its CT_MODE_ constant here first.
+        _ => CT_MODE_SEARCH,
     }
 }
 
@@ -355,6 +357,8 @@ fn report(frame: &CableFrame, r: &StepReport) -> ct_report {
         Some(FilterOutcome::Pending { run_len }) => (CT_FILTER_PENDING, run_len),
         Some(FilterOutcome::Accepted { run_len, .. }) => (CT_FILTER_ACCEPTED, run_len),
         Some(FilterOutcome::NewRun) => (CT_FILTER_NEW_RUN, 0),
+        // FilterOutcome is non-exhaustive: a new outcome needs its CT_FILTER_ constant first.
+        Some(_) => (CT_FILTER_NONE, 0),
     };
     ct_report {
         command: command(frame, &r.command),
