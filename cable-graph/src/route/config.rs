@@ -112,16 +112,7 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
             positive(sigma, ConfigField::AnchorSigma)?;
         }
         positive(s.along_sigma_m, ConfigField::AlongSigma)?;
-        Ok(Self {
-            observation_sigma_m: s.observation_sigma_m,
-            d_obs_m: s.d_obs_m,
-            n_obs: s.n_obs,
-            kernel: s.kernel,
-            max_iterations: s.max_iterations,
-            anchor_sigma_m: s.anchor_sigma_m,
-            anchor_correlation: s.anchor_correlation,
-            along_sigma_m: s.along_sigma_m,
-        })
+        Ok(Self::from_checked(s))
     }
 }
 
@@ -183,15 +174,22 @@ impl RouteMapConfig {
     /// ```
     #[must_use]
     pub fn paper_trial() -> Self {
+        // The paper's values pass every check of `try_from` (the doctest of `settings`
+        // builds them through it and compares).
+        Self::from_checked(RouteMapSettings::paper_trial())
+    }
+
+    /// The configuration of settings that have passed the checks of `try_from`.
+    fn from_checked(s: RouteMapSettings) -> Self {
         Self {
-            observation_sigma_m: 3.0,
-            d_obs_m: 2.0,
-            n_obs: 3,
-            kernel: Kernel::Cauchy { c: 1.0 },
-            max_iterations: 50,
-            anchor_sigma_m: None,
-            anchor_correlation: AnchorCorrelation::CatenaryLength,
-            along_sigma_m: 0.01,
+            observation_sigma_m: s.observation_sigma_m,
+            d_obs_m: s.d_obs_m,
+            n_obs: s.n_obs,
+            kernel: s.kernel,
+            max_iterations: s.max_iterations,
+            anchor_sigma_m: s.anchor_sigma_m,
+            anchor_correlation: s.anchor_correlation,
+            along_sigma_m: s.along_sigma_m,
         }
     }
 

@@ -822,17 +822,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
                 if run.accepted {
                     self.associate_run(&run, true);
                 }
-                let committed = self.committed;
-                let RouteStorage {
-                    nodes,
-                    observations,
-                    ..
-                } = &mut self.storage;
-                nearest::rebuild(
-                    nodes.get_mut(..n).unwrap_or(&mut []),
-                    observations.get(..committed).unwrap_or(&[]),
-                    &self.grid,
-                );
+                self.rebuild_nearest();
                 Err(e)
             }
         }
