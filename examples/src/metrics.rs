@@ -18,6 +18,7 @@
 use cable_frame::Pose2;
 use nalgebra::Point2;
 
+use crate::autopilot::RouteRow;
 use crate::camera::CameraModel;
 use crate::run::{Setup, Trial};
 use crate::world::World;
@@ -230,5 +231,200 @@ pub fn distance_efficiency(cable_length_m: f64, distance_m: f64) -> f64 {
         cable_length_m / distance_m
     } else {
         0.0
+    }
+}
+
+/// How well a survey's route estimate learned the true cable, in the cable frame of the
+/// prior: of one trial (`RouteMetrics<f64>`, from [`Trial::route_metrics`]) or their
+/// statistics over the seeds (in the summary). The field names are the JSON keys of
+/// `--json`; a name without `_initial` is after the last survey (the follow-up when there is
+/// one), with `_initial` after the initial survey. NaN where it cannot be measured.
+///
+/// - `route_rms_error*_m`: RMS over the route nodes of the lateral distance (`y_c` at the
+///   node's `x_c`) from the node's estimate to the true cable, metres; `_prior_m` the same
+///   for the prior; `_inspected` only over the nodes whose nearest of the `N` metric points
+///   (by `x_c`) is a visible point inspected in the surveys so far.
+/// - `envelope_containment*`: the fraction of route nodes whose envelope (estimate
+///   `+- sigma`) holds the true cable.
+/// - `displaced_inspection*`: inspection efficiency over the visible metric points more
+///   than `sigma_max` from the prior (NaN when there are none), of the surveys so far.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct RouteMetrics<T = f64> {
+    /// RMS distance from the final estimate to the true cable, m.
+    pub route_rms_error_m: T,
+    /// RMS distance from the estimate after the initial survey to the true cable, m.
+    pub route_rms_error_initial_m: T,
+    /// RMS distance from the prior to the true cable, m.
+    pub route_rms_error_prior_m: T,
+    /// As `route_rms_error_m` over the nodes at inspected points, m.
+    pub route_rms_error_inspected_m: T,
+    /// As `route_rms_error_initial_m` over the nodes at points inspected initially, m.
+    pub route_rms_error_inspected_initial_m: T,
+    /// Fraction of nodes whose final envelope holds the true cable.
+    pub envelope_containment: T,
+    /// Fraction of nodes whose envelope after the initial survey holds the true cable.
+    pub envelope_containment_initial: T,
+    /// Inspection of the displaced points, either survey.
+    pub displaced_inspection: T,
+    /// Inspection of the displaced points, initial survey.
+    pub displaced_inspection_initial: T,
+}
+
+impl<T> RouteMetrics<T> {
+    /// Builds every field with `f`, handed that field's accessor and whether the field is
+    /// in metres (else a fraction). Besides the declaration, the one place naming each.
+    pub fn from_each<U>(mut f: impl FnMut(fn(&RouteMetrics<U>) -> &U, bool) -> T) -> Self {
+        Self {
+            route_rms_error_m: f(|m| &m.route_rms_error_m, true),
+            route_rms_error_initial_m: f(|m| &m.route_rms_error_initial_m, true),
+            route_rms_error_prior_m: f(|m| &m.route_rms_error_prior_m, true),
+            route_rms_error_inspected_m: f(|m| &m.route_rms_error_inspected_m, true),
+            route_rms_error_inspected_initial_m: f(
+                |m| &m.route_rms_error_inspected_initial_m,
+                true,
+            ),
+            envelope_containment: f(|m| &m.envelope_containment, false),
+            envelope_containment_initial: f(|m| &m.envelope_containment_initial, false),
+            displaced_inspection: f(|m| &m.displaced_inspection, false),
+            displaced_inspection_initial: f(|m| &m.displaced_inspection_initial, false),
+        }
+    }
+
+    /// `f` applied to every field.
+    pub fn map<U>(&self, mut f: impl FnMut(&T) -> U) -> RouteMetrics<U> {
+        RouteMetrics::from_each(|field: fn(&Self) -> &T, _| f(field(self)))
+    }
+}
+
+/// The lateral offset `y_c` of a polyline `(x_c, y_c)` sorted by `x_c`, linearly
+/// interpolated at `x_c`; `None` outside its span.
+pub fn normal_at(line: &[(f64, f64)], along_m: f64) -> Option<f64> {
+    let first = line.first()?;
+    let last = line.last()?;
+    if !(along_m >= first.0 && along_m <= last.0) {
+        return None;
+    }
+    let i = line.partition_point(|p| p.0 < along_m);
+    match (i.checked_sub(1).and_then(|j| line.get(j)), line.get(i)) {
+        (Some(a), Some(b)) if b.0 > a.0 => Some(a.1 + (b.1 - a.1) * (along_m - a.0) / (b.0 - a.0)),
+        (_, Some(b)) => Some(b.1),
+        (Some(a), None) => Some(a.1),
+        (None, None) => None,
+    }
+}
+
+fn rms(errors: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = errors.fold((0.0, 0usize), |(s, n), e| (s + e * e, n + 1));
+    if n == 0 {
+        f64::NAN
+    } else {
+        (sum / n as f64).sqrt()
+    }
+}
+
+/// The route metrics of one route estimate against the true cable.
+///
+/// `truth` is the true cable and `prior` the prior route, both `(x_c, y_c)` sorted by `x_c`;
+/// `points` the `N` metric points as `(x_c, y_c, visible, inspected)`; `sigma_max_m` the
+/// envelope ceiling. Returns `(estimate RMS, prior RMS, inspected RMS, containment,
+/// displaced inspection)`.
+pub fn route_figures(
+    route: &[RouteRow],
+    truth: &[(f64, f64)],
+    prior: &[(f64, f64)],
+    points: &[(f64, f64, bool, bool)],
+    sigma_max_m: f64,
+) -> [f64; 5] {
+    let nodes: Vec<(&RouteRow, f64)> = route
+        .iter()
+        .filter_map(|r| normal_at(truth, r.along_m).map(|y| (r, y)))
+        .collect();
+    let estimate = rms(nodes.iter().map(|(r, y)| r.estimate_m - y));
+    // The scenario's prior, not the node's `prior_m` (a follow-up starts from the estimate).
+    let prior_rms = rms(nodes
+        .iter()
+        .filter_map(|(r, y)| normal_at(prior, r.along_m).map(|p| p - y)));
+    let inspected = rms(nodes
+        .iter()
+        .filter(|(r, _)| {
+            points
+                .iter()
+                .min_by(|a, b| (a.0 - r.along_m).abs().total_cmp(&(b.0 - r.along_m).abs()))
+                .is_some_and(|p| p.2 && p.3)
+        })
+        .map(|(r, y)| r.estimate_m - y));
+    let contained = nodes
+        .iter()
+        .filter(|(r, y)| (y - r.estimate_m).abs() <= r.sigma_m)
+        .count();
+    let containment = if nodes.is_empty() {
+        f64::NAN
+    } else {
+        contained as f64 / nodes.len() as f64
+    };
+    let displaced: Vec<bool> = points
+        .iter()
+        .filter(|p| p.2 && normal_at(prior, p.0).is_some_and(|y| (p.1 - y).abs() > sigma_max_m))
+        .map(|p| p.3)
+        .collect();
+    let displaced_inspection = if displaced.is_empty() {
+        f64::NAN
+    } else {
+        displaced.iter().filter(|s| **s).count() as f64 / displaced.len() as f64
+    };
+    [
+        estimate,
+        prior_rms,
+        inspected,
+        containment,
+        displaced_inspection,
+    ]
+}
+
+impl Trial {
+    /// The route metrics (NaN where a survey did not run or kept no route).
+    pub fn route_metrics(&self, setup: &Setup) -> RouteMetrics {
+        let mut m = RouteMetrics::from_each(|_: fn(&RouteMetrics) -> &f64, _| f64::NAN);
+        let sigma_max = setup.scenario.tracker.sigma_max_m;
+        let figures = |route: &[RouteRow], cov: &Coverage| {
+            let points: Vec<(f64, f64, bool, bool)> = cov
+                .iter()
+                .map(|(p, v, s)| {
+                    let c = setup.frame.world_to_cable(p);
+                    (c.along_m, c.normal_m, v, s)
+                })
+                .collect();
+            route_figures(
+                route,
+                &setup.truth_cable,
+                &setup.prior_cable,
+                &points,
+                sigma_max,
+            )
+        };
+        let Some(i) = &self.initial else {
+            return m;
+        };
+        if let Some(route) = &i.route {
+            let [e, p, ins, c, d] = figures(route, &i.coverage);
+            m.route_rms_error_initial_m = e;
+            m.route_rms_error_prior_m = p;
+            m.route_rms_error_inspected_initial_m = ins;
+            m.envelope_containment_initial = c;
+            m.displaced_inspection_initial = d;
+        }
+        let (route, cov) = match &self.follow_up {
+            Some(f) => (f.route.as_ref(), i.coverage.union(&f.coverage)),
+            None => (i.route.as_ref(), i.coverage.clone()),
+        };
+        if let Some(route) = route {
+            let [e, p, ins, c, d] = figures(route, &cov);
+            m.route_rms_error_m = e;
+            m.route_rms_error_prior_m = p;
+            m.route_rms_error_inspected_m = ins;
+            m.envelope_containment = c;
+            m.displaced_inspection = d;
+        }
+        m
     }
 }

@@ -9,7 +9,7 @@ use tabled::settings::style::HorizontalLine;
 use tabled::settings::{Alignment, Span, Style};
 
 use crate::faults::FaultCounts;
-use crate::metrics::Metrics;
+use crate::metrics::{Metrics, RouteMetrics};
 use crate::run::{Setup, Trial};
 
 /// Mean and sample standard deviation of one metric over the runs, in percent; NaN when
@@ -25,9 +25,14 @@ pub struct Stat {
 impl Stat {
     /// The statistics of the finite `fractions`, in percent.
     pub fn of_fractions(fractions: impl Iterator<Item = f64>) -> Self {
-        let xs: Vec<f64> = fractions
+        Self::of_scaled(fractions, 100.0)
+    }
+
+    /// The statistics of the finite `values`, each multiplied by `scale`.
+    pub fn of_scaled(values: impl Iterator<Item = f64>, scale: f64) -> Self {
+        let xs: Vec<f64> = values
             .filter(|x| x.is_finite())
-            .map(|x| 100.0 * x)
+            .map(|x| scale * x)
             .collect();
         if xs.is_empty() {
             return Self {
@@ -74,6 +79,13 @@ pub struct Summary {
     /// Each headline metric over the runs.
     #[serde(flatten, serialize_with = "stats_flat")]
     pub metrics: Metrics<Stat>,
+    /// How well the route learned the true cable, over the runs: metres for the
+    /// `route_rms_error*_m` keys, percent for the fractions, mean and `<name>_sd`.
+    #[serde(flatten, serialize_with = "route_stats_flat")]
+    pub route: RouteMetrics<Stat>,
+    /// The route metrics and the combined inspection of each run (for the table's tails).
+    #[serde(skip)]
+    pub per_run: Vec<(RouteMetrics, f64)>,
     /// Surveys stopped by the time limit.
     pub timed_out: usize,
     /// Mean per-run wall time, s.
@@ -113,12 +125,59 @@ fn stats_flat<S: Serializer>(metrics: &Metrics<Stat>, serializer: S) -> Result<S
     map.end()
 }
 
+/// Writes each `Stat` of the route metrics as `name: mean` and `name_sd: sd`.
+fn route_stats_flat<S: Serializer>(
+    metrics: &RouteMetrics<Stat>,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    let means = serde_json::to_value(metrics.map(|s| s.mean)).map_err(serde::ser::Error::custom)?;
+    let sds = serde_json::to_value(metrics.map(|s| s.sd)).map_err(serde::ser::Error::custom)?;
+    let mut map = serializer.serialize_map(None)?;
+    for (name, mean) in means.as_object().into_iter().flatten() {
+        map.serialize_entry(name, mean)?;
+    }
+    for (name, sd) in sds.as_object().into_iter().flatten() {
+        map.serialize_entry(&format!("{name}_sd"), sd)?;
+    }
+    map.end()
+}
+
+/// Mean, the tail the worst tenth of the runs reach (the 10th percentile, or the 90th for
+/// an error, nearest rank) and the worst run of the finite `values`; NaN for none.
+pub fn tails(values: impl Iterator<Item = f64>, higher_is_worse: bool) -> [f64; 3] {
+    let mut xs: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    if xs.is_empty() {
+        return [f64::NAN; 3];
+    }
+    xs.sort_by(|a, b| a.total_cmp(b));
+    if higher_is_worse {
+        xs.reverse();
+    }
+    let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+    // Nearest rank: the ceil(n / 10)-th worst value.
+    let rank = xs.len().div_ceil(10).saturating_sub(1);
+    let tail = xs.get(rank).copied().unwrap_or(f64::NAN);
+    let worst = xs.first().copied().unwrap_or(f64::NAN);
+    [mean, tail, worst]
+}
+
 /// Aggregates the trials.
 pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
     let per_trial: Vec<Metrics> = trials.iter().map(|t| t.metrics(setup)).collect();
     let metrics = Metrics::from_each(|field: fn(&Metrics) -> &f64| {
         Stat::of_fractions(per_trial.iter().map(|m| *field(m)))
     });
+    let per_route: Vec<RouteMetrics> = trials.iter().map(|t| t.route_metrics(setup)).collect();
+    let route = RouteMetrics::from_each(|field: fn(&RouteMetrics) -> &f64, metres| {
+        Stat::of_scaled(
+            per_route.iter().map(|m| *field(m)),
+            if metres { 1.0 } else { 100.0 },
+        )
+    });
+    let per_run = per_route
+        .into_iter()
+        .zip(per_trial.iter().map(|m| m.inspection_combined))
+        .collect();
     let surveys = || {
         trials
             .iter()
@@ -153,6 +212,8 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
         runs: trials.len(),
         seed,
         metrics,
+        route,
+        per_run,
         timed_out: surveys().filter(|s| s.timed_out).count(),
         faults_injected,
         faults_refused: tracker_surveys.iter().map(|s| s.refused).sum(),
@@ -298,6 +359,7 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
         s.observations.0,
         100.0 * s.observations.1
     );
+    let _ = write!(out, "{}", route_lines(s));
     if s.timed_out > 0 {
         let _ = writeln!(
             out,
@@ -325,6 +387,88 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
         let _ = writeln!(out, "WARNING: {n} survey(s) stopped by an error, e.g.: {m}");
     }
     let _ = writeln!(out, "Mean wall time per run: {:.2} s.", s.wall_s);
+    out
+}
+
+/// The route lines of the table: mean, the worst tenth's tail and the worst run of each
+/// route metric and of the combined inspection.
+fn route_lines(s: &Summary) -> String {
+    let mut out = String::new();
+    if s.per_run
+        .iter()
+        .all(|(m, _)| !m.route_rms_error_m.is_finite())
+    {
+        return out;
+    }
+    let _ = writeln!(
+        out,
+        "Route against the true cable over {} run(s): mean / worst tenth (10th or 90th percentile) / worst",
+        s.runs
+    );
+    let row = |label: &str, field: fn(&RouteMetrics) -> f64, metres: bool| {
+        let [m, t, w] = tails(s.per_run.iter().map(|(r, _)| field(r)), metres);
+        let (k, unit) = if metres { (1.0, "m") } else { (100.0, "%") };
+        format!(
+            "  {label:<34} {:>7.2} / {:>7.2} / {:>7.2} {unit}\n",
+            k * m,
+            k * t,
+            k * w
+        )
+    };
+    for (label, field, metres) in [
+        (
+            "RMS error, prior",
+            (|r: &RouteMetrics| r.route_rms_error_prior_m) as fn(&RouteMetrics) -> f64,
+            true,
+        ),
+        (
+            "RMS error, after initial",
+            |r| r.route_rms_error_initial_m,
+            true,
+        ),
+        ("RMS error, final", |r| r.route_rms_error_m, true),
+        (
+            "RMS error at inspected, initial",
+            |r| r.route_rms_error_inspected_initial_m,
+            true,
+        ),
+        (
+            "RMS error at inspected, final",
+            |r| r.route_rms_error_inspected_m,
+            true,
+        ),
+        (
+            "envelope containment, initial",
+            |r| r.envelope_containment_initial,
+            false,
+        ),
+        (
+            "envelope containment, final",
+            |r| r.envelope_containment,
+            false,
+        ),
+        (
+            "displaced inspection, initial",
+            |r| r.displaced_inspection_initial,
+            false,
+        ),
+        (
+            "displaced inspection, combined",
+            |r| r.displaced_inspection,
+            false,
+        ),
+    ] {
+        out.push_str(&row(label, field, metres));
+    }
+    let [m, t, w] = tails(s.per_run.iter().map(|(_, i)| *i), false);
+    let _ = writeln!(
+        out,
+        "  {:<34} {:>7.2} / {:>7.2} / {:>7.2} %",
+        "inspection, combined",
+        100.0 * m,
+        100.0 * t,
+        100.0 * w
+    );
     out
 }
 

@@ -44,6 +44,10 @@ pub struct Setup {
     pub interval: SurveyInterval,
     /// Fresh coverage (nothing inspected).
     pub coverage: Coverage,
+    /// The true cable's vertices in the cable frame, `(x_c, y_c)` sorted by `x_c`.
+    pub truth_cable: Vec<(f64, f64)>,
+    /// The prior's points in the cable frame, `(x_c, y_c)` sorted by `x_c`.
+    pub prior_cable: Vec<(f64, f64)>,
 }
 
 impl Setup {
@@ -62,6 +66,19 @@ impl Setup {
             .prior_interval(&world.prior)
             .map_err(|e| format!("prior: {e}"))?;
         let coverage = Coverage::new(&world, scenario.metrics.inspection_points);
+        let in_frame = |pts: &[Point2<f64>]| {
+            let mut v: Vec<(f64, f64)> = pts
+                .iter()
+                .map(|p| {
+                    let c = frame.world_to_cable(p);
+                    (c.along_m, c.normal_m)
+                })
+                .collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            v
+        };
+        let truth_cable = in_frame(&world.cable.vertices);
+        let prior_cable = in_frame(&world.prior);
         Ok(Self {
             scenario,
             world,
@@ -70,6 +87,8 @@ impl Setup {
             frame,
             interval,
             coverage,
+            truth_cable,
+            prior_cable,
         })
     }
 

@@ -98,6 +98,10 @@ pub struct CableConfig {
     /// Buried (invisible) intervals, as arc length from the cable's start.
     #[serde(default)]
     pub buried: Vec<IntervalConfig>,
+    /// Lateral drags of the true cable (anchor, trawl): each pulls it sideways into the
+    /// friction catenary of the cable parameters below. The prior does not follow them.
+    #[serde(default)]
+    pub drag: Vec<DragConfig>,
     /// Immersed weight per metre, N/m (catenary).
     pub wet_weight_n_per_m: f64,
     /// Normal seabed friction coefficient.
@@ -121,6 +125,30 @@ pub struct MeanderConfig {
     /// Phase, degrees.
     #[serde(default)]
     pub phase_deg: f64,
+}
+
+/// A lateral drag of the true cable: the cable leaves its as-laid line on both sides of the
+/// load point along the lateral friction catenary of its parameters and reaches `offset_m`
+/// at the load point.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragConfig {
+    /// The load point, site `along` from the cable's start, metres.
+    pub at_m: f64,
+    /// The lateral displacement at the load point, metres (> 0).
+    pub offset_m: f64,
+    /// Which way the cable is pulled, relative to its direction.
+    pub side: DragSide,
+}
+
+/// Which way a drag pulls, relative to the cable's direction from its start.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum DragSide {
+    /// To the right (positive `across`).
+    Starboard,
+    /// To the left (negative `across`).
+    Port,
 }
 
 /// An interval `[from_m, to_m]`.
@@ -147,6 +175,11 @@ pub struct PriorConfig {
     /// Extra lateral distortion of the prior (sum of sines), metres.
     #[serde(default)]
     pub meander: Vec<MeanderConfig>,
+    /// The prior's shape is its own: the nominal straight line plus `meander`, offset and
+    /// rotation, without the true cable's `[cable] meander` (default false: the prior
+    /// follows the true cable's meander).
+    #[serde(default)]
+    pub meander_independent: bool,
     /// Number of graph nodes the prior is resampled into (evenly spaced along `x_c`).
     pub nodes: usize,
 }
@@ -533,6 +566,17 @@ impl Scenario {
                 "cable.buried: from_m < to_m, both finite",
             )?;
         }
+        for (i, d) in c.drag.iter().enumerate() {
+            check(
+                d.at_m.is_finite() && (0.0..=c.length_m).contains(&d.at_m),
+                &format!("cable.drag[{i}].at_m must be finite and in [0, cable.length_m]"),
+            )?;
+            check(
+                d.offset_m.is_finite() && d.offset_m > 0.0,
+                &format!("cable.drag[{i}].offset_m must be finite and > 0"),
+            )?;
+        }
+        crate::world::drag_shapes(c).map_err(ScenarioError::Invalid)?;
         check(
             self.prior.lateral_offset_m.is_finite() && self.prior.rotation_deg.is_finite(),
             "prior.lateral_offset_m and prior.rotation_deg must be finite",

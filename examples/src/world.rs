@@ -10,7 +10,9 @@
 
 use nalgebra::Point2;
 
-use crate::scenario::{MeanderConfig, Scenario};
+use cable_catenary::{CableParams, closed_form};
+
+use crate::scenario::{CableConfig, DragConfig, DragSide, MeanderConfig, Scenario};
 
 /// Site coordinates <-> world (NED) coordinates.
 #[derive(Clone, Copy, Debug)]
@@ -229,6 +231,99 @@ fn meander(terms: &[MeanderConfig], along: f64) -> f64 {
         .sum()
 }
 
+/// One drag of the true cable, ready to evaluate: the lateral friction catenary of the
+/// cable's parameters, mirrored about the load point.
+#[derive(Clone, Copy, Debug)]
+pub struct DragShape {
+    params: CableParams,
+    at_m: f64,
+    offset_m: f64,
+    sign: f64,
+    /// Along-route distance from where the cable leaves its line to the load point, m.
+    half_width_m: f64,
+}
+
+impl DragShape {
+    /// The drag `d` of a cable with `params`.
+    ///
+    /// # Errors
+    /// A message naming the field when the catenary of `params` cannot reach `offset_m`
+    /// laterally (the profile ends, at a right angle or at the breaking load, first).
+    pub fn new(params: CableParams, d: &DragConfig) -> Result<Self, String> {
+        let (s_end, _) = closed_form::end_arc_length(&params);
+        let reach = closed_form::at_arc_length(&params, s_end).y_m;
+        if !(d.offset_m.is_finite() && d.offset_m > 0.0 && d.offset_m <= reach) {
+            return Err(format!(
+                "offset_m must be > 0 and at most {reach:.2} m, the largest lateral displacement of this cable's friction catenary"
+            ));
+        }
+        // y(s) increases with the arc length s: bisect for the arc where it reaches the offset.
+        let (mut lo, mut hi) = (0.0_f64, s_end);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if closed_form::at_arc_length(&params, mid).y_m < d.offset_m {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Ok(Self {
+            params,
+            at_m: d.at_m,
+            offset_m: d.offset_m,
+            sign: match d.side {
+                DragSide::Starboard => 1.0,
+                DragSide::Port => -1.0,
+            },
+            half_width_m: closed_form::at_arc_length(&params, hi).x_m,
+        })
+    }
+
+    /// Along-route distance from either point where the cable leaves its line to the load
+    /// point, m (the drag spans twice this).
+    pub fn half_width_m(&self) -> f64 {
+        self.half_width_m
+    }
+
+    /// The lateral displacement (positive to the right of the cable) at site `along_m`:
+    /// the catenary's `y(x)` at `x` = the distance from the nearer departure point, capped at
+    /// the offset (flat at the peak), 0 beyond the departure points.
+    pub fn displacement_m(&self, along_m: f64) -> f64 {
+        let x = self.half_width_m - (along_m - self.at_m).abs();
+        if x <= 0.0 {
+            return 0.0;
+        }
+        let y = closed_form::lateral_offset_at_m(&self.params, x).unwrap_or(self.offset_m);
+        self.sign * y.min(self.offset_m)
+    }
+}
+
+/// The drags of a cable, ready to evaluate.
+///
+/// # Errors
+/// A message naming the drag and the field that cannot be built.
+pub fn drag_shapes(c: &CableConfig) -> Result<Vec<DragShape>, String> {
+    if c.drag.is_empty() {
+        return Ok(Vec::new());
+    }
+    let params = CableParams::try_new(
+        c.wet_weight_n_per_m,
+        c.mu_normal,
+        c.mu_axial,
+        c.lay_tension_n,
+        c.mbl_n,
+    )
+    .map_err(|e| format!("cable parameters: {e}"))?;
+    c.drag
+        .iter()
+        .enumerate()
+        .map(|(i, d)| DragShape::new(params, d).map_err(|e| format!("cable.drag[{i}].{e}")))
+        .collect()
+}
+
 impl World {
     /// Builds the world; `rates` are the per-tile `(fp, fn)` of each substrate (from
     /// `detector::derive_rates`).
@@ -242,7 +337,23 @@ impl World {
         let grid: Vec<f64> = (0..=steps)
             .map(|k| (k as f64 * c.length_m / steps as f64).min(c.length_m))
             .collect();
-        let site_pts: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
+        // The as-laid shape (the meander), which the prior follows unless it is independent,
+        // and the true cable: the as-laid shape moved by the drags (summed where they meet).
+        let laid: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
+        // The scenario is validated before a world is built; a drag it refused adds nothing.
+        let drags = drag_shapes(c).unwrap_or_default();
+        let site_pts: Vec<(f64, f64)> = if drags.is_empty() {
+            laid.clone()
+        } else {
+            laid.iter()
+                .map(|&(a, y)| {
+                    (
+                        a,
+                        y + drags.iter().map(|d| d.displacement_m(a)).sum::<f64>(),
+                    )
+                })
+                .collect()
+        };
         // Arc length on the grid, then insert exact vertices at the buried boundaries so
         // that each segment is wholly buried or wholly exposed.
         let mut arc = Vec::with_capacity(site_pts.len());
@@ -304,14 +415,16 @@ impl World {
             buried,
         };
 
-        // The prior: the true line displaced laterally, distorted, rotated about the middle.
+        // The prior: the as-laid line (or the nominal straight line when it is independent)
+        // displaced laterally, distorted, rotated about the middle. Drags are not in it.
         let p = &s.prior;
         let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
         let mid = 0.5 * c.length_m;
-        let prior = site_pts
+        let prior = laid
             .iter()
             .map(|&(a, y)| {
-                let across = y + p.lateral_offset_m + meander(&p.meander, a);
+                let base = if p.meander_independent { 0.0 } else { y };
+                let across = base + p.lateral_offset_m + meander(&p.meander, a);
                 // Rotation clockwise seen from above in site coordinates (along, across)
                 // is the NED rotation towards +across.
                 let (da, dc) = (a - mid, across);
