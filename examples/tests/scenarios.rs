@@ -3,7 +3,7 @@
 
 use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
 
-const SHIPPED: [(&str, &str); 6] = [
+const SHIPPED: [(&str, &str); 9] = [
     ("field-trial", include_str!("../scenarios/field-trial.toml")),
     (
         "field-trial-lwp6",
@@ -22,6 +22,12 @@ const SHIPPED: [(&str, &str); 6] = [
         "field-trial-faults",
         include_str!("../scenarios/field-trial-faults.toml"),
     ),
+    ("meander", include_str!("../scenarios/meander.toml")),
+    (
+        "rotated-prior",
+        include_str!("../scenarios/rotated-prior.toml"),
+    ),
+    ("anchor-drag", include_str!("../scenarios/anchor-drag.toml")),
 ];
 
 #[test]
