@@ -409,10 +409,10 @@ fn route_lines(s: &Summary) -> String {
         let [m, t, w] = tails(s.per_run.iter().map(|(r, _)| field(r)), metres);
         let (k, unit) = if metres { (1.0, "m") } else { (100.0, "%") };
         format!(
-            "  {label:<34} {:>7.2} / {:>7.2} / {:>7.2} {unit}\n",
-            k * m,
-            k * t,
-            k * w
+            "  {label:<34} {:>7} / {:>7} / {:>7} {unit}\n",
+            figure(k * m),
+            figure(k * t),
+            figure(k * w)
         )
     };
     for (label, field, metres) in [
@@ -463,13 +463,22 @@ fn route_lines(s: &Summary) -> String {
     let [m, t, w] = tails(s.per_run.iter().map(|(_, i)| *i), false);
     let _ = writeln!(
         out,
-        "  {:<34} {:>7.2} / {:>7.2} / {:>7.2} %",
+        "  {:<34} {:>7} / {:>7} / {:>7} %",
         "inspection, combined",
-        100.0 * m,
-        100.0 * t,
-        100.0 * w
+        figure(100.0 * m),
+        figure(100.0 * t),
+        figure(100.0 * w)
     );
     out
+}
+
+/// A figure with two decimals, `-` where it could not be measured.
+fn figure(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "-".into()
+    }
 }
 
 /// The per-tile rates the scenario's per-image figures translate to.
