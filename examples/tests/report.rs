@@ -35,6 +35,19 @@ const KEYS: [&str; 25] = [
     "wall_s_per_run",
 ];
 
+/// The keys added for the route against the true cable (each with its `_sd`).
+const ROUTE_KEYS: [&str; 9] = [
+    "displaced_inspection",
+    "displaced_inspection_initial",
+    "envelope_containment",
+    "envelope_containment_initial",
+    "route_rms_error_initial_m",
+    "route_rms_error_inspected_initial_m",
+    "route_rms_error_inspected_m",
+    "route_rms_error_m",
+    "route_rms_error_prior_m",
+];
+
 /// The keys added for fault injection, and the kinds counted.
 const FAULT_KEYS: [&str; 2] = ["faults_injected", "faults_refused"];
 const FAULT_KINDS: [&str; 5] = [
@@ -57,14 +70,25 @@ fn json_summary_is_flat_in_percent() {
     let summary = summarise(&setup, &trials, 1);
     let v = json(&summary).unwrap();
     let obj = v.as_object().unwrap();
-    // The keys it has always printed, unchanged, and the fault counts beside them.
+    // The keys it has always printed, unchanged, and the fault counts and the route metrics
+    // beside them.
+    let route = |k: &str| ROUTE_KEYS.contains(&k.strip_suffix("_sd").unwrap_or(k));
     let keys: Vec<&str> = obj
         .keys()
         .map(String::as_str)
-        .filter(|k| !FAULT_KEYS.contains(k))
+        .filter(|k| !FAULT_KEYS.contains(k) && !route(k))
         .collect();
     assert_eq!(keys, KEYS);
-    assert_eq!(obj.len(), KEYS.len() + FAULT_KEYS.len());
+    assert_eq!(
+        obj.len(),
+        KEYS.len() + FAULT_KEYS.len() + 2 * ROUTE_KEYS.len()
+    );
+    for k in ROUTE_KEYS {
+        assert!(
+            obj.contains_key(k) && obj.contains_key(&format!("{k}_sd")),
+            "{k}"
+        );
+    }
     let kinds: Vec<&str> = obj["faults_injected"]
         .as_object()
         .unwrap()
