@@ -54,12 +54,14 @@ impl Setup {
     /// Builds the world of a scenario.
     ///
     /// # Errors
-    /// A message for a camera or prior that the libraries reject.
+    /// A message for a camera, prior or cable drag that the libraries reject.
     pub fn new(scenario: Scenario) -> Result<Self, String> {
         let c = &scenario.camera;
         let camera = CameraModel::new(c.hfov_deg, c.vfov_deg, scenario.vehicle.altitude_m)
             .map_err(|e| format!("camera: {e}"))?;
         let rates = detector::derive_rates(&scenario, &camera);
+        // A drag the cable cannot make is refused here too, for a scenario built in code.
+        crate::world::drag_shapes(&scenario.cable)?;
         let world = World::new(&scenario, &rates.substrate);
         let frame = CableFrame::fit(&world.prior).map_err(|e| format!("prior: {e}"))?;
         let interval = frame

@@ -340,7 +340,8 @@ impl World {
         // The as-laid shape (the meander), which the prior follows unless it is independent,
         // and the true cable: the as-laid shape moved by the drags (summed where they meet).
         let laid: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
-        // The scenario is validated before a world is built; a drag it refused adds nothing.
+        // Drags are checked when the scenario is read and when a setup is built
+        // (`Setup::new`); one refused there adds nothing here.
         let drags = drag_shapes(c).unwrap_or_default();
         let site_pts: Vec<(f64, f64)> = if drags.is_empty() {
             laid.clone()

@@ -260,6 +260,11 @@ fn drag_fields_are_validated_with_their_names() {
         let m = invalid(&with(d));
         assert!(m.contains(needle), "{d}: {m}");
     }
+    // A scenario built in code is refused by the setup.
+    let mut s = Scenario::field_trial().unwrap_or_else(|e| panic!("{e}"));
+    s.cable.drag.push(drag(60.0, 500.0, DragSide::Starboard));
+    let e = Setup::new(s).err().unwrap_or_default();
+    assert!(e.contains("cable.drag[0].offset_m"), "{e}");
     let bad = FIELD_TRIAL_TOML.replace(
         "rotation_deg = 0.0",
         "rotation_deg = 0.0\nmeander_independent = \"yes\"",
