@@ -1,5 +1,7 @@
 //! Route map: filter, association, envelope, invariants and bad input.
 
+mod route_common;
+
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, Capacity, UNARY_ZERO};
@@ -9,53 +11,7 @@ use cable_graph::{
 };
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
-
-/// Vec-backed storage, as a host would hold it.
-struct Host {
-    nodes: Vec<NodeSlot>,
-    estimate: Vec<Vector2<f64>>,
-    covariance: Vec<Matrix2<f64>>,
-    between: Vec<cable_graph::Between>,
-    factors: Vec<FactorSlot>,
-    unary: Vec<cable_graph::Unary>,
-    workspace: Vec<NodeScratch>,
-    observations: Vec<ObservationSlot>,
-}
-
-impl Host {
-    fn new(n: usize, factors: usize, observations: usize) -> Self {
-        Self {
-            nodes: vec![NodeSlot::ZERO; n],
-            estimate: vec![Vector2::zeros(); n],
-            covariance: vec![Matrix2::zeros(); n],
-            between: vec![BETWEEN_ZERO; n],
-            factors: vec![FactorSlot::ZERO; factors],
-            unary: vec![UNARY_ZERO; n + factors],
-            workspace: vec![NodeScratch::ZERO; n],
-            observations: vec![ObservationSlot::ZERO; observations],
-        }
-    }
-
-    fn storage(&mut self) -> RouteStorage<'_> {
-        RouteStorage::try_new(RouteSlices {
-            nodes: &mut self.nodes,
-            estimate: &mut self.estimate,
-            covariance: &mut self.covariance,
-            between: &mut self.between,
-            factors: &mut self.factors,
-            unary: &mut self.unary,
-            workspace: &mut self.workspace,
-            observations: &mut self.observations,
-        })
-        .unwrap()
-    }
-}
-
-const E: usize = 2048;
-
-fn envelope() -> Envelope<E> {
-    Envelope::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1).unwrap()
-}
+use route_common::{E, Host, envelope};
 
 fn straight(n: usize, spacing: f64, start: f64, y: f64) -> Vec<CablePoint> {
     (0..n)

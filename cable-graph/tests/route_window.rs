@@ -2,63 +2,16 @@
 //! each accepted run stays within the window tolerance (1 mm) of one that solves the whole
 //! chain after every accepted observation, run after run, as the tracker feeds it.
 
-use cable_catenary::{CableParams, Envelope, SigmaLimits};
+mod route_common;
+
 use cable_frame::CablePoint;
-use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{
-    FactorSlot, FilterOutcome, Kernel, NodeScratch, NodeSlot, ObservationSlot, RouteError,
-    RouteMap, RouteMapConfig, RouteSlices, RouteStorage, SolveReport, SolverConfig,
+    FilterOutcome, Kernel, RouteError, RouteMap, RouteMapConfig, SolveReport, SolverConfig,
 };
-use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
+use route_common::{Host, envelope};
 
-/// Vec-backed storage, as a host would hold it.
-struct Host {
-    nodes: Vec<NodeSlot>,
-    estimate: Vec<Vector2<f64>>,
-    covariance: Vec<Matrix2<f64>>,
-    between: Vec<cable_graph::Between>,
-    factors: Vec<FactorSlot>,
-    unary: Vec<cable_graph::Unary>,
-    workspace: Vec<NodeScratch>,
-    observations: Vec<ObservationSlot>,
-}
-
-impl Host {
-    fn new(n: usize, factors: usize, observations: usize) -> Self {
-        Self {
-            nodes: vec![NodeSlot::ZERO; n],
-            estimate: vec![Vector2::zeros(); n],
-            covariance: vec![Matrix2::zeros(); n],
-            between: vec![BETWEEN_ZERO; n],
-            factors: vec![FactorSlot::ZERO; factors],
-            unary: vec![UNARY_ZERO; n + factors],
-            workspace: vec![NodeScratch::ZERO; n],
-            observations: vec![ObservationSlot::ZERO; observations],
-        }
-    }
-
-    fn storage(&mut self) -> RouteStorage<'_> {
-        RouteStorage::try_new(RouteSlices {
-            nodes: &mut self.nodes,
-            estimate: &mut self.estimate,
-            covariance: &mut self.covariance,
-            between: &mut self.between,
-            factors: &mut self.factors,
-            unary: &mut self.unary,
-            workspace: &mut self.workspace,
-            observations: &mut self.observations,
-        })
-        .unwrap()
-    }
-}
-
-const E: usize = 2048;
 const TOLERANCE_M: f64 = 1e-3;
-
-fn envelope() -> Envelope<E> {
-    Envelope::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1).unwrap()
-}
 
 /// One observation run: where it starts along the route, its lateral position (on a smooth
 /// cable, plus noise: observations of one place that contradict each other by metres make a

@@ -1,0 +1,59 @@
+//! Shared helpers for the route-map tests: Vec-backed storage, as a host would hold it, and
+//! the paper trial's envelope.
+#![allow(dead_code)]
+
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
+use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
+use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
+use nalgebra::{Matrix2, Vector2};
+
+/// Envelope table capacity of the tests' route maps.
+pub const E: usize = 2048;
+
+/// The paper trial's envelope at a 0.1 m step.
+pub fn envelope() -> Envelope<E> {
+    Envelope::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1).unwrap()
+}
+
+/// Vec-backed storage, as a host would hold it.
+pub struct Host {
+    nodes: Vec<NodeSlot>,
+    estimate: Vec<Vector2<f64>>,
+    covariance: Vec<Matrix2<f64>>,
+    between: Vec<cable_graph::Between>,
+    factors: Vec<FactorSlot>,
+    unary: Vec<cable_graph::Unary>,
+    workspace: Vec<NodeScratch>,
+    observations: Vec<ObservationSlot>,
+}
+
+impl Host {
+    /// Storage for `n` nodes, `factors` observation factors and `observations` observations.
+    pub fn new(n: usize, factors: usize, observations: usize) -> Self {
+        Self {
+            nodes: vec![NodeSlot::ZERO; n],
+            estimate: vec![Vector2::zeros(); n],
+            covariance: vec![Matrix2::zeros(); n],
+            between: vec![BETWEEN_ZERO; n],
+            factors: vec![FactorSlot::ZERO; factors],
+            unary: vec![UNARY_ZERO; n + factors],
+            workspace: vec![NodeScratch::ZERO; n],
+            observations: vec![ObservationSlot::ZERO; observations],
+        }
+    }
+
+    /// The slices as the route map's validated storage.
+    pub fn storage(&mut self) -> RouteStorage<'_> {
+        RouteStorage::try_new(RouteSlices {
+            nodes: &mut self.nodes,
+            estimate: &mut self.estimate,
+            covariance: &mut self.covariance,
+            between: &mut self.between,
+            factors: &mut self.factors,
+            unary: &mut self.unary,
+            workspace: &mut self.workspace,
+            observations: &mut self.observations,
+        })
+        .unwrap()
+    }
+}
