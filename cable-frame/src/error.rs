@@ -20,7 +20,8 @@ pub enum Error {
     CoincidentPoints,
     /// The prior route does not advance strictly along `x_c`: point `index` is not beyond
     /// point `index - 1`. The cable frame assumes each along-route distance has one lateral
-    /// offset; split such a route into segments that each satisfy it.
+    /// offset: a curved route belongs in a [`RouteFrame`](crate::RouteFrame) (KP and DCC
+    /// along the polyline; for a tracker, `Tracker::from_route_prior` of `cable-search`).
     DoublesBack {
         /// Index of the first prior point that does not advance along `x_c`.
         index: usize,
@@ -70,7 +71,8 @@ impl fmt::Display for Error {
             Self::CoincidentPoints => f.write_str("all prior route points coincide"),
             Self::DoublesBack { index } => write!(
                 f,
-                "prior point {index} does not advance along the cable frame's x_c axis"
+                "prior point {index} does not advance along the cable frame's x_c axis \
+                 (a curved route needs a route frame)"
             ),
             Self::TooFewNodes => f.write_str("at least two nodes are needed"),
             Self::CapacityExceeded {

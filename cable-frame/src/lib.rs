@@ -11,6 +11,7 @@ mod resample;
 pub mod route_frame;
 #[cfg(feature = "serde")]
 mod serde_impls;
+mod track_frame;
 
 /// The `nalgebra` that this crate's API is written in ([`Point2`](nalgebra::Point2),
 /// [`Vector2`](nalgebra::Vector2), [`Isometry2`](nalgebra::Isometry2)), re-exported so that a
@@ -23,3 +24,4 @@ pub use frame::{CableFrame, CablePoint, CablePose};
 pub use pose::{BodyOffset, Pose2};
 pub use resample::SurveyInterval;
 pub use route_frame::{KpHint, RouteFrame, RouteVertex};
+pub use track_frame::{TrackFrame, TrackPose};

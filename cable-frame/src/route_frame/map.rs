@@ -106,12 +106,22 @@ impl RouteFrame<'_> {
     /// As [`RouteFrame::to_route`].
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn pose_to_route(&self, pose: &Pose2, hint: Option<KpHint>) -> Result<CablePose, Error> {
+        self.locate_pose(pose, hint).map(|(route, _)| route)
+    }
+
+    /// As [`RouteFrame::pose_to_route`], with the world heading of the local tangent there.
+    pub(crate) fn locate_pose(
+        &self,
+        pose: &Pose2,
+        hint: Option<KpHint>,
+    ) -> Result<(CablePose, f64), Error> {
         let located = self.locate(&pose.position(), hint)?;
         let tangent_rad = libm::atan2(located.tangent.y, located.tangent.x);
-        Ok(CablePose {
+        let route = CablePose {
             position: located.point,
             heading_rad: wrap_angle_rad(pose.heading_rad() - tangent_rad),
-        })
+        };
+        Ok((route, tangent_rad))
     }
 
     /// A route-frame pose in the world: the inverse of [`RouteFrame::pose_to_route`], with

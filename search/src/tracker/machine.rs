@@ -3,7 +3,10 @@
 
 use cable_catenary::Envelope;
 use cable_detect_tiles::{CableObservation, Detection, SurveyDirection};
-use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval, wrap_angle_rad};
+use cable_frame::nalgebra::Point2;
+use cable_frame::{
+    BodyOffset, CableFrame, CablePoint, KpHint, Pose2, SurveyInterval, TrackFrame, wrap_angle_rad,
+};
 use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
 
 use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
@@ -21,16 +24,22 @@ const INTERVAL_TOLERANCE: f64 = 1e-9;
 /// The cable tracker: one allocation-free object that turns poses and classifier results
 /// into guidance commands, and keeps the route map up to date.
 ///
-/// `N` is the tile grid size, `E` the catenary envelope table's capacity.
+/// `N` is the tile grid size, `E` the catenary envelope table's capacity, `F` the frame
+/// the tracker works in: a straight [`CableFrame`] (the default) or a
+/// [`RouteFrame`](cable_frame::RouteFrame) along a curved prior (see the
+/// [module docs](super) for which to use).
 #[derive(Debug)]
-pub struct Tracker<'a, const N: usize, const E: usize> {
+pub struct Tracker<'a, const N: usize, const E: usize, F: TrackFrame = CableFrame> {
     config: TrackerConfig,
-    frame: CableFrame,
+    frame: F,
     interval: SurveyInterval,
     direction: SurveyDirection,
     route: RouteMap<'a, E>,
     state: State,
     last_time_s: f64,
+    /// The last step's vehicle position, in the frame and in the world: the centre of the
+    /// next step's [`KpHint`] (nothing for a straight frame, which needs no hint).
+    last_fix: F::Fix,
 }
 
 /// The guidance state: the phase, the controllers it drives, and the survey-level facts.
@@ -64,7 +73,7 @@ enum RouteAction {
 /// guidance's squared distances overflow.
 pub const MAX_RANGE_M: f64 = 1e8;
 
-impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
+impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// A tracker for a survey of `interval` (along `x_c`, within the prior's nodes) in
     /// `direction`, over the route map built from `prior` (cable-frame nodes of `frame`,
     /// evenly spaced) in `storage`. It starts in [`Mode::Search`].
@@ -100,7 +109,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     /// configuration was built ([`TrackerSettings::build`](super::TrackerSettings::build)).
     pub fn try_new(
         config: TrackerConfig,
-        frame: CableFrame,
+        frame: F,
         interval: SurveyInterval,
         direction: SurveyDirection,
         prior: &[CablePoint],
@@ -134,6 +143,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
                 acquisition_left: config.acquisition().map_or(0, |a| a.legs),
             },
             last_time_s: f64::NEG_INFINITY,
+            last_fix: F::Fix::default(),
         })
     }
 
@@ -144,16 +154,17 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     ///
     /// # Errors
     /// [`TrackerError::NonFinite`] for a non-finite time, a pose farther than
-    /// [`MAX_RANGE_M`] from the cable frame's origin (where squared distances in the guidance
+    /// [`MAX_RANGE_M`] along or across the frame (where squared distances in the guidance
     /// would overflow; found by fuzzing at 1e130 m), or an observation that overflows in the
     /// cable frame; [`TrackerError::TimeReversed`] for a time before the previous step's. The
     /// tracker is unchanged on error; finite input within range never errors.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn step(&mut self, input: &StepInput<N>) -> Result<StepReport, TrackerError> {
-        let position = self.validate(input)?;
-        let seen = self.observe(input)?;
+        let (position, tangent_rad) = self.validate(input)?;
+        let seen = self.observe(input, position)?;
         // Validated: nothing below fails.
         let dt_s = self.advance_time(input.time_s);
+        self.last_fix = F::fix(position.along_m, input.pose.position());
         let (mut facts, recorded) = self.record(seen, input, position);
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
@@ -166,7 +177,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             envelope: self.route.envelope(),
             accepted: self.route.accepted_count(),
             config: &self.config,
-            frame: &self.frame,
+            tangent_rad,
             direction: self.direction,
         };
         let command = self.state.command(&context, &input.pose, position, dt_s);
@@ -210,9 +221,9 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         &self.route
     }
 
-    /// The cable frame.
+    /// The frame the tracker works in.
     #[must_use]
-    pub fn frame(&self) -> &CableFrame {
+    pub fn frame(&self) -> &F {
         &self.frame
     }
 
@@ -222,7 +233,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         self.direction
     }
 
-    /// The planned survey interval along `x_c`.
+    /// The planned survey interval along the frame (`x_c`, or KP in a route frame).
     #[must_use]
     pub fn interval(&self) -> SurveyInterval {
         self.interval
@@ -240,28 +251,60 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         self.state.phase.segment()
     }
 
-    /// The vehicle's cable-frame position, once the time and the pose are checked.
-    fn validate(&self, input: &StepInput<N>) -> Result<CablePoint, TrackerError> {
+    /// The vehicle's position in the frame and the world heading of the frame's tangent
+    /// there, once the time and the pose are checked.
+    fn validate(&self, input: &StepInput<N>) -> Result<(CablePoint, f64), TrackerError> {
         if !input.time_s.is_finite() {
             return Err(TrackerError::NonFinite);
         }
         if input.time_s < self.last_time_s {
             return Err(TrackerError::TimeReversed);
         }
-        let vehicle = self.frame.pose_to_cable(&input.pose);
+        let located = self
+            .frame
+            .track_pose(&input.pose, self.vehicle_hint(&input.pose.position()))
+            .map_err(frame_error)?;
+        let vehicle = located.pose;
         let in_range = vehicle.position.along_m.abs() <= MAX_RANGE_M
             && vehicle.position.normal_m.abs() <= MAX_RANGE_M;
-        if !(in_range && vehicle.heading_rad.is_finite()) {
+        if !(in_range && vehicle.heading_rad.is_finite() && located.tangent_rad.is_finite()) {
             return Err(TrackerError::NonFinite);
         }
-        Ok(vehicle.position)
+        Ok((vehicle.position, located.tangent_rad))
     }
 
-    /// The frame result as a cable-frame observation and its waypoint, if it is
-    /// a line. Changes nothing.
+    /// Where to look for the vehicle at `world`: about the last step's KP, within
+    /// [`Self::window`] of the distance moved since. None at the first step (every leg is
+    /// searched).
+    fn vehicle_hint(&self, world: &Point2<f64>) -> Option<KpHint> {
+        let (kp_m, last) = F::fix_position(&self.last_fix)?;
+        self.window(kp_m, (world - last).norm())
+    }
+
+    /// The window about `kp_m`, the KP of a point `moved_m` from the one sought:
+    /// `w = 2 moved + sigma_max + R`.
+    ///
+    /// Inside the one-to-one reach of a route frame, KP changes at most twice as fast as
+    /// the position (the map's stretch near an inner bisector has slope 2; elsewhere 1, in
+    /// an outer wedge 0), so the point's KP lies within `2 moved` of `kp_m`. Measuring the
+    /// displacement rather than assuming a speed covers any speed and any navigation jump. The
+    /// margin `sigma_max + R` (the widest envelope and the return threshold: the largest
+    /// offset at which the tracker steers by the route) covers the rest of the places where
+    /// KP is not 2-Lipschitz (the inner side of a bend beyond the reach, where a point maps
+    /// to its nearest leg). A leg is a candidate when its KP range meets the window, so the
+    /// window excludes only parts of the route farther along it than the vehicle can have
+    /// come: the far side of a hairpin. None (every leg searched) when it overflows.
+    fn window(&self, kp_m: f64, moved_m: f64) -> Option<KpHint> {
+        let margin_m = self.config.limits().max_m() + self.config.ret().threshold_m();
+        KpHint::try_new(kp_m, 2.0 * moved_m + margin_m).ok()
+    }
+
+    /// The frame result as an observation in the frame and its waypoint, if it is a line.
+    /// Changes nothing.
     fn observe(
         &self,
         input: &StepInput<N>,
+        position: CablePoint,
     ) -> Result<Option<(CableObservation, CablePoint)>, TrackerError> {
         let Some(result) = input.frame else {
             return Ok(None);
@@ -270,10 +313,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         let Detection::Line(body) = detector.detect(&self.config.camera(), &result.tiles) else {
             return Ok(None);
         };
-        let observation = body.to_cable(&self.frame, &result.pose_at_image, self.direction);
-        if !(observation.position().is_finite() && observation.bearing_rad().is_finite()) {
-            return Err(TrackerError::NonFinite);
-        }
+        let observation = self.project(&body, &result.pose_at_image, input, position)?;
         // The observed bearing fused with the route's direction (module `bearing`), over the
         // route as it was before this observation.
         let corridor =
@@ -294,6 +334,36 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         )
         .map_err(|_| TrackerError::NonFinite)?;
         Ok(Some((observation, waypoint)))
+    }
+
+    /// The paper's `t_CB' = H_CI H_IB t_BB'` and the line's bearing, in the frame (for a
+    /// [`CableFrame`], exactly [`BodyObservation::to_cable`]). The detection is looked for
+    /// about the vehicle's KP now, `position`, within the distance from the vehicle now to
+    /// the detection (the image was taken a little earlier, a little way off).
+    ///
+    /// [`BodyObservation::to_cable`]: cable_detect_tiles::BodyObservation::to_cable
+    fn project(
+        &self,
+        body: &cable_detect_tiles::BodyObservation,
+        pose_at_image: &Pose2,
+        input: &StepInput<N>,
+        position: CablePoint,
+    ) -> Result<CableObservation, TrackerError> {
+        let seen = body.position();
+        let offset = BodyOffset::try_new(f64::from(seen.forward_m), f64::from(seen.starboard_m))?;
+        let world = pose_at_image.body_to_world(&offset);
+        let reach_m = (world - input.pose.position()).norm();
+        let hint = self.window(position.along_m, reach_m);
+        let at = self
+            .frame
+            .track_detection(pose_at_image, &offset, hint)
+            .map_err(frame_error)?;
+        let bearing_rad = self
+            .frame
+            .track_body_bearing_rad(at.along_m, pose_at_image, f64::from(body.bearing_rad()))
+            .map_err(frame_error)?;
+        CableObservation::try_new(at, bearing_rad, self.direction, body.quality())
+            .map_err(|_| TrackerError::NonFinite)
     }
 
     /// The time step since the previous step, s (0 at the first), and the time kept.
@@ -481,15 +551,15 @@ impl State {
             Phase::Done => hold(pose, position),
             Phase::Return { command } => Command {
                 mode: Mode::Return,
-                heading_rad: context.frame.heading_to_world_rad(command.heading_rad),
+                heading_rad: to_world_rad(context.tangent_rad, command.heading_rad),
                 segment_start: position,
                 target: command.target,
                 cross_track_m: command.offset_m,
             },
             Phase::Follow { segment, .. } => match self.ilos.steer(&segment, position, dt_s) {
-                Ok(out) => steer_command(context.frame, Mode::Follow, &segment, &out),
+                Ok(out) => steer_command(context.tangent_rad, Mode::Follow, &segment, &out),
                 // Not reached: the follow holds only for a finite time step.
-                Err(_) => direct(context.frame, Mode::Follow, position, segment.end()),
+                Err(_) => direct(context.tangent_rad, Mode::Follow, position, segment.end()),
             },
             Phase::Search {
                 segment,
@@ -515,16 +585,32 @@ fn end_run_if(following: bool) -> RouteAction {
     }
 }
 
+/// A step error of the frame: a point too far for finite coordinates is non-finite input,
+/// as in a straight frame.
+fn frame_error(e: cable_frame::Error) -> TrackerError {
+    match e {
+        cable_frame::Error::NonFinite => TrackerError::NonFinite,
+        other => TrackerError::Frame(other),
+    }
+}
+
+/// A heading relative to the frame's along direction as a world heading, through the
+/// frame's tangent at the vehicle, `tangent_rad` (for a [`CableFrame`] its axis, and then
+/// exactly [`CableFrame::heading_to_world_rad`]).
+pub(super) fn to_world_rad(tangent_rad: f64, heading_rad: f64) -> f64 {
+    wrap_angle_rad(heading_rad + tangent_rad)
+}
+
 /// The command along `segment` from a LOS output.
 pub(super) fn steer_command(
-    frame: &CableFrame,
+    tangent_rad: f64,
     mode: Mode,
     segment: &PathSegment,
     out: &LosOutput,
 ) -> Command {
     Command {
         mode,
-        heading_rad: frame.heading_to_world_rad(out.desired_rad),
+        heading_rad: to_world_rad(tangent_rad, out.desired_rad),
         segment_start: segment.start(),
         target: segment.end(),
         cross_track_m: out.cross_track_m,
@@ -533,7 +619,7 @@ pub(super) fn steer_command(
 
 /// Straight at `target` (only if LOS itself could not steer).
 pub(super) fn direct(
-    frame: &CableFrame,
+    tangent_rad: f64,
     mode: Mode,
     position: CablePoint,
     target: CablePoint,
@@ -544,7 +630,7 @@ pub(super) fn direct(
     );
     Command {
         mode,
-        heading_rad: frame.heading_to_world_rad(heading),
+        heading_rad: to_world_rad(tangent_rad, heading),
         segment_start: position,
         target,
         cross_track_m: 0.0,

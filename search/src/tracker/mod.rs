@@ -1,6 +1,38 @@
 //! The tracker: one object that turns each control step's pose, time and (sometimes) camera
 //! frame result into a guidance command, and keeps the route map current.
 //!
+//! # The frame: a straight prior or a route prior
+//!
+//! The tracker works in along/cross coordinates of a frame `F`
+//! ([`TrackFrame`](cable_frame::TrackFrame)); everything after the frame (route map, LOS,
+//! zig-zag, return, corridors) sees only those coordinates, and every command's heading is
+//! turned into the world through the frame's tangent at the vehicle.
+//!
+//! - **Straight prior, [`CableFrame`](cable_frame::CableFrame)** (the default,
+//!   [`Tracker::from_prior`]): one axis fitted to the prior by total least squares. Use it
+//!   for a near-straight prior, such as the paper's 120 m trial cable. Its lateral
+//!   coordinate is the offset from that one axis, so on a bent route the prior itself
+//!   lies up to tens of metres off the axis (an L of two 120 m legs: 47 m), the envelope
+//!   and the zig-zag are drawn about the axis, not the route, and a route that turns back
+//!   along the axis is refused ([`DoublesBack`](cable_frame::Error::DoublesBack)).
+//! - **Route prior, [`RouteFrame`](cable_frame::RouteFrame)**
+//!   ([`Tracker::from_route_prior`]): KP (arc length along the prior polyline) and DCC
+//!   (offset across it). Use it for any prior with alter-course points: route nodes are
+//!   evenly spaced in KP, observations are associated by KP, the envelope grows along KP,
+//!   zig-zag legs and LOS segments are drawn in KP/DCC and flown through the local route
+//!   tangent, so they bend with the route (a leg that crosses an alter-course point stays
+//!   within its DCC bounds), and return is normal to the local leg. Each step locates the
+//!   vehicle with a [`KpHint`](cable_frame::KpHint) about its last KP, so that across a
+//!   hairpin the nearer leg of another part of the route is not taken (the window is
+//!   derived in `Tracker`'s `window`: twice the distance moved since the last step, since
+//!   KP changes at most twice as fast as the position, plus `sigma_max` and the return
+//!   threshold). It costs one [`RouteVertex`](cable_frame::RouteVertex) (72 bytes) per prior
+//!   point and a lookup of O(log m + w) per step for m points and w legs in the window.
+//!
+//! On a straight prior both give the same commands up to rounding (a property test
+//! compares them); the straight frame is kept as the default because it is bit-for-bit the
+//! frame every existing user, the C interface and the embedded example were built on.
+//!
 //! # One camera frame, end to end
 //!
 //! 1. A frame result carries the tiles and the pose **at which the image was taken**; the

@@ -1,10 +1,10 @@
-//! The short path from a prior route to a tracker: fit the cable frame, take the prior's
-//! interval, resample, build ([`Tracker::from_prior`]), and the storage a route needs
-//! ([`RouteStorageLengths`]).
+//! The short paths from a prior route to a tracker: fit the cable frame (or build the route
+//! frame), take the prior's interval, resample, build ([`Tracker::from_prior`],
+//! [`Tracker::from_route_prior`]), and the storage a route needs ([`RouteStorageLengths`]).
 
 use cable_detect_tiles::SurveyDirection;
 use cable_frame::nalgebra::{Matrix2, Point2, Vector2};
-use cable_frame::{CableFrame, CablePoint};
+use cable_frame::{CableFrame, CablePoint, RouteFrame, RouteVertex};
 use cable_graph::{
     Between, FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteStorage, Unary,
 };
@@ -13,7 +13,7 @@ use super::config::TrackerConfig;
 use super::error::TrackerError;
 use super::machine::Tracker;
 
-impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
+impl<'a, const N: usize, const E: usize> Tracker<'a, N, E, CableFrame> {
     /// A tracker for a survey of the whole of `prior`, a polyline of world (NED) points in
     /// survey order: the cable frame is fitted to it ([`CableFrame::fit`]), the survey
     /// interval is its extent along the frame ([`CableFrame::prior_interval`]), and it is
@@ -43,8 +43,10 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
     ///
     /// # Errors
     /// [`TrackerError::Frame`] when no frame fits the prior (fewer than two points, a
-    /// non-finite one, all one point, or a polyline that doubles back along its axis) or
-    /// `nodes` holds fewer than two; then those of [`Tracker::try_new`], among them
+    /// non-finite one, all one point, or a polyline that doubles back along its axis:
+    /// [`DoublesBack`](cable_frame::Error::DoublesBack), a curved route, for which
+    /// [`Tracker::from_route_prior`] is the constructor) or `nodes` holds fewer than two;
+    /// then those of [`Tracker::try_new`], among them
     /// [`RouteError::StorageTooSmall`](cable_graph::RouteError::StorageTooSmall) when
     /// `storage` holds fewer than `nodes.len()` nodes.
     pub fn from_prior(
@@ -58,6 +60,68 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         let interval = frame.prior_interval(prior)?;
         let count = nodes.len();
         let nodes = frame.resample_into(prior, interval, count, nodes)?;
+        Self::try_new(config, frame, interval, direction, nodes, storage)
+    }
+}
+
+impl<'a, const N: usize, const E: usize> Tracker<'a, N, E, RouteFrame<'a>> {
+    /// A tracker for a survey of the whole of a curved `prior`, a polyline of world (NED)
+    /// alter-course points in survey order, in its route frame (KP, DCC): the frame is built
+    /// into `vertices` ([`RouteFrame::build`]), the survey interval is `[0, route length]`
+    /// ([`RouteFrame::prior_interval`]), and the route is resampled into `nodes.len()` nodes
+    /// evenly spaced in KP ([`RouteFrame::resample_into`]), written to `nodes` (scratch: the
+    /// route map copies them into `storage`, which must hold that many nodes).
+    ///
+    /// `vertices` needs one [`RouteVertex`] per distinct prior point
+    /// (`size_of::<RouteVertex>()` = 72 bytes each on 64-bit and 32-bit targets alike: nine
+    /// `f64`); the tracker borrows it for as long as `storage`.
+    ///
+    /// ```
+    /// use cable_detect_tiles::{Camera, SurveyDirection};
+    /// use cable_frame::{CablePoint, Pose2, RouteVertex};
+    /// use cable_graph::RouteBuffers;
+    /// use cable_search::nalgebra::Point2;
+    /// use cable_search::{Mode, StepInput, Tracker, TrackerSettings};
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let config = TrackerSettings::paper_trial(camera).build()?;
+    /// // An L-shaped route: north 60 m, then east 60 m.
+    /// let prior = [Point2::new(0.0, 0.0), Point2::new(60.0, 0.0), Point2::new(60.0, 60.0)];
+    /// let mut vertices = [RouteVertex::default(); 3];
+    /// let mut buffers = Box::new(RouteBuffers::<101, 256>::new());
+    /// let mut nodes = [CablePoint::default(); 101];
+    /// let mut tracker = Tracker::<3, 2048, _>::from_route_prior(
+    ///     config, &prior, &mut vertices, &mut nodes, SurveyDirection::Increasing,
+    ///     buffers.storage(),
+    /// )?;
+    /// assert_eq!(tracker.interval().end_m(), 120.0);
+    /// // On the second leg, 30 m past the alter course: KP 90, on the route.
+    /// let pose = Pose2::try_new(60.0, 30.0, core::f64::consts::FRAC_PI_2)?;
+    /// let report = tracker.step(&StepInput { time_s: 0.0, pose, frame: None })?;
+    /// assert_eq!(report.command.mode, Mode::Search);
+    /// let start = report.command.segment_start;
+    /// assert!((start.along_m - 90.0).abs() < 1e-9 && start.normal_m.abs() < 1e-9);
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`TrackerError::Frame`] when the route frame cannot be built (fewer than two
+    /// distinct points, a non-finite one, an alter course beyond
+    /// [`RouteFrame::MAX_TURN_RAD`], or `vertices` shorter than the distinct points:
+    /// [`CapacityExceeded`](cable_frame::Error::CapacityExceeded)) or `nodes` holds fewer
+    /// than two; then those of [`Tracker::try_new`]. `vertices` is untouched when the frame
+    /// fails.
+    pub fn from_route_prior(
+        config: TrackerConfig,
+        prior: &[Point2<f64>],
+        vertices: &'a mut [RouteVertex],
+        nodes: &mut [CablePoint],
+        direction: SurveyDirection,
+        storage: RouteStorage<'a>,
+    ) -> Result<Self, TrackerError> {
+        let frame = RouteFrame::build(prior, vertices)?;
+        let interval = frame.prior_interval()?;
+        let count = nodes.len();
+        let nodes = frame.resample_into(interval, count, nodes)?;
         Self::try_new(config, frame, interval, direction, nodes, storage)
     }
 }
