@@ -24,21 +24,66 @@
 
 use nalgebra::Point2;
 
+use crate::angle::wrap_angle_rad;
 use crate::error::Error;
 use crate::frame::{CableFrame, CablePoint, CablePose};
 use crate::pose::{BodyOffset, Pose2};
 use crate::route_frame::{KpHint, RouteFrame};
 
-/// A vehicle pose located in a [`TrackFrame`], with the frame's local tangent there.
+/// A vehicle pose located in a [`TrackFrame`], with the frame's local tangent and rates
+/// there: what turns a direction in the frame into a world heading.
+///
+/// With `s` and `d` the world displacement along and across the tangent, the frame moves
+/// by `dalong = kp_rate ds + kp_per_dcc dd` and `dcross = dd`. A straight frame, and a
+/// route frame away from its bends, has `kp_rate = 1` and `kp_per_dcc = 0`: the map is a
+/// rotation. On the inner side of a bend, within one cut-back of its bisector, KP runs at
+/// twice the rate (`kp_rate = 2`) and drifts with the offset (`kp_per_dcc = -2 tan(phi/2)`
+/// towards the bend), so that a leg drawn in KP/DCC is flown as drawn there too
+/// ([`TrackPose::heading_to_world_rad`]); turning headings by the tangent alone there put a
+/// zig-zag leg across a 90 degree bend 1 m outside a 14 m envelope.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct TrackPose {
     /// Position (along, cross) and heading relative to the local tangent, in `[-pi, pi]`.
     pub pose: CablePose,
     /// World heading (from north towards east) of the frame's along direction at the
-    /// vehicle, in `[-pi, pi]`: a frame-relative heading `h` is the world heading
-    /// `wrap(h + tangent_rad)` there.
+    /// vehicle, in `[-pi, pi]`.
     pub tangent_rad: f64,
+    /// `d along / d s`: the along coordinate's rate per metre moved along the tangent
+    /// (positive; 1 where the map is a rotation).
+    pub kp_rate: f64,
+    /// `d along / d d`: the along coordinate's rate per metre moved across the tangent (0
+    /// where the map is a rotation).
+    pub kp_per_dcc: f64,
+}
+
+impl TrackPose {
+    /// A pose where the frame is a rotation about `tangent_rad` (`kp_rate = 1`,
+    /// `kp_per_dcc = 0`).
+    #[must_use]
+    pub fn rigid(pose: CablePose, tangent_rad: f64) -> Self {
+        Self {
+            pose,
+            tangent_rad,
+            kp_rate: 1.0,
+            kp_per_dcc: 0.0,
+        }
+    }
+
+    /// The world heading that moves the vehicle along the frame direction `heading_rad`
+    /// (relative to the along direction), in `[-pi, pi]`: with `(cos h, sin h)` wanted in
+    /// the frame, the move across is `dd = sin h` and along `ds = (cos h - kp_per_dcc sin h)
+    /// / kp_rate`, so the heading is `tangent + atan2(dd, ds)`; where the frame is a
+    /// rotation, exactly `wrap(h + tangent)`.
+    #[must_use]
+    pub fn heading_to_world_rad(&self, heading_rad: f64) -> f64 {
+        if self.kp_rate == 1.0 && self.kp_per_dcc == 0.0 {
+            return wrap_angle_rad(heading_rad + self.tangent_rad);
+        }
+        let (sin, cos) = (libm::sin(heading_rad), libm::cos(heading_rad));
+        let along = (cos - self.kp_per_dcc * sin) / self.kp_rate;
+        wrap_angle_rad(libm::atan2(sin, along) + self.tangent_rad)
+    }
 }
 
 /// A frame a tracker works in: world poses and detections in, frame-relative headings out.
@@ -151,10 +196,10 @@ impl TrackFrame for CableFrame {
 
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     fn track_pose(&self, pose: &Pose2, _hint: Option<KpHint>) -> Result<TrackPose, Error> {
-        Ok(TrackPose {
-            pose: self.pose_to_cable(pose),
-            tangent_rad: self.heading_rad(),
-        })
+        Ok(TrackPose::rigid(
+            self.pose_to_cable(pose),
+            self.heading_rad(),
+        ))
     }
 
     fn track_point(&self, world: &Point2<f64>, _hint: Option<KpHint>) -> Result<CablePoint, Error> {
@@ -217,8 +262,7 @@ impl TrackFrame for RouteFrame<'_> {
 
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     fn track_pose(&self, pose: &Pose2, hint: Option<KpHint>) -> Result<TrackPose, Error> {
-        let (pose, tangent_rad) = self.locate_pose(pose, hint)?;
-        Ok(TrackPose { pose, tangent_rad })
+        self.locate_pose(pose, hint)
     }
 
     fn track_point(&self, world: &Point2<f64>, hint: Option<KpHint>) -> Result<CablePoint, Error> {

@@ -14,6 +14,7 @@ use crate::error::Error;
 use crate::frame::{CablePoint, CablePose};
 use crate::pose::{BodyOffset, Pose2};
 use crate::resample::SurveyInterval;
+use crate::track_frame::TrackPose;
 
 /// The starboard normal `n = t` turned +90 degrees (NED: north turns to east).
 fn normal(tangent: Vector2<f64>) -> Vector2<f64> {
@@ -30,11 +31,53 @@ fn cut_back_m(vertex: &RouteVertex, d: f64) -> f64 {
     }
 }
 
-/// A point located in the route frame, with the route's local tangent there.
+/// A point located in the route frame, with the route's local tangent there and the
+/// map's KP rates in the tangent's basis (`dKP = kp_rate ds + kp_per_dcc dd`; `dDCC = dd`).
 #[derive(Clone, Copy)]
 struct Located {
     point: CablePoint,
     tangent: Vector2<f64>,
+    kp_rate: f64,
+    kp_per_dcc: f64,
+}
+
+impl Located {
+    /// A point where the map is a rotation and translation about `tangent`.
+    fn rigid(point: CablePoint, tangent: Vector2<f64>) -> Self {
+        Self {
+            point,
+            tangent,
+            kp_rate: 1.0,
+            kp_per_dcc: 0.0,
+        }
+    }
+}
+
+/// `dc_j/dd`: how fast the bisector's cut-back at `vertex` grows with the cross offset `d`.
+fn cut_back_rate(vertex: &RouteVertex, d: f64) -> f64 {
+    if d * vertex.turn_rad > 0.0 {
+        d.signum() * vertex.tan_half_turn
+    } else {
+        0.0
+    }
+}
+
+/// `(dF/ds, dF/dd)` of [`stretch`] at leg position `s` and cross offset `d`, with the
+/// cut-backs `a = c_k(d)`, `b = L - c_k+1(d)` and their rates `da/dd`, `db/dd`.
+fn stretch_rates(a: f64, b: f64, rates: (f64, f64), length: f64, s: f64) -> (f64, f64) {
+    let (da, db) = rates;
+    let (m0, m1) = (2.0 * a, 2.0 * b - length);
+    if m0 > m1 {
+        let span = b - a;
+        let along = length / span;
+        (along, along * (-da - (s - a) * (db - da) / span))
+    } else if s < m0 {
+        (2.0, -2.0 * da)
+    } else if s > m1 {
+        (2.0, -2.0 * db)
+    } else {
+        (1.0, 0.0)
+    }
 }
 
 impl RouteFrame<'_> {
@@ -106,22 +149,28 @@ impl RouteFrame<'_> {
     /// As [`RouteFrame::to_route`].
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn pose_to_route(&self, pose: &Pose2, hint: Option<KpHint>) -> Result<CablePose, Error> {
-        self.locate_pose(pose, hint).map(|(route, _)| route)
+        self.locate_pose(pose, hint).map(|at| at.pose)
     }
 
-    /// As [`RouteFrame::pose_to_route`], with the world heading of the local tangent there.
+    /// As [`RouteFrame::pose_to_route`], with the world heading of the local tangent there
+    /// and the map's KP rates (see [`TrackPose`]).
     pub(crate) fn locate_pose(
         &self,
         pose: &Pose2,
         hint: Option<KpHint>,
-    ) -> Result<(CablePose, f64), Error> {
+    ) -> Result<TrackPose, Error> {
         let located = self.locate(&pose.position(), hint)?;
         let tangent_rad = libm::atan2(located.tangent.y, located.tangent.x);
         let route = CablePose {
             position: located.point,
             heading_rad: wrap_angle_rad(pose.heading_rad() - tangent_rad),
         };
-        Ok((route, tangent_rad))
+        Ok(TrackPose {
+            pose: route,
+            tangent_rad,
+            kp_rate: located.kp_rate,
+            kp_per_dcc: located.kp_per_dcc,
+        })
     }
 
     /// A route-frame pose in the world: the inverse of [`RouteFrame::pose_to_route`], with
@@ -380,11 +429,22 @@ impl RouteFrame<'_> {
                 (a <= s && s <= b && a < b).then(|| v0.kp_m + stretch(a, b, length, s))
             };
             if let Some(kp) = kp {
+                let (kp_rate, kp_per_dcc) = if (k == 0 && s < 0.0) || (k == last_leg && s > length)
+                {
+                    (1.0, 0.0)
+                } else {
+                    let a = cut_back_m(v0, d);
+                    let b = length - cut_back_m(v1, d);
+                    let rates = (cut_back_rate(v0, d), -cut_back_rate(v1, d));
+                    stretch_rates(a, b, rates, length, s)
+                };
                 offer(
                     d.abs(),
                     Located {
                         point: CablePoint::new(kp, d),
                         tangent: t,
+                        kp_rate,
+                        kp_per_dcc,
                     },
                 );
             }
@@ -400,12 +460,11 @@ impl RouteFrame<'_> {
                     } else {
                         t
                     };
+                    // KP does not change round the wedge; moving along its tangent keeps
+                    // the point where it is in the frame, the rigid rule keeps DCC right.
                     offer(
                         radius,
-                        Located {
-                            point: CablePoint::new(v1.kp_m, outer * radius),
-                            tangent,
-                        },
+                        Located::rigid(CablePoint::new(v1.kp_m, outer * radius), tangent),
                     );
                 }
             }
@@ -428,10 +487,7 @@ impl RouteFrame<'_> {
                 let signed = if d < 0.0 { -distance } else { distance };
                 nearest = Some((
                     distance,
-                    Located {
-                        point: CablePoint::new(v0.kp_m + s, signed),
-                        tangent: t,
-                    },
+                    Located::rigid(CablePoint::new(v0.kp_m + s, signed), t),
                 ));
             }
         }

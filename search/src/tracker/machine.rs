@@ -5,7 +5,8 @@ use cable_catenary::Envelope;
 use cable_detect_tiles::{CableObservation, Detection, SurveyDirection};
 use cable_frame::nalgebra::Point2;
 use cable_frame::{
-    BodyOffset, CableFrame, CablePoint, KpHint, Pose2, SurveyInterval, TrackFrame, wrap_angle_rad,
+    BodyOffset, CableFrame, CablePoint, KpHint, Pose2, SurveyInterval, TrackFrame, TrackPose,
+    wrap_angle_rad,
 };
 use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
 
@@ -160,7 +161,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// tracker is unchanged on error; finite input within range never errors.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn step(&mut self, input: &StepInput<N>) -> Result<StepReport, TrackerError> {
-        let (position, tangent_rad) = self.validate(input)?;
+        let (position, at) = self.validate(input)?;
         let seen = self.observe(input, position)?;
         // Validated: nothing below fails.
         let dt_s = self.advance_time(input.time_s);
@@ -177,7 +178,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             envelope: self.route.envelope(),
             accepted: self.route.accepted_count(),
             config: &self.config,
-            tangent_rad,
+            at,
             direction: self.direction,
         };
         let command = self.state.command(&context, &input.pose, position, dt_s);
@@ -251,9 +252,9 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         self.state.phase.segment()
     }
 
-    /// The vehicle's position in the frame and the world heading of the frame's tangent
-    /// there, once the time and the pose are checked.
-    fn validate(&self, input: &StepInput<N>) -> Result<(CablePoint, f64), TrackerError> {
+    /// The vehicle's position in the frame and the frame's tangent and rates there, once
+    /// the time and the pose are checked.
+    fn validate(&self, input: &StepInput<N>) -> Result<(CablePoint, TrackPose), TrackerError> {
         if !input.time_s.is_finite() {
             return Err(TrackerError::NonFinite);
         }
@@ -267,10 +268,14 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         let vehicle = located.pose;
         let in_range = vehicle.position.along_m.abs() <= MAX_RANGE_M
             && vehicle.position.normal_m.abs() <= MAX_RANGE_M;
-        if !(in_range && vehicle.heading_rad.is_finite() && located.tangent_rad.is_finite()) {
+        let rates = located.tangent_rad.is_finite()
+            && located.kp_rate.is_finite()
+            && located.kp_rate > 0.0
+            && located.kp_per_dcc.is_finite();
+        if !(in_range && vehicle.heading_rad.is_finite() && rates) {
             return Err(TrackerError::NonFinite);
         }
-        Ok((vehicle.position, located.tangent_rad))
+        Ok((vehicle.position, located))
     }
 
     /// Where to look for the vehicle at `world`: about the last step's KP, within
@@ -551,15 +556,15 @@ impl State {
             Phase::Done => hold(pose, position),
             Phase::Return { command } => Command {
                 mode: Mode::Return,
-                heading_rad: to_world_rad(context.tangent_rad, command.heading_rad),
+                heading_rad: context.at.heading_to_world_rad(command.heading_rad),
                 segment_start: position,
                 target: command.target,
                 cross_track_m: command.offset_m,
             },
             Phase::Follow { segment, .. } => match self.ilos.steer(&segment, position, dt_s) {
-                Ok(out) => steer_command(context.tangent_rad, Mode::Follow, &segment, &out),
+                Ok(out) => steer_command(&context.at, Mode::Follow, &segment, &out),
                 // Not reached: the follow holds only for a finite time step.
-                Err(_) => direct(context.tangent_rad, Mode::Follow, position, segment.end()),
+                Err(_) => direct(&context.at, Mode::Follow, position, segment.end()),
             },
             Phase::Search {
                 segment,
@@ -594,23 +599,16 @@ fn frame_error(e: cable_frame::Error) -> TrackerError {
     }
 }
 
-/// A heading relative to the frame's along direction as a world heading, through the
-/// frame's tangent at the vehicle, `tangent_rad` (for a [`CableFrame`] its axis, and then
-/// exactly [`CableFrame::heading_to_world_rad`]).
-pub(super) fn to_world_rad(tangent_rad: f64, heading_rad: f64) -> f64 {
-    wrap_angle_rad(heading_rad + tangent_rad)
-}
-
 /// The command along `segment` from a LOS output.
 pub(super) fn steer_command(
-    tangent_rad: f64,
+    at: &TrackPose,
     mode: Mode,
     segment: &PathSegment,
     out: &LosOutput,
 ) -> Command {
     Command {
         mode,
-        heading_rad: to_world_rad(tangent_rad, out.desired_rad),
+        heading_rad: at.heading_to_world_rad(out.desired_rad),
         segment_start: segment.start(),
         target: segment.end(),
         cross_track_m: out.cross_track_m,
@@ -619,7 +617,7 @@ pub(super) fn steer_command(
 
 /// Straight at `target` (only if LOS itself could not steer).
 pub(super) fn direct(
-    tangent_rad: f64,
+    at: &TrackPose,
     mode: Mode,
     position: CablePoint,
     target: CablePoint,
@@ -630,7 +628,7 @@ pub(super) fn direct(
     );
     Command {
         mode,
-        heading_rad: to_world_rad(tangent_rad, heading),
+        heading_rad: at.heading_to_world_rad(heading),
         segment_start: position,
         target,
         cross_track_m: 0.0,

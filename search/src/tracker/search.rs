@@ -4,7 +4,7 @@
 
 use cable_catenary::Envelope;
 use cable_detect_tiles::SurveyDirection;
-use cable_frame::CablePoint;
+use cable_frame::{CablePoint, TrackPose};
 
 use super::config::TrackerConfig;
 use super::local::LocalCorridor;
@@ -24,9 +24,9 @@ pub(super) struct Context<'c, 'm, 'a, const E: usize> {
     /// The route map's accepted observations.
     pub accepted: usize,
     pub config: &'c TrackerConfig,
-    /// The world heading of the frame's along direction at the vehicle: every command's
-    /// heading is turned into the world through it.
-    pub tangent_rad: f64,
+    /// The vehicle located in the frame: every command's heading is turned into the world
+    /// through its tangent and rates ([`TrackPose::heading_to_world_rad`]).
+    pub at: TrackPose,
     pub direction: SurveyDirection,
 }
 
@@ -49,7 +49,7 @@ impl State {
             (out.remaining_m >= 0.0).then_some((segment, out))
         });
         if let Some((segment, out)) = current {
-            let command = search_command(context.tangent_rad, &segment, &out);
+            let command = search_command(&context.at, &segment, &out);
             return (command, Some(segment), acquisition_leg);
         }
         if acquisition_leg {
@@ -62,12 +62,12 @@ impl State {
             Some((segment, out))
         });
         let command = match steered {
-            Some((segment, out)) => search_command(context.tangent_rad, &segment, &out),
+            Some((segment, out)) => search_command(&context.at, &segment, &out),
             // Only for positions so large that no segment can be formed about them.
             None => {
                 let d = context.direction.sign();
                 let ahead = CablePoint::new(position.along_m + d, position.normal_m);
-                direct(context.tangent_rad, Mode::Search, position, ahead)
+                direct(&context.at, Mode::Search, position, ahead)
             }
         };
         (command, planned, acquisition_leg)
@@ -143,6 +143,6 @@ impl State {
     }
 }
 
-fn search_command(tangent_rad: f64, segment: &PathSegment, out: &LosOutput) -> Command {
-    steer_command(tangent_rad, Mode::Search, segment, out)
+fn search_command(at: &TrackPose, segment: &PathSegment, out: &LosOutput) -> Command {
+    steer_command(at, Mode::Search, segment, out)
 }
