@@ -12,22 +12,37 @@
 //!   [`Tracker::from_prior`]): one axis fitted to the prior by total least squares. Use it
 //!   for a near-straight prior, such as the paper's 120 m trial cable. Its lateral
 //!   coordinate is the offset from that one axis, so on a bent route the prior itself
-//!   lies up to tens of metres off the axis (an L of two 120 m legs: 47 m), the envelope
-//!   and the zig-zag are drawn about the axis, not the route, and a route that turns back
-//!   along the axis is refused ([`DoublesBack`](cable_frame::Error::DoublesBack)).
+//!   lies tens of metres off the axis, the envelope and the zig-zag are drawn about the
+//!   axis, not the route, and a route that turns back along the axis is refused
+//!   ([`DoublesBack`](cable_frame::Error::DoublesBack)).
 //! - **Route prior, [`RouteFrame`](cable_frame::RouteFrame)**
 //!   ([`Tracker::from_route_prior`]): KP (arc length along the prior polyline) and DCC
 //!   (offset across it). Use it for any prior with alter-course points: route nodes are
 //!   evenly spaced in KP, observations are associated by KP, the envelope grows along KP,
 //!   zig-zag legs and LOS segments are drawn in KP/DCC and flown through the local route
-//!   tangent, so they bend with the route (a leg that crosses an alter-course point stays
-//!   within its DCC bounds), and return is normal to the local leg. Each step locates the
-//!   vehicle with a [`KpHint`](cable_frame::KpHint) about its last KP, so that across a
-//!   hairpin the nearer leg of another part of the route is not taken (the window is
-//!   derived in `Tracker`'s `window`: twice the distance moved since the last step, since
-//!   KP changes at most twice as fast as the position, plus `sigma_max` and the return
-//!   threshold). It costs one [`RouteVertex`](cable_frame::RouteVertex) (72 bytes) per prior
-//!   point and a lookup of O(log m + w) per step for m points and w legs in the window.
+//!   tangent ([`TrackPose::heading_to_world_rad`](cable_frame::TrackPose::heading_to_world_rad),
+//!   which also allows for KP running at twice the rate near the inside of a bend), so
+//!   they bend with the route: a leg that crosses an alter-course point stays within its
+//!   DCC bounds (`tests/tracker_route_loop.rs` flies one round a 90 degree bend), and
+//!   return is normal to the local leg. Each step locates the vehicle with a
+//!   [`KpHint`](cable_frame::KpHint) about its last KP, so that where another part of the
+//!   route comes nearer (the far side of a hairpin or a loop) it is not taken. The hint's
+//!   half width is `w = 2 |p - p_last| + sigma_max + R`: inside the map's one-to-one reach KP
+//!   changes at most twice as fast as the position (its stretch near an inner bisector has
+//!   slope 2), the measured displacement covers any speed and any navigation jump, and
+//!   `sigma_max + R` (the widest envelope and the return threshold, the largest offset at
+//!   which the tracker steers by the route) covers the inner side of a bend beyond the
+//!   reach, where KP is not Lipschitz. A detection is looked for about the vehicle's KP with
+//!   the distance from the vehicle to it in place of `|p - p_last|`. The first step
+//!   searches every leg. The frame costs one [`RouteVertex`](cable_frame::RouteVertex)
+//!   (72 bytes) per prior point and a lookup of O(log m + w) per step for m points and w
+//!   legs in the window.
+//!
+//!   Where a bend is tighter than the envelope (its one-to-one reach,
+//!   [`RouteFrame::one_to_one_reach_m`](cable_frame::RouteFrame::one_to_one_reach_m), below
+//!   `sigma_max`: a hairpin narrower than twice the envelope), zig-zag waypoints on its
+//!   inner side have no world point that maps back to them; a search there can circle
+//!   without progress. Keep such bends wider than `2 sigma_max`, or split the survey there.
 //!
 //! On a straight prior both give the same commands up to rounding (a property test
 //! compares them); the straight frame is kept as the default because it is bit-for-bit the
