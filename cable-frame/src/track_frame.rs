@@ -181,6 +181,15 @@ pub trait TrackFrame {
         pose: &Pose2,
         body_bearing_rad: f64,
     ) -> Result<f64, Error>;
+
+    /// How far across the frame, for along coordinates within `window_m` of `kp_m`, every
+    /// frame point is the image of a world point (the map is one-to-one), metres; infinite
+    /// for a straight frame (the default). A planner keeps its targets well inside it: a
+    /// target beyond it has no world point that maps back to it.
+    fn cross_reach_m(&self, kp_m: f64, window_m: f64) -> f64 {
+        let _ = (kp_m, window_m);
+        f64::INFINITY
+    }
 }
 
 /// The straight frame: today's arithmetic, the KP and the hint ignored, nothing fails but
@@ -299,6 +308,12 @@ impl TrackFrame for RouteFrame<'_> {
         body_bearing_rad: f64,
     ) -> Result<f64, Error> {
         self.heading_to_route_rad(kp_m, pose.heading_rad() + body_bearing_rad)
+    }
+
+    /// The smallest [`RouteFrame::inner_reach_m`] over the alter-course points of the legs
+    /// that meet `[kp - w, kp + w]` (of the whole route for a non-finite window).
+    fn cross_reach_m(&self, kp_m: f64, window_m: f64) -> f64 {
+        self.inner_reach_within_m(KpHint::try_new(kp_m, window_m).ok())
     }
 }
 

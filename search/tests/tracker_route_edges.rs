@@ -58,6 +58,7 @@ fn too_small_vertex_storage_is_refused_and_left_untouched() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // builds trackers: over 3 ms natively
 fn degenerate_priors_are_refused() {
     let p = Point2::new(3.0, 4.0);
     let cases: [(Vec<Point2<f64>>, cable_frame::Error); 5] = [
@@ -106,6 +107,7 @@ fn degenerate_priors_are_refused() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // builds trackers: over 3 ms natively
 fn a_route_that_doubles_back_points_from_the_straight_frame_to_the_route_frame() {
     // Two alter courses to the same side: the straight frame cannot hold it.
     let prior = polyline(
@@ -137,6 +139,7 @@ fn a_route_that_doubles_back_points_from_the_straight_frame_to_the_route_frame()
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // builds trackers: over 3 ms natively
 fn bad_steps_are_refused_and_leave_the_tracker_intact() {
     let prior = l_prior();
     let (mut va, mut vb) = ([RouteVertex::default(); 3], [RouteVertex::default(); 3]);

@@ -213,8 +213,8 @@ fn a_route_that_doubles_back_is_followed_along_both_legs() {
 }
 
 /// North 200 m, round to starboard in three 45 degree alter courses 25 m apart, and back
-/// south-south-west 200 m, closing to 26 m from the outbound leg at its end: a zig-zag 14 m
-/// off the return leg comes within 12 m of the outbound one.
+/// south-south-west 200 m, closing to 15 m from the outbound leg at its end: a zig-zag
+/// 13 m off the return leg comes within 3 m of the outbound one.
 fn teardrop() -> Vec<Point2<f64>> {
     polyline(
         Point2::new(0.0, 0.0),
@@ -223,7 +223,7 @@ fn teardrop() -> Vec<Point2<f64>> {
             (25.0, 45.0),
             (25.0, 90.0),
             (25.0, 135.0),
-            (200.0, 190.0),
+            (200.0, 193.0),
         ],
     )
 }
@@ -292,4 +292,37 @@ fn a_search_stays_on_the_leg_it_is_on_where_another_is_nearer() {
     );
     // The survey ended at the route's end, not back along the outbound leg.
     assert!((end_pose.position() - end).norm() < 30.0);
+}
+
+#[test]
+#[cfg_attr(miri, ignore)] // a closed loop of thousands of steps
+fn a_search_round_a_hairpin_narrower_than_the_envelope_completes() {
+    // Legs 20 m apart: the frame is one-to-one only 10 m into the bend's inner side, less
+    // than the 14.14 m envelope. The tracker narrows its corridor there to half of that, so
+    // that every zig-zag target has a world point, and the search gets round.
+    let cable = polyline(
+        Point2::new(0.0, 0.0),
+        &[(200.0, 0.0), (20.0, 90.0), (200.0, 180.0)],
+    );
+    let mut vertices = [RouteVertex::default(); 4];
+    let mut buffers = Box::new(Buffers::new());
+    let mut tracker = route_tracker(
+        TrackerSettings::paper_trial(camera()),
+        &cable,
+        &mut vertices,
+        &mut buffers,
+    );
+    let start = Pose2::try_new(0.0, 0.0, 0.0).unwrap();
+    let flight = fly(&mut tracker, None, start, &Loop::standard(), |_, _, _| {});
+    let (end_pose, _) = flight.trajectory.last().copied().unwrap();
+    println!(
+        "hairpin 20 m wide, nothing detected: done {} after {:.0} s, {:.0} m flown, ended \
+         {:.1} m from the route's end",
+        flight.done,
+        flight.time_s,
+        flight.distance_m,
+        (end_pose.position() - cable[3]).norm(),
+    );
+    assert!(flight.done, "not done after {} s", flight.time_s);
+    assert!((end_pose.position() - cable[3]).norm() < 30.0);
 }

@@ -374,6 +374,15 @@ impl RouteFrame<'_> {
         Some((self.vertices.get(end - 1)?, self.vertices.get(end)?))
     }
 
+    /// The smallest [`RouteFrame::inner_reach_m`] over the ends of the legs the hint allows
+    /// (over the whole route without one).
+    pub(crate) fn inner_reach_within_m(&self, hint: Option<KpHint>) -> f64 {
+        let legs = self.legs_for(hint);
+        (legs.start..=legs.end)
+            .filter_map(|i| self.inner_reach_m(i))
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// The legs to search for a hint: those whose KP range meets its window; all without.
     fn legs_for(&self, hint: Option<KpHint>) -> Range<usize> {
         let legs = self.vertices.len().saturating_sub(1);

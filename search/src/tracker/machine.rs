@@ -168,7 +168,8 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         self.last_fix = F::fix(position.along_m, input.pose.position());
         let (mut facts, recorded) = self.record(seen, input, position);
         let corridor =
-            RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
+            RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m())
+                .with_half_width_cap_m(self.half_width_cap_m(position));
         self.state
             .sense(&corridor, &self.config, &mut facts, position, dt_s);
         let next = decide(&self.state.phase, &facts);
@@ -276,6 +277,19 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             return Err(TrackerError::NonFinite);
         }
         Ok((vehicle.position, located))
+    }
+
+    /// The corridor's largest half width about `position`: half the frame's cross reach
+    /// ([`TrackFrame::cross_reach_m`]) over the along span of what this step can plan, so
+    /// that every zig-zag target has a world point (within half the reach the route frame's
+    /// KP is the three-piece stretch, 2-Lipschitz). The span is the longest zig-zag leg,
+    /// across the widest envelope at the shallowest angle, `2 sigma_max / tan(beta_min)`,
+    /// plus `L_wp`. Infinite for a straight frame, so it changes nothing there.
+    fn half_width_cap_m(&self, position: CablePoint) -> f64 {
+        let sigma_max_m = self.config.limits().max_m();
+        let leg_m = 2.0 * sigma_max_m / libm::tan(self.config.zigzag().beta_min_rad());
+        let window_m = leg_m + self.config.waypoint_distance_m();
+        0.5 * self.frame.cross_reach_m(position.along_m, window_m)
     }
 
     /// Where to look for the vehicle at `world`: about the last step's KP, within

@@ -39,10 +39,14 @@
 //!   legs in the window.
 //!
 //!   Where a bend is tighter than the envelope (its one-to-one reach,
-//!   [`RouteFrame::one_to_one_reach_m`](cable_frame::RouteFrame::one_to_one_reach_m), below
-//!   `sigma_max`: a hairpin narrower than twice the envelope), zig-zag waypoints on its
-//!   inner side have no world point that maps back to them; a search there can circle
-//!   without progress. Keep such bends wider than `2 sigma_max`, or split the survey there.
+//!   [`RouteFrame::inner_reach_m`](cable_frame::RouteFrame::inner_reach_m), below
+//!   `sigma_max`: a hairpin narrower than twice the envelope), a zig-zag waypoint on its
+//!   inner side could have no world point that maps back to it, and a search flying for it
+//!   circled without progress. Each step therefore caps the corridor's half width at half
+//!   the frame's reach ([`TrackFrame::cross_reach_m`](cable_frame::TrackFrame::cross_reach_m))
+//!   over the KP span a leg planned now can cover, `2 sigma_max / tan(beta_min) + L_wp`
+//!   (a 20 m hairpin: 5 m instead of 14.14 m, and the search gets round). The straight
+//!   frame's reach is infinite: no cap.
 //!
 //! On a straight prior both give the same commands up to rounding (a property test
 //! compares them); the straight frame is kept as the default because it is bit-for-bit the

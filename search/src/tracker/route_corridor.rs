@@ -13,6 +13,8 @@ pub struct RouteCorridor<'m, 'a, const E: usize> {
     route: &'m RouteMap<'a, E>,
     first_m: f64,
     last_m: f64,
+    /// The largest half width, metres (infinite unless capped).
+    cap_m: f64,
 }
 
 impl<'m, 'a, const E: usize> RouteCorridor<'m, 'a, E> {
@@ -42,6 +44,33 @@ impl<'m, 'a, const E: usize> RouteCorridor<'m, 'a, E> {
             route,
             first_m: first_m.max(interval.start_m()),
             last_m: last_m.min(interval.end_m()),
+            cap_m: f64::INFINITY,
+        }
+    }
+
+    /// The same corridor with its half width at most `cap_m`: `min(sigma(x_c), cap_m)` (a
+    /// NaN cap is no cap). The tracker caps it in a route frame where a tight bend leaves
+    /// the frame one-to-one over less than the envelope's width.
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use cable_graph::{RouteBuffers, RouteMap, RouteMapConfig};
+    /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
+    /// use cable_search::{Corridor, RouteCorridor};
+    /// let envelope =
+    ///     Envelope::<2048>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
+    /// let prior: Vec<CablePoint> = (0..11).map(|i| CablePoint::new(i as f64, 2.0)).collect();
+    /// let mut buffers = Box::new(RouteBuffers::<11, 8>::new());
+    /// let map = RouteMap::try_new(RouteMapConfig::paper_trial(), envelope, &prior, buffers.storage())?;
+    /// let corridor = RouteCorridor::new(&map, 0.0, 10.0).with_half_width_cap_m(5.0);
+    /// assert_eq!(corridor.half_width_m(5.0), 5.0);
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn with_half_width_cap_m(self, cap_m: f64) -> Self {
+        Self {
+            cap_m: if cap_m.is_nan() { f64::INFINITY } else { cap_m },
+            ..self
         }
     }
 }
@@ -56,7 +85,7 @@ impl<const E: usize> Corridor for RouteCorridor<'_, '_, E> {
     }
 
     fn half_width_m(&self, along_m: f64) -> f64 {
-        self.route.sigma_m(along_m)
+        self.route.sigma_m(along_m).min(self.cap_m)
     }
 
     fn along_range(&self) -> (f64, f64) {
