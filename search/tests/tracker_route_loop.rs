@@ -15,8 +15,8 @@ use cable_frame::{Pose2, RouteVertex, TrackFrame};
 use cable_search::{Corridor, Mode, RouteCorridor, Tracker, TrackerSettings};
 use nalgebra::Point2;
 use route_common::{
-    Buffers, E, Loop, N, camera, fly, fraction, inspected, length_m, node_count, polyline,
-    route_tracker,
+    Buffers, E, Loop, N, camera, fly, fly_from, fraction, inspected, length_m, node_count,
+    polyline, route_tracker,
 };
 
 fn l_route() -> Vec<Point2<f64>> {
@@ -81,6 +81,26 @@ fn l_route_first_pass_inspects_at_least_95_percent() {
     assert!(flight.done, "not done after {} s", flight.time_s);
     assert!(figure >= 0.95, "inspection {figure}");
     assert!(figure > straight_figure);
+
+    // The follow-up runs back along both legs from the updated route and envelope.
+    tracker.start_follow_up().unwrap();
+    let (end, _) = flight.trajectory.last().copied().unwrap();
+    let back = fly_from(
+        &mut tracker,
+        Some(&cable),
+        end,
+        flight.time_s + 1.0,
+        &Loop::paper(),
+        |_, _, _| {},
+    );
+    let back_figure = fraction(&inspected(&cable, &back.images), 0.0, 240.0);
+    println!(
+        "L route follow-up: inspection {:.1} %, {:.0} m flown",
+        100.0 * back_figure,
+        back.distance_m
+    );
+    assert!(back.done, "follow-up not done after {} s", back.time_s);
+    assert!(back_figure >= 0.95, "follow-up inspection {back_figure}");
 }
 
 #[test]

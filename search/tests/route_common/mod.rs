@@ -222,15 +222,27 @@ pub fn fly<F: TrackFrame>(
     cable: Option<&[Point2<f64>]>,
     start: Pose2,
     config: &Loop,
+    check: impl FnMut(&Tracker<'_, N, E, F>, &Pose2, &StepReport),
+) -> Flight {
+    fly_from(tracker, cable, start, 0.0, config, check)
+}
+
+/// As [`fly`], from time `start_s` (a follow-up flies on from where the survey ended).
+pub fn fly_from<F: TrackFrame>(
+    tracker: &mut Tracker<'_, N, E, F>,
+    cable: Option<&[Point2<f64>]>,
+    start: Pose2,
+    start_s: f64,
+    config: &Loop,
     mut check: impl FnMut(&Tracker<'_, N, E, F>, &Pose2, &StepReport),
 ) -> Flight {
     let mut flight = Flight::default();
     let mut pose = start;
     // Results in flight, oldest first: one arrives `delay_s` after its image.
     let mut pending: std::collections::VecDeque<(f64, FrameResult<N>)> = Default::default();
-    let mut next_image = 0.0;
-    let mut t = 0.0;
-    while t < config.max_time_s {
+    let mut next_image = start_s;
+    let mut t = start_s;
+    while t < start_s + config.max_time_s {
         if let Some(cable) = cable
             && t >= next_image
         {
