@@ -31,6 +31,16 @@
 //! [`Detection::NotALine`]; otherwise [`Detection::Line`]. A 1 x 1 grid therefore never
 //! gives a line: its one tile is [`Detection::TooFewTiles`].
 //!
+//! # The paper's rule and the line checks
+//!
+//! The paper's rule is only the first two: "an observation requires at least two tiles with
+//! positive detections for the bearing to be calculated". The rejections of every tile, of
+//! an isotropic scatter and of the quality thresholds are this crate's additions, the *line
+//! checks*, on by default ([`DetectorConfig::with_line_checks`]); with them off, every set
+//! of at least `min_tiles` tiles is a [`Detection::Line`] (an isotropic set gets the bearing
+//! `atan2(0, 0) / 2 = 0`, straight ahead), as in the paper. Only a non-finite fit (a camera
+//! near `f32::MAX`) is refused either way.
+//!
 //! All of this runs in `f32`. Sums run over the grid in one fixed row-major order, so the
 //! result is a function of the set of detected tiles only, bit for bit. The mean is taken
 //! first and the scatter summed from deviations (two passes), which keeps the rounding of
@@ -55,6 +65,7 @@ pub struct DetectorConfig {
     min_tiles: usize,
     max_rms_residual_m: f32,
     max_eigen_ratio: f32,
+    line_checks: bool,
 }
 
 impl DetectorConfig {
@@ -95,6 +106,7 @@ impl DetectorConfig {
             min_tiles,
             max_rms_residual_m,
             max_eigen_ratio,
+            line_checks: true,
         })
     }
 
@@ -124,7 +136,38 @@ impl DetectorConfig {
             min_tiles: 2,
             max_rms_residual_m: half_diagonal_m * (1.0 + 1e-5),
             max_eigen_ratio: 1.0,
+            line_checks: true,
         }
+    }
+
+    /// The same with the line checks on (the default) or off (module docs): off, every set
+    /// of at least [`Self::min_tiles`] tiles is a line, the paper's rule, and the thresholds
+    /// are kept but not applied.
+    ///
+    /// ```
+    /// use cable_detect_tiles::{Camera, Detection, DetectorConfig, TileGrid};
+    /// let camera = Camera::try_new(1.0, 1.0, 2.0)?;
+    /// let checked = DetectorConfig::for_camera::<3>(&camera);
+    /// let paper = checked.with_line_checks(false);
+    /// let all = TileGrid::<3>::from_tiles(&[(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2),
+    ///     (2, 0), (2, 1), (2, 2)])?;
+    /// assert_eq!(checked.detect(&camera, &all), Detection::AllTiles);
+    /// assert!(paper.detect(&camera, &all).observation().is_some());
+    /// assert!(!paper.line_checks());
+    /// # Ok::<(), cable_detect_tiles::Error>(())
+    /// ```
+    #[must_use]
+    pub fn with_line_checks(self, line_checks: bool) -> Self {
+        Self {
+            line_checks,
+            ..self
+        }
+    }
+
+    /// Whether the line checks (every tile, isotropic scatter, the thresholds) apply.
+    #[must_use]
+    pub fn line_checks(&self) -> bool {
+        self.line_checks
     }
 
     /// The minimum number of detected tiles for a line.
@@ -170,7 +213,7 @@ impl DetectorConfig {
         if count < self.min_tiles {
             return Detection::TooFewTiles { detected: count };
         }
-        if grid.is_full() {
+        if self.line_checks && grid.is_full() {
             return Detection::AllTiles;
         }
         let k = count as f32;
@@ -206,12 +249,10 @@ impl DetectorConfig {
                 1.0
             },
         };
-        if 2.0 * gap <= ISOTROPIC_GAP * trace {
-            return Detection::NotALine(quality);
-        }
-        if quality.rms_residual_m > self.max_rms_residual_m
-            || quality.eigen_ratio > self.max_eigen_ratio
-        {
+        let not_a_line = 2.0 * gap <= ISOTROPIC_GAP * trace
+            || quality.rms_residual_m > self.max_rms_residual_m
+            || quality.eigen_ratio > self.max_eigen_ratio;
+        if self.line_checks && not_a_line {
             return Detection::NotALine(quality);
         }
         let mut bearing_rad = 0.5 * libm::atan2f(2.0 * sfs, sff - sss);

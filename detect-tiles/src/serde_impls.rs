@@ -5,7 +5,8 @@
 //! `Camera` is written as `{ hfov_rad, vfov_rad, altitude_m, mount }` and read back through
 //! `try_new` and `with_mount_offset`.
 //!
-//! `DetectorConfig` is written as `{ min_tiles, max_rms_residual_m, max_eigen_ratio }` and
+//! `DetectorConfig` is written as `{ min_tiles, max_rms_residual_m, max_eigen_ratio,
+//! line_checks }` (`line_checks` true when absent) and
 //! `CableObservation` as `{ position, bearing_rad, direction, quality }`, the arguments of
 //! their `try_new`. The plain types derive both traits; `BodyObservation` and `Detection`
 //! are outcomes of [`DetectorConfig::detect`](crate::DetectorConfig::detect) and only
@@ -23,6 +24,12 @@ struct DetectorRepr {
     min_tiles: usize,
     max_rms_residual_m: f32,
     max_eigen_ratio: f32,
+    #[serde(default = "line_checks_default")]
+    line_checks: bool,
+}
+
+fn line_checks_default() -> bool {
+    true
 }
 
 impl Serialize for DetectorConfig {
@@ -31,6 +38,7 @@ impl Serialize for DetectorConfig {
             min_tiles: self.min_tiles(),
             max_rms_residual_m: self.max_rms_residual_m(),
             max_eigen_ratio: self.max_eigen_ratio(),
+            line_checks: self.line_checks(),
         }
         .serialize(serializer)
     }
@@ -40,6 +48,7 @@ impl<'de> Deserialize<'de> for DetectorConfig {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let r = DetectorRepr::deserialize(deserializer)?;
         Self::try_new(r.min_tiles, r.max_rms_residual_m, r.max_eigen_ratio)
+            .map(|c| c.with_line_checks(r.line_checks))
             .map_err(D::Error::custom)
     }
 }

@@ -6,6 +6,7 @@
 //! coordinates*: `along_m` from the true cable's start along its nominal heading and
 //! `across_m` to the right of it (the world frame is NED; see `world.rs`).
 
+use cable_search::{Improvement, ImprovementSet};
 use serde::Deserialize;
 
 use crate::camera::CameraModel;
@@ -291,7 +292,7 @@ pub struct DetectorModelConfig {
 }
 
 /// Tracker parameters (the paper's unless stated).
-#[derive(Clone, Copy, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrackerParams {
     /// The waypoint distance `L_wp`, metres (the tracker settings'
@@ -316,6 +317,40 @@ pub struct TrackerParams {
     /// The tracker's rules: this crate's (the default) or the paper's alone.
     #[serde(default)]
     pub method: TrackerMethod,
+    /// The improvements in force, by name (`cable_search::Improvement::name`, listed in the
+    /// tracker's module docs); absent: all of them with the default method, none with
+    /// `method = "paper"`, which takes no list.
+    #[serde(default)]
+    pub improvements: Option<Vec<String>>,
+}
+
+impl TrackerParams {
+    /// The improvements in force.
+    ///
+    /// # Errors
+    /// A message naming an unknown improvement, or a list given with `method = "paper"`.
+    pub fn improvement_set(&self) -> Result<ImprovementSet, String> {
+        match (&self.improvements, self.method) {
+            (None, TrackerMethod::Improved) => Ok(ImprovementSet::ALL),
+            (None, TrackerMethod::Paper) => Ok(ImprovementSet::NONE),
+            (Some(_), TrackerMethod::Paper) => Err(
+                "tracker.improvements: method = \"paper\" flies none; give the list without it"
+                    .into(),
+            ),
+            (Some(names), TrackerMethod::Improved) => names
+                .iter()
+                .map(|name| {
+                    Improvement::from_name(name).ok_or_else(|| {
+                        let known: Vec<&str> = Improvement::ALL.iter().map(|i| i.name()).collect();
+                        format!(
+                            "tracker.improvements: unknown improvement '{name}' (known: {})",
+                            known.join(", ")
+                        )
+                    })
+                })
+                .collect(),
+        }
+    }
 }
 
 /// Which rules the tracker flies by.

@@ -9,14 +9,15 @@ use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
 use cable_search::{
-    FrameResult, Mode, RouteStorageLengths, StepInput, Tracker, TrackerConfig, TrackerSettings,
+    FrameResult, Mode, RouteStorageLengths, Side, StepInput, Tracker, TrackerConfig,
+    TrackerSettings,
 };
 use nalgebra::{Matrix2, Vector2};
 
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput, RouteRow};
 use crate::camera::N;
 use crate::run::{Setup, Streams, SurveyOutcome, fly, start_vehicle};
-use crate::scenario::{Scenario, TrackerMethod};
+use crate::scenario::Scenario;
 use crate::trial::direction;
 
 /// Envelope table capacity: 0.1 m steps; the trial catenary reaches `sigma_max` within
@@ -34,10 +35,7 @@ pub const ENVELOPE_STEP_M: f64 = 0.1;
 pub fn settings(scenario: &Scenario, camera: Camera) -> Result<TrackerSettings, String> {
     let t = &scenario.tracker;
     let c = &scenario.cable;
-    let mut settings = match t.method {
-        TrackerMethod::Improved => TrackerSettings::paper_trial(camera),
-        TrackerMethod::Paper => TrackerSettings::paper_method(camera),
-    };
+    let mut settings = TrackerSettings::paper_trial(camera).with_improvements(t.improvement_set()?);
     settings.guidance.waypoint_distance_m = t.look_ahead_m;
     settings.guidance.zigzag.beta_min_rad = t.beta_min_deg.to_radians();
     settings.guidance.zigzag.beta_max_rad = t.beta_max_deg.to_radians();
@@ -67,6 +65,21 @@ pub fn config(setup: &Setup) -> Result<TrackerConfig, String> {
     settings(&setup.scenario, setup.camera.camera)?
         .build()
         .map_err(|e| format!("tracker: {e}"))
+}
+
+/// The zig-zag's tie side of a run (the side a first leg takes from exactly on the route,
+/// which only a noise-free navigation solution gives): drawn from the seed, by a hash of its
+/// own so that no random stream moves, so that noise-free runs start to either side.
+fn tie_side(seed: u64) -> Side {
+    // SplitMix64's finaliser.
+    let mut z = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    if (z ^ (z >> 31)) & 1 == 0 {
+        Side::Positive
+    } else {
+        Side::Negative
+    }
 }
 
 /// Heap storage for a route map.
@@ -175,7 +188,9 @@ pub fn fly_tracker(
     seed: u64,
 ) -> Result<(SurveyOutcome, Option<SurveyOutcome>), String> {
     let sc = &setup.scenario;
-    let cfg = config(setup)?;
+    let mut settings = settings(sc, setup.camera.camera)?;
+    settings.guidance.zigzag.tie_side = tie_side(seed);
+    let cfg = settings.build().map_err(|e| format!("tracker: {e}"))?;
     let n = sc.prior.nodes;
     let mut prior_buf = vec![CablePoint::default(); n];
     let prior = setup

@@ -46,12 +46,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 17984
+#define CT_TRACKER_HEADER_SIZE 18016
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 17808
+#define CT_TRACKER_HEADER_SIZE 17840
 #endif
 
 // Bytes of storage per route node.

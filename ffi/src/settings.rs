@@ -8,8 +8,8 @@ use cable_detect_tiles::{Camera, DetectorConfig};
 use cable_graph::Kernel;
 use cable_graph::route::{AnchorCorrelation, RouteMapSettings};
 use cable_search::{
-    Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,
-    ZigZagSettings,
+    Acquisition, GuidanceSettings, ImprovementSet, Improvements, LosSettings, ReturnSettings, Side,
+    TrackerSettings, ZigZagSettings,
 };
 
 use crate::status::{
@@ -276,7 +276,9 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
         c.detector_max_rms_residual_m,
         c.detector_max_eigen_ratio,
     )
-    .map_err(|e| detector_status(e, c))?;
+    .map_err(|e| detector_status(e, c))?
+    // The paper's method (no improvements) detects by its rule alone, as the library's preset.
+    .with_line_checks(c.improvements != 0);
     let limits = SigmaLimits::try_new(c.sigma_min_m, c.sigma_max_m).map_err(catenary_status)?;
     let cable = CableParams::try_new(
         c.cable_wet_weight_n_per_m,
@@ -298,6 +300,7 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
         _ => return Err(CT_INVALID_ANCHOR_CORRELATION),
     };
     let improvements = (c.improvements != 0).then_some(Improvements {
+        enabled: ImprovementSet::ALL,
         route_bearing_sigma_rad: c.route_bearing_sigma_rad,
         local_search_m: c.local_search_m,
         follow_miss_frames: c.follow_miss_frames,
@@ -316,6 +319,7 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
             zigzag: ZigZagSettings {
                 beta_min_rad: c.beta_min_rad,
                 beta_max_rad: c.beta_max_rad,
+                tie_side: Side::Positive,
             },
             ret: ReturnSettings {
                 threshold_m: c.return_threshold_m,

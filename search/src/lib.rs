@@ -24,8 +24,9 @@ pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};
 pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
-    Acquisition, Command, Field, FrameResult, GuidanceSettings, Improvements, LosSettings,
-    MAX_RANGE_M, Mode, ReturnSettings, RouteCorridor, RouteStorageLengths, StepInput, StepReport,
-    Tracker, TrackerConfig, TrackerError, TrackerSettings, ZigZagSettings,
+    Acquisition, Command, Field, FrameResult, GuidanceSettings, Improvement, ImprovementSet,
+    Improvements, LosSettings, MAX_RANGE_M, Mode, ReturnSettings, RouteCorridor,
+    RouteStorageLengths, StepInput, StepReport, Tracker, TrackerConfig, TrackerError,
+    TrackerSettings, ZigZagSettings,
 };
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

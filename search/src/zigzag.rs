@@ -64,7 +64,13 @@
 //!
 //! The first leg heads across the estimated route (towards the side opposite the
 //! vehicle's current offset), where the cable is most likely to be; after that the sides
-//! alternate. A vehicle outside the envelope (but not far enough out for the return to
+//! alternate. From exactly on the route (an offset of exactly zero, which only a noise-free
+//! navigation solution gives, e.g. a simulated start on the prior) neither side is more
+//! likely, and the first leg takes the configured tie side
+//! ([`ZigZagConfig::with_tie_side`]). A fixed rule there would make every noise-free run
+//! start to the same side, towards the cable or away from it depending only on which side
+//! the world put it: a simulator should draw the tie side per run (`cable-survey` draws it
+//! from the run's seed). A vehicle outside the envelope (but not far enough out for the return to
 //! route to take over) heads back towards the inside first: its leg targets the far side,
 //! enters the envelope and ends at the far edge. If the ray does not re-enter before the
 //! march limit or the end of the range, the leg ends at the last marched point moved
@@ -103,6 +109,7 @@ pub const MIN_LEG_ADVANCE_M: f64 = 1e-6;
 
 /// A side of the estimated route, by the sign of `y_c - centre`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Side {
     /// Towards `+y_c`.
     Positive,
@@ -195,6 +202,7 @@ impl Leg {
 pub struct ZigZagConfig {
     beta_min_rad: f64,
     beta_max_rad: f64,
+    tie_side: Side,
 }
 
 impl ZigZagConfig {
@@ -214,6 +222,7 @@ impl ZigZagConfig {
         Self {
             beta_min_rad: 30f64.to_radians(),
             beta_max_rad: 50f64.to_radians(),
+            tie_side: Side::Positive,
         }
     }
 
@@ -247,7 +256,35 @@ impl ZigZagConfig {
         Ok(Self {
             beta_min_rad,
             beta_max_rad,
+            tie_side: Side::Positive,
         })
+    }
+
+    /// The same with another tie side: the side a first leg takes from exactly on the
+    /// estimated route (module docs, "Sides"; [`Side::Positive`] unless set).
+    ///
+    /// ```
+    /// use cable_catenary::SigmaLimits;
+    /// use cable_detect_tiles::SurveyDirection;
+    /// use cable_frame::CablePoint;
+    /// use cable_search::{Side, UniformCorridor, ZigZag, ZigZagConfig};
+    /// let corridor = UniformCorridor::try_new(0.0, 120.0, 0.0, 3.0)?;
+    /// let config = ZigZagConfig::paper_trial().with_tie_side(Side::Negative);
+    /// let on_route = CablePoint::new(0.0, 0.0);
+    /// let leg = ZigZag::new(config).next_leg(&corridor, SigmaLimits::PAPER_TRIAL, on_route,
+    ///     SurveyDirection::Increasing)?;
+    /// assert_eq!(leg.side, Side::Negative);
+    /// # Ok::<(), cable_search::Error>(())
+    /// ```
+    #[must_use]
+    pub fn with_tie_side(self, tie_side: Side) -> Self {
+        Self { tie_side, ..self }
+    }
+
+    /// The side a first leg takes from exactly on the estimated route.
+    #[must_use]
+    pub fn tie_side(&self) -> Side {
+        self.tie_side
     }
 
     /// `beta_min`, rad.
@@ -461,8 +498,10 @@ impl ZigZag {
         let inside = libm::fabs(offset) <= sigma;
         let away_from_offset = if offset > 0.0 {
             Side::Negative
-        } else {
+        } else if offset < 0.0 {
             Side::Positive
+        } else {
+            self.config.tie_side
         };
         let side = if inside {
             self.next_side.unwrap_or(away_from_offset)

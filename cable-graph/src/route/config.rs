@@ -84,6 +84,57 @@ impl RouteMapSettings {
         }
     }
 
+    /// The anchor standard deviation of the paper's cost function, m: the paper's `F(X)` has
+    /// shape and observation factors only, which leave the route's position free (every
+    /// shape factor constrains a difference of neighbours) until a run is accepted. An
+    /// independent anchor of 10 km on every node fixes that gauge and nothing else: over
+    /// the trial's 100 nodes it is `1e-6 m^-2` of information in all, against `0.33 m^-2`
+    /// for one run of three observations at 3 m, so a run moves the route 99.97 % of the
+    /// way (the shared `sigma_max` anchors of [`Self::paper_trial`]: about 95 %). A hundred
+    /// times weaker changes no result (the tests compare the two).
+    pub const WELL_POSED_ANCHOR_SIGMA_M: f64 = 1.0e4;
+
+    /// The paper's cost function: [`Self::paper_trial`] with plain least squares
+    /// ([`Kernel::Quadratic`]) on the observation factors and only the anchor that keeps
+    /// the problem well posed ([`Self::WELL_POSED_ANCHOR_SIGMA_M`] on every node,
+    /// [`AnchorCorrelation::Independent`]). The tracker's `robust_kernel` and `route_anchor`
+    /// improvements are these two fields.
+    ///
+    /// ```
+    /// use cable_graph::Kernel;
+    /// use cable_graph::route::RouteMapSettings;
+    /// let paper = RouteMapSettings::paper_method();
+    /// assert_eq!(paper.kernel, Kernel::Quadratic);
+    /// assert_eq!(paper.anchor_sigma_m, Some(RouteMapSettings::WELL_POSED_ANCHOR_SIGMA_M));
+    /// assert!(paper.build().is_ok());
+    /// ```
+    #[must_use]
+    pub fn paper_method() -> Self {
+        Self::paper_trial()
+            .without_robust_kernel()
+            .without_prior_anchor()
+    }
+
+    /// The same with plain least squares on the observation factors (the paper's).
+    #[must_use]
+    pub fn without_robust_kernel(self) -> Self {
+        Self {
+            kernel: Kernel::Quadratic,
+            ..self
+        }
+    }
+
+    /// The same with only the anchor that keeps the problem well posed
+    /// ([`Self::WELL_POSED_ANCHOR_SIGMA_M`], independent on every node).
+    #[must_use]
+    pub fn without_prior_anchor(self) -> Self {
+        Self {
+            anchor_sigma_m: Some(Self::WELL_POSED_ANCHOR_SIGMA_M),
+            anchor_correlation: AnchorCorrelation::Independent,
+            ..self
+        }
+    }
+
     /// Checks every field once and builds the validated configuration.
     ///
     /// # Errors

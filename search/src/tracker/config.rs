@@ -6,6 +6,7 @@ use cable_graph::RouteMapConfig;
 use core::f64::consts::FRAC_PI_2;
 
 use super::error::{Field, TrackerError};
+use super::improvement::{Improvement, ImprovementSet};
 use super::settings::{Acquisition, Improvements, TrackerSettings, check};
 use crate::{IlosConfig, ReturnConfig, ZigZagConfig};
 
@@ -24,7 +25,8 @@ use crate::{IlosConfig, ReturnConfig, ZigZagConfig};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TrackerConfig {
     settings: TrackerSettings,
-    /// The improvements in force ([`Improvements::PAPER`] without any).
+    /// The improvements' parameters in force: the paper's value for every switch that is
+    /// off ([`Improvements::PAPER`] without any).
     improvements: Improvements,
     ilos: IlosConfig,
     zigzag: ZigZagConfig,
@@ -51,6 +53,15 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
                 Field::LosLookahead
             })
         })?;
+        let given = settings.improvements.unwrap_or(Improvements::PAPER);
+        let on = |i: Improvement| given.enabled.contains(i);
+        // Switched off, integral LOS is plain LOS: the gain was checked above, then dropped.
+        let ilos = if on(Improvement::IntegralLos) {
+            ilos
+        } else {
+            IlosConfig::try_new(los.lookahead_m, 0.0)
+                .map_err(|_| TrackerError::InvalidConfig(Field::LosLookahead))?
+        };
         let ret = &guidance.ret;
         let ret = ReturnConfig::try_new(ret.threshold_m)
             .and_then(|c| c.with_tangent_baseline_m(ret.tangent_baseline_m))
@@ -63,7 +74,7 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
                     },
                 )
             })?;
-        let improvements = settings.improvements.unwrap_or(Improvements::PAPER);
+        let improvements = given;
         check(
             !(improvements.route_bearing_sigma_rad.is_nan()
                 || improvements.route_bearing_sigma_rad <= 0.0),
@@ -83,10 +94,42 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
                 .is_none_or(|a| quarter_turn(a.beta_rad)),
             Field::AcquisitionAngle,
         )?;
-        let route = settings.route.build()?;
+        let mut route = settings.route;
+        if !on(Improvement::RobustKernel) {
+            route = route.without_robust_kernel();
+        }
+        if !on(Improvement::RouteAnchor) {
+            route = route.without_prior_anchor();
+        }
+        let route = route.build()?;
+        let paper = Improvements::PAPER;
+        let improvements = Improvements {
+            enabled: given.enabled,
+            route_bearing_sigma_rad: if on(Improvement::BearingFusion) {
+                given.route_bearing_sigma_rad
+            } else {
+                paper.route_bearing_sigma_rad
+            },
+            local_search_m: if on(Improvement::LocalSearch) {
+                given.local_search_m
+            } else {
+                paper.local_search_m
+            },
+            follow_miss_frames: if on(Improvement::MissBudget) {
+                given.follow_miss_frames
+            } else {
+                paper.follow_miss_frames
+            },
+            acquisition: if on(Improvement::AcquisitionSweep) {
+                given.acquisition
+            } else {
+                paper.acquisition
+            },
+        };
         let zigzag = &guidance.zigzag;
-        let zigzag =
-            ZigZagConfig::try_new(zigzag.beta_min_rad, zigzag.beta_max_rad).map_err(|_| {
+        let zigzag = ZigZagConfig::try_new(zigzag.beta_min_rad, zigzag.beta_max_rad)
+            .map(|c| c.with_tie_side(zigzag.tie_side))
+            .map_err(|_| {
                 TrackerError::InvalidConfig(
                     if quarter_turn(zigzag.beta_min_rad) && !quarter_turn(zigzag.beta_max_rad) {
                         Field::BetaMax
@@ -146,7 +189,8 @@ impl TrackerConfig {
         self.ret
     }
 
-    /// The route map configuration.
+    /// The route map configuration in force (least squares and the well-posedness anchor
+    /// unless [`Improvement::RobustKernel`] and [`Improvement::RouteAnchor`] are on).
     #[must_use]
     pub fn route(&self) -> RouteMapConfig {
         self.route
@@ -170,10 +214,28 @@ impl TrackerConfig {
         self.settings.envelope_step_m
     }
 
-    /// The detector configuration.
+    /// The detector configuration in force (the settings' thresholds; the line checks only
+    /// with [`Improvement::LineChecks`] on).
     #[must_use]
     pub fn detector(&self) -> DetectorConfig {
-        self.settings.detector
+        let detector = self.settings.detector;
+        let checks = self.improvements.enabled.contains(Improvement::LineChecks);
+        detector.with_line_checks(detector.line_checks() && checks)
+    }
+
+    /// The improvements in force.
+    #[must_use]
+    pub fn improvements(&self) -> ImprovementSet {
+        self.improvements.enabled
+    }
+
+    /// Whether a vehicle outside the corridor's along range zig-zags at once
+    /// ([`Improvement::ZigzagAtOnce`]) rather than first flying `L_wp` along the route.
+    #[must_use]
+    pub fn zigzag_at_once(&self) -> bool {
+        self.improvements
+            .enabled
+            .contains(Improvement::ZigzagAtOnce)
     }
 
     /// The camera.

@@ -131,6 +131,7 @@
 mod bearing;
 mod config;
 mod error;
+mod improvement;
 mod local;
 mod machine;
 mod phase;
@@ -142,6 +143,7 @@ mod types;
 
 pub use config::TrackerConfig;
 pub use error::{Field, TrackerError};
+pub use improvement::{Improvement, ImprovementSet};
 pub use machine::{MAX_RANGE_M, Tracker};
 pub use route_corridor::RouteCorridor;
 pub use settings::{

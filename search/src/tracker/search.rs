@@ -84,7 +84,13 @@ impl State {
         // A vehicle just outside the range (a survey starts at its first node, navigation
         // noise puts it a little before; a follow-up starts past the end) zig-zags at once:
         // the leg is planned from the nearest point of the range and flown from the vehicle.
-        let from = CablePoint::new(clamp_f64(position.along_m, first, last), position.normal_m);
+        // Without that improvement no leg can be planned there, and it flies `L_wp` ahead.
+        let along = if config.zigzag_at_once() {
+            clamp_f64(position.along_m, first, last)
+        } else {
+            position.along_m
+        };
+        let from = CablePoint::new(along, position.normal_m);
         let trust = config.local_search_m();
         let local = self
             .anchor

@@ -12,7 +12,8 @@ use cable_graph::route::RouteMapSettings;
 
 use super::config::TrackerConfig;
 use super::error::{Field, TrackerError};
-use crate::ReturnConfig;
+use super::improvement::ImprovementSet;
+use crate::{ReturnConfig, Side};
 
 /// Everything the tracker needs, as plain settings (module docs).
 ///
@@ -34,8 +35,8 @@ use crate::ReturnConfig;
 pub struct TrackerSettings {
     /// The paper's guidance: waypoint distance, LOS, zig-zag, return to route.
     pub guidance: GuidanceSettings,
-    /// This crate's changes to the paper's method (module docs of the tracker); `None` is
-    /// the paper's method.
+    /// This workspace's changes to the paper's method (module docs of the tracker): which
+    /// are in force and their parameters; `None` is the paper's method.
     pub improvements: Option<Improvements>,
     /// The route map.
     pub route: RouteMapSettings,
@@ -91,6 +92,15 @@ pub struct ZigZagSettings {
     pub beta_min_rad: f64,
     /// `beta_max`, rad, in `(0, pi/2)`.
     pub beta_max_rad: f64,
+    /// The side a first leg takes from exactly on the estimated route, where neither side
+    /// is more likely ([`ZigZag`](crate::ZigZag), "Sides"); absent from a file: `Positive`.
+    #[cfg_attr(feature = "serde", serde(default = "positive_side"))]
+    pub tie_side: Side,
+}
+
+#[cfg(feature = "serde")]
+fn positive_side() -> Side {
+    Side::Positive
 }
 
 /// Return-to-route settings ([`ReturnConfig`]).
@@ -104,12 +114,23 @@ pub struct ReturnSettings {
     pub tangent_baseline_m: f64,
 }
 
-/// This crate's changes to the paper's method, each measured (module docs of the tracker,
-/// changes 2 to 4 and 6; change 5 is [`LosSettings::kappa_mps`]).
+/// This workspace's changes to the paper's method: the switches in force and the
+/// parameters of changes 2 to 4 and 6 (module docs of the tracker; change 5's gain is
+/// [`LosSettings::kappa_mps`], changes 7 and 8 are the route map's
+/// [`RouteMapSettings`] anchor and kernel, change 9 the detector's line checks).
+///
+/// A change is in force when its switch is in [`Self::enabled`]; a switch that is off
+/// gives the paper's value whatever the parameter says (the observed bearing alone, no local
+/// search, no miss budget, no acquisition sweep, plain LOS, the paper's cost function of
+/// [`RouteMapSettings::paper_method`], the detector without line checks, and a first
+/// `L_wp` leg along the route from outside the corridor's range).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Improvements {
+    /// The switches in force (a list of names in a file; absent: all of them).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub enabled: ImprovementSet,
     /// Change 2: the standard deviation of the cable's direction about the estimated
     /// route's tangent, the prior of the bearing fusion, rad (positive, not NaN;
     /// `f64::INFINITY` follows the observed bearing alone).
@@ -171,6 +192,7 @@ impl TrackerSettings {
                 zigzag: ZigZagSettings {
                     beta_min_rad: 30f64.to_radians(),
                     beta_max_rad: 50f64.to_radians(),
+                    tie_side: Side::Positive,
                 },
                 ret: ReturnSettings {
                     threshold_m: ReturnConfig::PAPER_THRESHOLD_M,
@@ -187,10 +209,12 @@ impl TrackerSettings {
         }
     }
 
-    /// The paper's method exactly: [`Self::paper_trial`] without this crate's improvements
-    /// (the observed bearing alone, the search always about the route map's corridor, the
-    /// paper's zig-zag from the start, follows given up only at the follow segment's end, and
-    /// plain LOS).
+    /// The paper's method end to end: [`Self::paper_trial`] without this workspace's
+    /// improvements (the observed bearing alone, the search always about the route map's
+    /// corridor, the paper's zig-zag from the start, follows given up only at the follow
+    /// segment's end, plain LOS, the paper's cost function
+    /// ([`RouteMapSettings::paper_method`]: least squares, only the anchor that keeps the
+    /// problem well posed), and the paper's detection rule of at least two tiles).
     ///
     /// ```
     /// use cable_detect_tiles::Camera;
@@ -207,7 +231,33 @@ impl TrackerSettings {
         let mut settings = Self::paper_trial(camera);
         settings.improvements = None;
         settings.guidance.los.kappa_mps = 0.0;
+        settings.route = RouteMapSettings::paper_method();
+        settings.detector = settings.detector.with_line_checks(false);
         settings
+    }
+
+    /// The same settings with only the improvements of `enabled` in force, at this
+    /// workspace's parameters where none were set ([`Improvements::DEFAULT`]).
+    ///
+    /// ```
+    /// use cable_detect_tiles::Camera;
+    /// use cable_search::{Improvement, ImprovementSet, TrackerSettings};
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let all_but = ImprovementSet::ALL.without(Improvement::LocalSearch);
+    /// let config = TrackerSettings::paper_trial(camera).with_improvements(all_but).build()?;
+    /// assert_eq!((config.improvements(), config.local_search_m()), (all_but, 0.0));
+    /// let none = TrackerSettings::paper_trial(camera).with_improvements(ImprovementSet::NONE);
+    /// assert_eq!(none.build()?.improvements(), ImprovementSet::NONE);
+    /// # Ok::<(), Box<dyn core::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn with_improvements(self, enabled: ImprovementSet) -> Self {
+        let mut improvements = self.improvements.unwrap_or(Improvements::DEFAULT);
+        improvements.enabled = enabled;
+        Self {
+            improvements: Some(improvements),
+            ..self
+        }
     }
 
     /// Checks every field once and builds the validated configuration.
@@ -247,16 +297,18 @@ impl Improvements {
 
     /// All of the changes at their defaults.
     pub const DEFAULT: Self = Self {
+        enabled: ImprovementSet::ALL,
         route_bearing_sigma_rad: Self::DEFAULT_ROUTE_BEARING_SIGMA_RAD,
         local_search_m: Self::DEFAULT_LOCAL_SEARCH_M,
         follow_miss_frames: Self::DEFAULT_FOLLOW_MISS_FRAMES,
         acquisition: Some(Self::DEFAULT_ACQUISITION),
     };
 
-    /// The paper's rules in the same terms: the observed bearing alone, no local search,
-    /// follows given up only at the segment's end, no acquisition sweep. A tracker without
-    /// improvements (`None`) runs by these.
+    /// The paper's rules in the same terms: no switch on, the observed bearing alone, no
+    /// local search, follows given up only at the segment's end, no acquisition sweep. A
+    /// tracker without improvements (`None`) runs by these.
     pub const PAPER: Self = Self {
+        enabled: ImprovementSet::NONE,
         route_bearing_sigma_rad: f64::INFINITY,
         local_search_m: 0.0,
         follow_miss_frames: u32::MAX,
