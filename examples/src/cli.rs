@@ -14,7 +14,7 @@ pub struct Cli {
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
     /// Number of runs (seeds seed, seed+1, ...), in parallel.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub runs: u64,
     /// First seed (default: the scenario's).
     #[arg(long)]
@@ -25,7 +25,12 @@ pub struct Cli {
     /// Print a machine-readable JSON summary on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// Write files for at most this many runs (the first ones).
-    #[arg(long, default_value_t = 20)]
+    /// Besides the median run's files (written to the output directory itself), write
+    /// those of the first runs, up to this many, to `run-*` subdirectories.
+    #[arg(long, default_value_t = 0)]
     pub max_plots: u64,
+    /// Fly the paper's method, all improvements, and all but each one, on the same seeds,
+    /// and print one row per configuration (an array of objects with `--json`).
+    #[arg(long)]
+    pub ablation: bool,
 }

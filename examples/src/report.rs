@@ -11,6 +11,8 @@ use tabled::settings::{Alignment, Span, Style};
 use crate::faults::FaultCounts;
 use crate::metrics::{Metrics, RouteMetrics};
 use crate::run::{Setup, Trial};
+use crate::scenario::Scenario;
+use cable_search::ImprovementSet;
 
 /// Mean and sample standard deviation of one metric over the runs, in percent; NaN when
 /// no run has the metric (a survey that did not run).
@@ -86,6 +88,12 @@ pub struct Summary {
     /// The route metrics and the combined inspection of each run (for the table's tails).
     #[serde(skip)]
     pub per_run: Vec<(RouteMetrics, f64)>,
+    /// Each run's headline metrics, fractions (for the tails of the rules table).
+    #[serde(skip)]
+    pub per_run_metrics: Vec<Metrics>,
+    /// Runs whose initial survey accepted a run of observations (re-solved the route map
+    /// from it), which is what moves the route for the follow-up.
+    pub initial_surveys_with_accepted_run: usize,
     /// Surveys stopped by the time limit.
     pub timed_out: usize,
     /// Mean per-run wall time, s.
@@ -178,6 +186,7 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
         .into_iter()
         .zip(per_trial.iter().map(|m| m.inspection_combined))
         .collect();
+    let per_run_metrics = per_trial.clone();
     let surveys = || {
         trials
             .iter()
@@ -214,6 +223,15 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
         metrics,
         route,
         per_run,
+        per_run_metrics,
+        initial_surveys_with_accepted_run: trials
+            .iter()
+            .filter(|t| {
+                t.initial
+                    .as_ref()
+                    .is_some_and(|s| s.observations.iter().any(|o| o.route_updated))
+            })
+            .count(),
         timed_out: surveys().filter(|s| s.timed_out).count(),
         faults_injected,
         faults_refused: tracker_surveys.iter().map(|s| s.refused).sum(),
@@ -227,6 +245,10 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
         ),
     }
 }
+
+/// The paper's one sentence on its earlier simulation, as it states it.
+pub const EARLIER_SIMULATION: &str = "Paper's earlier simulation (its set-up is not described beyond the two rates): \
+     2 % false positives and 25 % false negatives gave 90.3 ± 4.7 % cable coverage.";
 
 /// The paper's rows: label, inspection initial, follow-up and combined, distance and survey
 /// efficiency.
@@ -335,6 +357,14 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
         }
     );
     let _ = writeln!(out, "{}", efficiency_table(setup, s));
+    out.push_str(&notes(setup, s));
+    out
+}
+
+/// The notes under a results table: what the scenario's rules did (one rule set).
+fn notes(setup: &Setup, s: &Summary) -> String {
+    let sc = &setup.scenario;
+    let mut out = String::new();
     let follow = sc.survey.follow_up;
     let _ = writeln!(
         out,
@@ -347,10 +377,7 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
         s.metrics.distance_efficiency_initial.cell(s.runs),
         s.metrics.survey_efficiency_initial.cell(s.runs)
     );
-    let _ = writeln!(
-        out,
-        "Paper's earlier simulation (2 % FP, 25 % FN per tile): 90.3 ± 4.7 % coverage in one pass."
-    );
+    let _ = writeln!(out, "{EARLIER_SIMULATION}");
     let _ = writeln!(
         out,
         "Tracker: {:.0} classifier results per survey, {:.0} % with visible cable truly in view; {:.1} observations per survey, {:.0} % of them from images truly showing cable.",
@@ -388,6 +415,22 @@ pub fn table(setup: &Setup, s: &Summary) -> String {
     }
     let _ = writeln!(out, "Mean wall time per run: {:.2} s.", s.wall_s);
     out
+}
+
+/// The notes under the rules table, for the scenario's own rules (`set`).
+pub fn table_notes(setup: &Setup, s: &Summary, set: ImprovementSet) -> String {
+    let rules = if set == ImprovementSet::NONE {
+        "the paper's rules"
+    } else if set == ImprovementSet::ALL {
+        "the improved rules"
+    } else {
+        "the scenario's rules"
+    };
+    let accepted = format!(
+        "Initial surveys that accepted a run of observations (and so moved the route for the follow-up), {rules}: {} of {}.\n",
+        s.initial_surveys_with_accepted_run, s.runs
+    );
+    format!("Below, {rules}:\n{}{accepted}", notes(setup, s))
 }
 
 /// The route lines of the table: mean, the worst tenth's tail and the worst run of each
@@ -514,4 +557,173 @@ pub fn rates(setup: &Setup) -> String {
 /// If serde_json cannot represent the summary.
 pub fn json(s: &Summary) -> serde_json::Result<serde_json::Value> {
     serde_json::to_value(s)
+}
+
+/// One row of a rules table: what flew (rules and detector) and what the runs gave.
+#[derive(Clone, Debug)]
+pub struct RulesRow {
+    /// The row's label.
+    pub label: String,
+    /// The runs' summary.
+    pub summary: Summary,
+}
+
+/// The scenario's detector assumption, for a row label: the per-image recall it was
+/// derived from, or the per-tile rate it gives.
+pub fn detector_label(scenario: &Scenario) -> String {
+    let d = &scenario.detector;
+    match (d.cable_recall_per_image, d.cable_fn_per_tile) {
+        (_, Some(fn_tile)) => format!("per-tile FN {:.0} %", 100.0 * fn_tile),
+        (Some(recall), None) => format!("recall {:.1} %/image", 100.0 * recall),
+        (None, None) => "detector".into(),
+    }
+}
+
+/// Mean ± sd, the 10th percentile and the worst run of one metric (fractions), in percent.
+fn stat_cells(s: &Summary, field: fn(&Metrics) -> f64) -> [String; 2] {
+    let values = || s.per_run_metrics.iter().map(field);
+    let stat = Stat::of_fractions(values());
+    let [_, p10, worst] = tails(values(), false);
+    let tail = if p10.is_finite() {
+        format!("{:.1} / {:.1}", 100.0 * p10, 100.0 * worst)
+    } else {
+        "-".into()
+    };
+    [stat.cell(s.runs), tail]
+}
+
+/// A table of rule sets on the same seeds: initial, follow-up and combined inspection, then
+/// distance and survey efficiency; combined inspection and survey efficiency with their
+/// 10th percentile and worst run. With `paper`, the paper's dives and lawnmower come first
+/// (from the paper), and `lawnmower` closes the table.
+pub fn rules_table(rows: &[RulesRow], paper: bool, lawnmower: Option<&Summary>) -> String {
+    let header: [[&str; 8]; 2] = [
+        [
+            "Rules (detector)",
+            "Inspection efficiency (%)",
+            "",
+            "",
+            "",
+            "Distance",
+            "Survey",
+            "",
+        ],
+        [
+            "",
+            "Initial",
+            "Follow-up",
+            "Combined",
+            "p10 / worst",
+            "efficiency (%)",
+            "efficiency (%)",
+            "p10 / worst",
+        ],
+    ];
+    let mut b = Builder::default();
+    for row in header {
+        b.push_record(row);
+    }
+    let mut rules: Vec<usize> = vec![header.len()];
+    if paper {
+        for [label, initial, follow, combined, distance, survey] in PAPER {
+            b.push_record([label, initial, follow, combined, "-", distance, survey, "-"]);
+        }
+        rules.push(header.len() + PAPER.len());
+    }
+    for row in rows {
+        let s = &row.summary;
+        let [initial, _] = stat_cells(s, |m| m.inspection_initial);
+        let [follow, _] = stat_cells(s, |m| m.inspection_followup);
+        let [combined, combined_tail] = stat_cells(s, |m| m.inspection_combined);
+        let [distance, _] = stat_cells(s, |m| m.distance_efficiency);
+        let [survey, survey_tail] = stat_cells(s, |m| m.survey_efficiency);
+        b.push_record([
+            row.label.clone(),
+            initial,
+            follow,
+            combined,
+            combined_tail,
+            distance,
+            survey,
+            survey_tail,
+        ]);
+    }
+    if let Some(s) = lawnmower {
+        rules.push(header.len() + if paper { PAPER.len() } else { 0 } + rows.len());
+        let [inspection, _] = stat_cells(s, |m| m.lawnmower_inspection);
+        let [distance, _] = stat_cells(s, |m| m.lawnmower_distance_efficiency);
+        let [survey, survey_tail] = stat_cells(s, |m| m.lawnmower_survey_efficiency);
+        b.push_record([
+            "Simulated lawnmower".into(),
+            inspection,
+            "-".into(),
+            "-".into(),
+            "-".into(),
+            distance,
+            survey,
+            survey_tail,
+        ]);
+    }
+    let rule = HorizontalLine::full('-', '+', '+', '+');
+    let mut table = b.build();
+    // At most three rules; a missing one repeats the first.
+    let at = |k: usize| rules.get(k).or(rules.first()).copied().unwrap_or(0);
+    let lines = [(at(0), rule), (at(1), rule), (at(2), rule)];
+    table
+        .with(Style::ascii().remove_horizontal().horizontals(lines))
+        .with(Alignment::center())
+        .modify((0, 1), Span::column(4))
+        .modify((0, 6), Span::column(2));
+    table.to_string()
+}
+
+/// The JSON of rows of a rules table: an array of objects, each the row's summary (the
+/// `--json` keys) with `configuration` (its label), `improvements` (the names in force)
+/// and the 10th percentile and worst run of every inspection and efficiency metric as
+/// `<name>_p10` and `<name>_worst`.
+///
+/// # Errors
+/// If serde_json cannot represent a summary.
+pub fn rules_json(rows: &[(RulesRow, Vec<&'static str>)]) -> serde_json::Result<serde_json::Value> {
+    let mut out = Vec::new();
+    for (row, improvements) in rows {
+        let mut value = serde_json::to_value(&row.summary)?;
+        if let Some(map) = value.as_object_mut() {
+            map.insert("configuration".into(), row.label.clone().into());
+            map.insert("improvements".into(), improvements.clone().into());
+            let fields: [(&str, fn(&Metrics) -> f64); 5] = [
+                ("inspection_initial", |m| m.inspection_initial),
+                ("inspection_followup", |m| m.inspection_followup),
+                ("inspection_combined", |m| m.inspection_combined),
+                ("distance_efficiency", |m| m.distance_efficiency),
+                ("survey_efficiency", |m| m.survey_efficiency),
+            ];
+            for (name, field) in fields {
+                let [_, p10, worst] = tails(row.summary.per_run_metrics.iter().map(field), false);
+                let percent = |v: f64| if v.is_finite() { Some(100.0 * v) } else { None };
+                map.insert(format!("{name}_p10"), percent(p10).into());
+                map.insert(format!("{name}_worst"), percent(worst).into());
+            }
+        }
+        out.push(value);
+    }
+    Ok(serde_json::Value::Array(out))
+}
+
+/// The index of the run whose combined inspection (initial inspection without a
+/// follow-up) is the median, the lower of the two middle ones for an even count.
+pub fn median_run(s: &Summary) -> Option<usize> {
+    let value = |m: &Metrics| {
+        if m.inspection_combined.is_finite() {
+            m.inspection_combined
+        } else {
+            m.inspection_initial
+        }
+    };
+    let mut order: Vec<usize> = (0..s.per_run_metrics.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (x, y) = (value(&s.per_run_metrics[a]), value(&s.per_run_metrics[b]));
+        x.total_cmp(&y).then(a.cmp(&b))
+    });
+    order.get(order.len().saturating_sub(1) / 2).copied()
 }
