@@ -3,7 +3,7 @@
 
 use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
 
-const SHIPPED: [(&str, &str); 9] = [
+const SHIPPED: [(&str, &str); 11] = [
     ("field-trial", include_str!("../scenarios/field-trial.toml")),
     (
         "field-trial-lwp6",
@@ -28,6 +28,14 @@ const SHIPPED: [(&str, &str); 9] = [
         include_str!("../scenarios/rotated-prior.toml"),
     ),
     ("anchor-drag", include_str!("../scenarios/anchor-drag.toml")),
+    (
+        "field-trial-calibrated",
+        include_str!("../scenarios/field-trial-calibrated.toml"),
+    ),
+    (
+        "sim-2fp-25fn-on-cable",
+        include_str!("../scenarios/sim-2fp-25fn-on-cable.toml"),
+    ),
 ];
 
 #[test]

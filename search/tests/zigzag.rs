@@ -620,3 +620,44 @@ proptest! {
         prop_assert_eq!(leg.beta_rad, deg(beta_deg));
     }
 }
+
+#[test]
+fn from_exactly_on_the_route_the_first_leg_takes_the_tie_side() {
+    let corridor = UniformCorridor::try_new(0.0, 120.0, 0.0, 3.0).unwrap();
+    let on_route = CablePoint::new(0.0, 0.0);
+    for tie in [Side::Positive, Side::Negative] {
+        let config = ZigZagConfig::paper_trial().with_tie_side(tie);
+        assert_eq!(config.tie_side(), tie);
+        let mut zz = ZigZag::new(config);
+        let leg = zz
+            .next_leg(&corridor, PAPER, on_route, SurveyDirection::Increasing)
+            .unwrap();
+        assert_eq!(leg.side, tie);
+        assert!(tie.sign() * leg.end.normal_m > 2.9, "{leg:?}");
+        // Then the sides alternate as usual.
+        let next = zz
+            .next_leg(&corridor, PAPER, leg.end, SurveyDirection::Increasing)
+            .unwrap();
+        assert_eq!(next.side, tie.opposite());
+        // Off the route by any amount, the first leg crosses it whatever the tie side.
+        for offset in [1e-9, -1e-9, 1.0, -1.0] {
+            let mut zz = ZigZag::new(config);
+            let leg = zz
+                .next_leg(
+                    &corridor,
+                    PAPER,
+                    CablePoint::new(0.0, offset),
+                    SurveyDirection::Increasing,
+                )
+                .unwrap();
+            let crossing = if offset > 0.0 {
+                Side::Negative
+            } else {
+                Side::Positive
+            };
+            assert_eq!(leg.side, crossing, "offset {offset}");
+        }
+    }
+    // Unset, the tie side is the positive one (the earlier fixed rule).
+    assert_eq!(ZigZagConfig::paper_trial().tie_side(), Side::Positive);
+}

@@ -1,0 +1,87 @@
+//! The improvement switches: names, sets, and what each switch turns off in the validated
+//! configuration (the paper's value whatever the parameter says).
+
+use cable_detect_tiles::Camera;
+use cable_graph::Kernel;
+use cable_graph::route::RouteMapSettings;
+use cable_search::{Improvement, ImprovementSet, TrackerSettings};
+
+fn camera() -> Camera {
+    Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap()
+}
+
+#[test]
+fn names_are_unique_and_round_trip() {
+    for (k, i) in Improvement::ALL.into_iter().enumerate() {
+        assert_eq!(Improvement::from_name(i.name()), Some(i));
+        for j in Improvement::ALL.into_iter().skip(k + 1) {
+            assert_ne!(i.name(), j.name());
+        }
+    }
+    assert_eq!(ImprovementSet::ALL.iter().count(), Improvement::ALL.len());
+    assert_eq!(ImprovementSet::NONE.iter().count(), 0);
+    assert_eq!(ImprovementSet::default(), ImprovementSet::ALL);
+    let set: ImprovementSet = [Improvement::LineChecks, Improvement::MissBudget]
+        .into_iter()
+        .collect();
+    assert_eq!(
+        set.iter().collect::<Vec<_>>(),
+        [Improvement::MissBudget, Improvement::LineChecks]
+    );
+}
+
+#[test]
+fn the_paper_method_has_no_improvement_end_to_end() {
+    let paper = TrackerSettings::paper_method(camera()).build().unwrap();
+    let none = TrackerSettings::paper_trial(camera())
+        .with_improvements(ImprovementSet::NONE)
+        .build()
+        .unwrap();
+    for config in [paper, none] {
+        assert_eq!(config.improvements(), ImprovementSet::NONE);
+        assert!(!config.zigzag_at_once());
+        assert!(config.route_bearing_sigma_rad().is_infinite());
+        assert_eq!(config.local_search_m(), 0.0);
+        assert_eq!(config.follow_miss_frames(), u32::MAX);
+        assert_eq!(config.acquisition(), None);
+        assert_eq!(config.ilos().kappa_mps(), 0.0);
+        assert_eq!(config.route().kernel(), Kernel::Quadratic);
+        assert_eq!(
+            config.route().anchor_sigma_m(),
+            Some(RouteMapSettings::WELL_POSED_ANCHOR_SIGMA_M)
+        );
+        assert!(!config.detector().line_checks());
+    }
+    let all = TrackerSettings::paper_trial(camera()).build().unwrap();
+    assert_eq!(all.improvements(), ImprovementSet::ALL);
+    assert!(all.zigzag_at_once() && all.detector().line_checks());
+    assert_eq!(
+        all.route(),
+        RouteMapSettings::paper_trial().build().unwrap()
+    );
+}
+
+#[test]
+fn each_switch_turns_off_its_change_alone() {
+    let all = TrackerSettings::paper_trial(camera()).build().unwrap();
+    for i in Improvement::ALL {
+        let but = TrackerSettings::paper_trial(camera())
+            .with_improvements(ImprovementSet::ALL.without(i))
+            .build()
+            .unwrap();
+        let differs = [
+            but.zigzag_at_once() != all.zigzag_at_once(),
+            but.route_bearing_sigma_rad() != all.route_bearing_sigma_rad(),
+            but.local_search_m() != all.local_search_m(),
+            but.follow_miss_frames() != all.follow_miss_frames(),
+            but.ilos() != all.ilos(),
+            but.acquisition() != all.acquisition(),
+            but.route().anchor_sigma_m() != all.route().anchor_sigma_m(),
+            but.route().kernel() != all.route().kernel(),
+            but.detector() != all.detector(),
+        ];
+        let which: Vec<usize> = (0..differs.len()).filter(|&k| differs[k]).collect();
+        let expected = Improvement::ALL.iter().position(|j| *j == i).unwrap();
+        assert_eq!(which, [expected], "{}", i.name());
+    }
+}
