@@ -7,11 +7,12 @@ use cable_survey::scenario::Scenario;
 use cable_survey::trial::run_trial;
 
 /// The keys `--json` has always printed, in serde_json's (alphabetical) order.
-const KEYS: [&str; 25] = [
+const KEYS: [&str; 26] = [
     "distance_efficiency",
     "distance_efficiency_initial",
     "distance_efficiency_initial_sd",
     "distance_efficiency_sd",
+    "initial_surveys_with_accepted_run",
     "inspection_combined",
     "inspection_combined_sd",
     "inspection_followup",

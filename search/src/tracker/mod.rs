@@ -30,8 +30,9 @@
 //!
 //! A vehicle outside the corridor's along range (a survey starts at its first node and
 //! navigation noise puts it a little before; a follow-up starts just past its end) zig-zags
-//! at once: the leg is planned from the nearest point of the range and flown from the
-//! vehicle. Only if no leg can be planned does the vehicle head for the route `L_wp` ahead.
+//! at once (`zigzag_at_once`): the leg is planned from the nearest point of the range and
+//! flown from the vehicle. Only if no leg can be planned does the vehicle head for the route
+//! `L_wp` ahead.
 //!
 //! # The rules, in priority order
 //!
@@ -49,12 +50,12 @@
 //! | 5 | any | a detection whose follow does not hold | Search, restarted | item 4 |
 //! | 6 | Return | back inside the envelope | Search, restarted | item 5 |
 //! | 7 | Follow | the follow holds | stay | paper's cable following; item 4 |
-//! | 8 | Follow | segment used up, or the miss budget spent | Search, restarted | paper; item 4, change 4 |
+//! | 8 | Follow | segment used up, or the miss budget spent | Search, restarted | paper; item 4, `miss_budget` |
 //! | 9 | Search | none of the above | stay (the next leg once this one is used up) | paper's search |
 //!
 //! A follow *holds* while the vehicle has not passed its segment's end and fewer than
 //! [`TrackerConfig::follow_miss_frames`] classified frames in a row showed no line
-//! (change 4). Detections while returning (rule 3 before rule 4) reach the route map's
+//! (`miss_budget`). Detections while returning (rule 3 before rule 4) reach the route map's
 //! filter but do not steer: the vehicle is where the cable cannot physically be.
 //!
 //! One transition function is the only place the mode changes, and it does the resets: a
@@ -62,60 +63,70 @@
 //! entering Return drops the local search's anchor, and a follow that ends (one under way,
 //! or one that this step's detection began) ends the route map's run.
 //!
-//! # Beyond the paper (measured, 20 seeds from 1; `TrackerSettings::paper_method` turns all
-//! # of it off)
+//! # Beyond the paper: the improvements, each a named switch
 //!
-//! Each change is physically motivated; the figures are initial-survey inspection on
-//! `sim-2fp-25fn` (2 % FP / 25 % FN per tile, one pass) and combined inspection on the
-//! field trial (`field-trial`, CPU rate). Each change's figures were measured when it was
-//! made, against the tracker of that time; at the last measurement the paper's rules gave
-//! 56.0 % and 40.7 %, changes 1 to 4 together 79.8 % and 72.4 %, and all six 91.6 % and
-//! 79.8 %.
+//! Every change this workspace makes to the paper's method, in every crate, is one
+//! [`Improvement`], switched on or off by name in [`Improvements::enabled`] (an
+//! [`ImprovementSet`]; in a mission file or a `cable-survey` scenario,
+//! `improvements = ["bearing_fusion", "local_search", ...]`). [`TrackerSettings::paper_trial`]
+//! has all of them; [`TrackerSettings::paper_method`] none: the paper's method end to end,
+//! tracker, cost function and detection rule. A switch that is off gives the paper's
+//! behaviour whatever its parameter says. Each change is physically motivated:
 //!
-//! 1. **Zig-zag at once** (above): the survey used to start with a straight `L_wp` leg
-//!    along the prior, because the vehicle's estimate lay a few centimetres before the
-//!    range; part of the cable's first section was lost to it.
-//! 2. **Bearing fusion** (module `bearing`): the followed bearing is the detector's line
-//!    bearing fused with the estimated route's tangent, weighted by their variances; the
-//!    tile quantisation makes a two-tile bearing nearly uninformative (sd ~40 deg), while
-//!    the cable runs along its route within a few degrees (default sd 8 deg; 15 deg, the
-//!    RMS catenary angle over the envelope's growth, measured 68.4 % / 61.8 %, 8 deg
-//!    79.5 % / 75.7 %, the observed bearing alone 59.7 % / 37.5 %, all with change 3).
-//!    This is the largest single gain: the vehicle stays on the cable between detections.
-//! 3. **Local search** (module `local`): when a follow is lost, the zig-zag first sweeps a
-//!    narrow band about the last (confirmed) observation's lateral offset carried along the
-//!    route, with the catenary envelope grown from that observation, inside the route
-//!    map's envelope, for `D_trust = 24 m` along the route (then the route corridor).
-//!    Only an observation that continues a run (a second within `d_obs`) anchors it: at
-//!    the GPU rate isolated false positives otherwise pinned the search (field-trial-gpu
-//!    combined 67 % with any observation as anchor, 97 % with confirmed ones). On the CPU
-//!    field trial the local search is worth about +8 points combined (67.7 % without,
-//!    75.7 % with); on sim-2fp-25fn it is neutral (79.1 % / 79.5 %).
-//! 4. **Miss budget**: a follow is also given up after
-//!    [`Improvements::follow_miss_frames`] (20) consecutive classified frames without a
-//!    line. At the paper's CPU rate (4.5 s, 0.9 m per frame) that is 18 m, beyond `L_wp`,
-//!    so the paper's rule is unchanged; at the GPU's 0.3 s it is 1.2 m of frames that each
-//!    looked at the followed line and saw nothing, which stops false positives (three per
-//!    12 m at that rate) from holding the vehicle on a parallel track indefinitely
-//!    (field-trial-gpu initial 23 % without, 50 % with, before the anchor rule of 3).
-//! 5. **Integral LOS** (`kappa` = [`Improvements::DEFAULT_ILOS_GAIN_MPS`], 0.2 m/s, with
-//!    `Delta = 3 m`): plain LOS holds a cross current at a steady offset of
-//!    `Delta V_c / sqrt(U^2 - V_c^2)`, 0.45 to 0.75 m in the trial's 0.03 +/- 0.02 m/s at
-//!    0.2 m/s; with half the footprint 1.15 m wide, the followed cable sat near the
-//!    footprint's edge and was lost at the next false negatives. The integral state
-//!    cancels the offset ([`Ilos`](crate::Ilos)); it restarts at every change of mode.
-//!    With change 6: 86.2 % / 73.7 % without, 91.6 % / 79.8 % with.
-//! 6. **Acquisition sweep** ([`Improvements::acquisition`], 85 degrees, 2 legs):
-//!    a survey that starts with no accepted observation flies its first legs nearly
-//!    across the route, one to an edge and one across the whole envelope, and only then
-//!    the paper's zig-zag. In one pass the cable the vehicle passes before it first finds
-//!    it is lost; at `beta_max = 50 deg` the first crossing of the 7.5 m offset comes
-//!    6 to 30 m along, at 85 degrees within about 3 m. A leg counts only when completed: one
-//!    cut short by a detection that did not become a run is flown again. With change 5:
-//!    87.3 % / 72.3 % without, 91.6 % / 79.8 % with; on more seeds (100 from 1001, and
-//!    100 from 2001) sim-2fp-25fn gives 91.9 % and 90.8 %. It costs distance: the
-//!    one-pass distance efficiency falls from 91 % to 78 % and the survey efficiency is
-//!    72 % (80.5 % without).
+//! 1. **`zigzag_at_once`**: a vehicle just outside the corridor's along range (a survey
+//!    starts at its first node, and navigation noise puts the estimate a few centimetres
+//!    before it) plans its leg from the nearest point of the range. Off, no leg can be
+//!    planned there and the survey starts with a straight `L_wp` leg along the prior. The
+//!    paper ("the AUV starts searching for the cable within the initial search area") fits
+//!    either reading.
+//! 2. **`bearing_fusion`** (module `bearing`): the followed bearing is the detector's line
+//!    bearing fused with the estimated route's tangent, weighted by their variances
+//!    ([`Improvements::route_bearing_sigma_rad`], 8 deg). The tile quantisation makes a
+//!    two-tile bearing nearly uninformative (sd ~40 deg), while the cable runs along its
+//!    route within a few degrees: the vehicle stays on the cable between detections.
+//! 3. **`local_search`** (module `local`): when a follow is lost, the zig-zag first sweeps a
+//!    narrow band about the last confirmed observation's lateral offset carried along the
+//!    route, with the catenary envelope grown from that observation, for
+//!    [`Improvements::local_search_m`] (`D_trust`, 24 m) along the route. Only an observation
+//!    that continues a run anchors it: at the GPU rate isolated false positives otherwise
+//!    pinned the search.
+//! 4. **`miss_budget`**: a follow is also given up after [`Improvements::follow_miss_frames`]
+//!    (20) consecutive classified frames without a line. At the paper's CPU rate (4.5 s,
+//!    0.9 m per frame) that is 18 m, beyond `L_wp`, so the paper's rule is unchanged; at the
+//!    GPU's 0.3 s it stops false positives from holding the vehicle on a parallel track.
+//! 5. **`integral_los`**: ILOS ([`Ilos`](crate::Ilos), `kappa` =
+//!    [`Improvements::DEFAULT_ILOS_GAIN_MPS`], 0.2 m/s, `Delta = 3 m`) instead of plain LOS
+//!    as a heading law, which holds a cross current at a steady offset of
+//!    `Delta V_c / sqrt(U^2 - V_c^2)` (0.45 to 0.75 m in the trial's current, against a
+//!    1.15 m half footprint). The paper's "LOS ... to minimise the impact of currents" allows
+//!    integral LOS too: this is partly another reading of the same sentence.
+//! 6. **`acquisition_sweep`** ([`Improvements::acquisition`], 85 degrees, 2 legs): a survey
+//!    that starts with no accepted observation flies its first legs nearly across the route,
+//!    one to an edge and one across the whole envelope, then the paper's zig-zag. At
+//!    `beta_max = 50 deg` the first crossing of a 7.5 m offset comes 6 to 30 m along; at 85
+//!    degrees within about 3 m. It costs distance.
+//! 7. **`route_anchor`** (cable-graph): every route node is anchored towards its prior with
+//!    one `sigma_max` shared over a catenary length. Off, the paper's `F(X)` of shape and
+//!    observation factors, with only the anchor that keeps it well posed
+//!    ([`RouteMapSettings::WELL_POSED_ANCHOR_SIGMA_M`](cable_graph::route::RouteMapSettings::WELL_POSED_ANCHOR_SIGMA_M),
+//!    10 km per node; a hundred times weaker moves no estimate by a millimetre, as
+//!    cable-graph's `tests/route_paper_method.rs` checks).
+//! 8. **`robust_kernel`** (cable-graph): a Cauchy kernel on the observation factors. Off,
+//!    least squares, the paper's Levenberg-Marquardt without a kernel.
+//! 9. **`line_checks`** (detect-tiles): a line is refused when every tile is marked, the
+//!    scatter is isotropic, or the fit fails the residual threshold. Off, the paper's "at
+//!    least two tiles" alone
+//!    ([`DetectorConfig::with_line_checks`](cable_detect_tiles::DetectorConfig::with_line_checks)).
+//!
+//! What each is worth is measured by the simulator, on the same seeds, for any scenario:
+//!
+//! ```text
+//! cargo run --release -p cable-survey -- --ablation --scenario examples/scenarios/field-trial.toml --runs 20
+//! ```
+//!
+//! flies the paper's method, all improvements, and all but each one (`--json` for an array
+//! of objects); the workspace README shows its tables for the field trial, its GPU variant
+//! and the earlier simulation's rates.
 //!
 //! # Failure behaviour
 //!
