@@ -559,6 +559,9 @@ pub fn json(s: &Summary) -> serde_json::Result<serde_json::Value> {
     serde_json::to_value(s)
 }
 
+/// A metric of one run.
+type MetricOf = fn(&Metrics) -> f64;
+
 /// One row of a rules table: what flew (rules and detector) and what the runs gave.
 #[derive(Clone, Debug)]
 pub struct RulesRow {
@@ -691,7 +694,7 @@ pub fn rules_json(rows: &[(RulesRow, Vec<&'static str>)]) -> serde_json::Result<
         if let Some(map) = value.as_object_mut() {
             map.insert("configuration".into(), row.label.clone().into());
             map.insert("improvements".into(), improvements.clone().into());
-            let fields: [(&str, fn(&Metrics) -> f64); 5] = [
+            let fields: [(&str, MetricOf); 5] = [
                 ("inspection_initial", |m| m.inspection_initial),
                 ("inspection_followup", |m| m.inspection_followup),
                 ("inspection_combined", |m| m.inspection_combined),
