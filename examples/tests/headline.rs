@@ -1,11 +1,12 @@
 //! The seeded headline test: the default scenario (the paper's field trial), mean over a
 //! few seeds, must land in bands a few points wide about the improved tracker's own seeded
 //! values, and the lawnmower within its plan's geometry, so that a regression in any crate
-//! (detector, frame, route map, guidance, tracker) shows up here. The paper's figures are
-//! quoted for comparison only; they set none of the bands.
+//! (detector, frame, route map, guidance, tracker) shows up here; the paper's rules, the
+//! other row of the default table, likewise about their own seeded values. The paper's
+//! figures are quoted for comparison only; they set none of the bands.
 
 use cable_survey::run::Setup;
-use cable_survey::scenario::Scenario;
+use cable_survey::scenario::{Scenario, TrackerMethod};
 use cable_survey::trial::run_trial;
 
 const SEEDS: std::ops::Range<u64> = 1..5;
@@ -79,4 +80,38 @@ fn field_trial_headline_metrics() {
         survey > 1.5 * mower_insp * mower_dist / 100.0,
         "survey {survey}"
     );
+}
+
+#[test]
+fn field_trial_paper_rules_headline_metrics() {
+    let mut s = Scenario::field_trial().unwrap_or_else(|e| panic!("{e}"));
+    s.tracker.method = TrackerMethod::Paper;
+    s.lawnmower.enabled = false;
+    let setup = Setup::new(s).unwrap_or_else(|e| panic!("{e}"));
+    let n = SEEDS.count() as f64;
+    let mut sum = [0.0; 4];
+    for seed in SEEDS {
+        let t = run_trial(&setup, seed).unwrap_or_else(|e| panic!("{e}"));
+        let m = t.metrics(&setup);
+        for (acc, v) in sum.iter_mut().zip([
+            m.inspection_initial,
+            m.inspection_followup,
+            m.inspection_combined,
+            m.survey_efficiency,
+        ]) {
+            assert!(v.is_finite(), "seed {seed}");
+            *acc += 100.0 * v / n;
+        }
+    }
+    let [initial, follow, combined, survey] = sum;
+    eprintln!(
+        "paper's rules: initial {initial:.1} follow-up {follow:.1} combined {combined:.1} survey {survey:.1}"
+    );
+    // The paper's method end to end (seeds 1-4): initial 23.1, follow-up 31.5, combined
+    // 45.7, survey 15.2 (over 20 seeds 24.2 / 25.7 / 42.3 / 14.0; the dives' combined
+    // 52-59). Bands as wide as the improved tracker's, relative to the larger spread.
+    assert!((18.0..=28.0).contains(&initial), "initial {initial}");
+    assert!((25.0..=38.0).contains(&follow), "follow-up {follow}");
+    assert!((40.0..=52.0).contains(&combined), "combined {combined}");
+    assert!((12.0..=18.5).contains(&survey), "survey {survey}");
 }
