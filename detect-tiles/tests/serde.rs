@@ -10,11 +10,21 @@ fn configuration_and_observation_round_trip() {
     let text = serde_json::to_string(&config).unwrap();
     assert_eq!(
         text,
-        r#"{"min_tiles":2,"max_rms_residual_m":0.35,"max_eigen_ratio":0.2}"#
+        r#"{"min_tiles":2,"max_rms_residual_m":0.35,"max_eigen_ratio":0.2,"line_checks":true}"#
     );
     assert_eq!(
         serde_json::from_str::<DetectorConfig>(&text).unwrap(),
         config
+    );
+    // Without the field, the line checks are on (files written before it keep their
+    // meaning); the paper's rule round-trips.
+    let old = r#"{"min_tiles":2,"max_rms_residual_m":0.35,"max_eigen_ratio":0.2}"#;
+    assert_eq!(serde_json::from_str::<DetectorConfig>(old).unwrap(), config);
+    let paper = config.with_line_checks(false);
+    let text = serde_json::to_string(&paper).unwrap();
+    assert_eq!(
+        serde_json::from_str::<DetectorConfig>(&text).unwrap(),
+        paper
     );
 
     let quality = FitQuality {

@@ -68,3 +68,33 @@ fn a_bad_camera_or_cable_gives_its_crates_error() {
     .to_string();
     assert!(message.contains(&expected), "{message} vs {expected}");
 }
+
+#[test]
+fn improvements_are_written_and_read_by_name() {
+    use cable_search::{Improvement, ImprovementSet};
+    let set = ImprovementSet::ALL.without(Improvement::LocalSearch);
+    let settings = TrackerSettings::paper_trial(camera()).with_improvements(set);
+    let text = toml::to_string(&settings).unwrap();
+    assert!(
+        text.contains("\"bearing_fusion\"") && !text.contains("\"local_search\""),
+        "{text}"
+    );
+    let back = toml::from_str::<TrackerSettings>(&text).unwrap();
+    assert_eq!(back, settings);
+    assert_eq!(back.build().unwrap().improvements(), set);
+    // Absent, every improvement is on (files written before the switches keep their meaning).
+    let all = TrackerSettings::paper_trial(camera());
+    let text = toml::to_string(&all).unwrap();
+    let start = text.find("enabled = [").unwrap();
+    let end = start + text[start..].find(']').unwrap() + 1;
+    let without = format!("{}{}", &text[..start], &text[end..]);
+    assert_eq!(toml::from_str::<TrackerSettings>(&without).unwrap(), all);
+    let bad = text.replace("\"bearing_fusion\"", "\"bearing\"");
+    let message = toml::from_str::<TrackerSettings>(&bad)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.contains("bearing") && message.contains("bearing_fusion"),
+        "{message}"
+    );
+}
