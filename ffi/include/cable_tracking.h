@@ -31,6 +31,34 @@
 // Robust kernel: Cauchy (Lorentzian), `rho(s) = c^2 ln(1 + s / c^2)`, `c = kernel_scale`.
 #define CT_KERNEL_CAUCHY 2
 
+// Improvement bits of `ct_settings::improvement_set` (the `cable-search` crate's
+// `Improvement`, bit `k` for the `k`-th): zig-zag at once.
+#define CT_IMPROVEMENT_ZIGZAG_AT_ONCE (1 << 0)
+
+// Improvement bit: the bearing fusion.
+#define CT_IMPROVEMENT_BEARING_FUSION (1 << 1)
+
+// Improvement bit: the local search.
+#define CT_IMPROVEMENT_LOCAL_SEARCH (1 << 2)
+
+// Improvement bit: the miss budget.
+#define CT_IMPROVEMENT_MISS_BUDGET (1 << 3)
+
+// Improvement bit: integral LOS.
+#define CT_IMPROVEMENT_INTEGRAL_LOS (1 << 4)
+
+// Improvement bit: the acquisition sweep.
+#define CT_IMPROVEMENT_ACQUISITION_SWEEP (1 << 5)
+
+// Improvement bit: the route graph's anchors towards the prior.
+#define CT_IMPROVEMENT_ROUTE_ANCHOR (1 << 6)
+
+// Improvement bit: the robust kernel on observation factors.
+#define CT_IMPROVEMENT_ROBUST_KERNEL (1 << 7)
+
+// Improvement bit: the line detector's checks.
+#define CT_IMPROVEMENT_LINE_CHECKS (1 << 8)
+
 // Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 #define CT_ANCHOR_INDEPENDENT 0
 
@@ -147,6 +175,9 @@ typedef struct ct_settings {
   // Nonzero: this library's changes to the paper's method (the fields below up to
   // `acquisition_legs`); 0: the paper's method.
   uint8_t improvements;
+  // With `improvements` nonzero, the changes in force: an OR of `CT_IMPROVEMENT_` bits
+  // (every bit in the `paper_trial` preset); any other bit is refused.
+  uint16_t improvement_set;
   // Change 2: the standard deviation of the cable's direction about the estimated
   // route's tangent, the prior of the bearing fusion, rad (positive, not NaN; infinity
   // follows the observed bearing alone).

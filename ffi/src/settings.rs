@@ -27,6 +27,26 @@ pub const CT_KERNEL_HUBER: u32 = 1;
 /// Robust kernel: Cauchy (Lorentzian), `rho(s) = c^2 ln(1 + s / c^2)`, `c = kernel_scale`.
 pub const CT_KERNEL_CAUCHY: u32 = 2;
 
+/// Improvement bits of `ct_settings::improvement_set` (the `cable-search` crate's
+/// `Improvement`, bit `k` for the `k`-th): zig-zag at once.
+pub const CT_IMPROVEMENT_ZIGZAG_AT_ONCE: u16 = 1 << 0;
+/// Improvement bit: the bearing fusion.
+pub const CT_IMPROVEMENT_BEARING_FUSION: u16 = 1 << 1;
+/// Improvement bit: the local search.
+pub const CT_IMPROVEMENT_LOCAL_SEARCH: u16 = 1 << 2;
+/// Improvement bit: the miss budget.
+pub const CT_IMPROVEMENT_MISS_BUDGET: u16 = 1 << 3;
+/// Improvement bit: integral LOS.
+pub const CT_IMPROVEMENT_INTEGRAL_LOS: u16 = 1 << 4;
+/// Improvement bit: the acquisition sweep.
+pub const CT_IMPROVEMENT_ACQUISITION_SWEEP: u16 = 1 << 5;
+/// Improvement bit: the route graph's anchors towards the prior.
+pub const CT_IMPROVEMENT_ROUTE_ANCHOR: u16 = 1 << 6;
+/// Improvement bit: the robust kernel on observation factors.
+pub const CT_IMPROVEMENT_ROBUST_KERNEL: u16 = 1 << 7;
+/// Improvement bit: the line detector's checks.
+pub const CT_IMPROVEMENT_LINE_CHECKS: u16 = 1 << 8;
+
 /// Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 pub const CT_ANCHOR_INDEPENDENT: u32 = 0;
 /// Anchors: the nodes within one catenary length share one `sigma_anchor` measurement.
@@ -73,6 +93,9 @@ pub struct ct_settings {
     /// Nonzero: this library's changes to the paper's method (the fields below up to
     /// `acquisition_legs`); 0: the paper's method.
     pub improvements: u8,
+    /// With `improvements` nonzero, the changes in force: an OR of `CT_IMPROVEMENT_` bits
+    /// (every bit in the `paper_trial` preset); any other bit is refused.
+    pub improvement_set: u16,
     /// Change 2: the standard deviation of the cable's direction about the estimated
     /// route's tangent, the prior of the bearing fusion, rad (positive, not NaN; infinity
     /// follows the observed bearing alone).
@@ -230,6 +253,7 @@ fn from_library(s: &TrackerSettings, camera: ct_camera) -> ct_settings {
         return_threshold_m: g.ret.threshold_m,
         tangent_baseline_m: g.ret.tangent_baseline_m,
         improvements: u8::from(s.improvements.is_some()),
+        improvement_set: improvements.enabled.bits(),
         route_bearing_sigma_rad: improvements.route_bearing_sigma_rad,
         local_search_m: improvements.local_search_m,
         follow_miss_frames: improvements.follow_miss_frames,
@@ -299,8 +323,16 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
         CT_ANCHOR_CATENARY_LENGTH => AnchorCorrelation::CatenaryLength,
         _ => return Err(CT_INVALID_ANCHOR_CORRELATION),
     };
+    let enabled = match (
+        c.improvements != 0,
+        ImprovementSet::from_bits(c.improvement_set),
+    ) {
+        (false, _) => ImprovementSet::NONE,
+        (true, Some(set)) => set,
+        (true, None) => return Err(CT_INVALID_SETTINGS),
+    };
     let improvements = (c.improvements != 0).then_some(Improvements {
-        enabled: ImprovementSet::ALL,
+        enabled,
         route_bearing_sigma_rad: c.route_bearing_sigma_rad,
         local_search_m: c.local_search_m,
         follow_miss_frames: c.follow_miss_frames,

@@ -221,7 +221,44 @@ fn presets_refuse_null_misaligned_and_bad_cameras_without_writing() {
         s
     };
     assert_eq!((paper.improvements, paper.ilos_gain_mps), (0, 0.0));
+    assert_eq!(paper.improvement_set, 0);
     assert_eq!(settings().improvements, 1);
+    let every = [
+        CT_IMPROVEMENT_ZIGZAG_AT_ONCE,
+        CT_IMPROVEMENT_BEARING_FUSION,
+        CT_IMPROVEMENT_LOCAL_SEARCH,
+        CT_IMPROVEMENT_MISS_BUDGET,
+        CT_IMPROVEMENT_INTEGRAL_LOS,
+        CT_IMPROVEMENT_ACQUISITION_SWEEP,
+        CT_IMPROVEMENT_ROUTE_ANCHOR,
+        CT_IMPROVEMENT_ROBUST_KERNEL,
+        CT_IMPROVEMENT_LINE_CHECKS,
+    ];
+    assert_eq!(
+        settings().improvement_set,
+        every.iter().fold(0, |all, bit| all | bit)
+    );
+    // The bits are the library's, in its order.
+    for (bit, i) in every.into_iter().zip(cable_search::Improvement::ALL) {
+        assert_eq!(
+            cable_search::ImprovementSet::NONE.with(i).bits(),
+            bit,
+            "{}",
+            i.name()
+        );
+    }
+}
+
+#[test]
+fn an_improvement_set_builds_and_an_unknown_bit_is_refused() {
+    let mut s = settings();
+    s.improvement_set = CT_IMPROVEMENT_BEARING_FUSION | CT_IMPROVEMENT_LINE_CHECKS;
+    assert_eq!(build(&s), CT_OK);
+    s.improvement_set = 1 << 15;
+    assert_eq!(build(&s), CT_INVALID_SETTINGS);
+    // Without improvements the set is not read.
+    s.improvements = 0;
+    assert_eq!(build(&s), CT_OK);
 }
 
 /// Builds with `settings`, expecting `status`; `out` must stay null on a refusal.

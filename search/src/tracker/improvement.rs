@@ -122,6 +122,26 @@ impl ImprovementSet {
         Self(self.0 & !improvement.bit())
     }
 
+    /// The set as bits, bit `k` for `Improvement::ALL[k]` (the C ABI's form).
+    ///
+    /// ```
+    /// use cable_search::{Improvement, ImprovementSet};
+    /// let set = ImprovementSet::NONE.with(Improvement::BearingFusion);
+    /// assert_eq!(set.bits(), 0b10);
+    /// assert_eq!(ImprovementSet::from_bits(set.bits()), Some(set));
+    /// assert_eq!(ImprovementSet::from_bits(1 << 15), None);
+    /// ```
+    #[must_use]
+    pub fn bits(self) -> u16 {
+        self.0
+    }
+
+    /// The set of `bits` ([`Self::bits`]); `None` when a bit names no improvement.
+    #[must_use]
+    pub fn from_bits(bits: u16) -> Option<Self> {
+        (bits & !Self::ALL.0 == 0).then_some(Self(bits))
+    }
+
     /// The improvements in the set, in the order of [`Improvement::ALL`].
     pub fn iter(self) -> impl Iterator<Item = Improvement> {
         Improvement::ALL
