@@ -115,3 +115,32 @@ fn field_trial_paper_rules_headline_metrics() {
     assert!((40.0..=52.0).contains(&combined), "combined {combined}");
     assert!((12.0..=18.5).contains(&survey), "survey {survey}");
 }
+
+#[test]
+#[cfg_attr(miri, ignore)]
+fn the_calibrated_detector_reproduces_the_dives_combined_inspection() {
+    // The claim of field-trial-calibrated.toml: on the reported seeds 1-20 (it was tuned on
+    // 1001-1020), the paper's rules give a combined inspection within the 20-seed noise of
+    // the dives' range (52.27 to 59.09 %, the paper's table). The band is the dives' range
+    // widened by two standard errors of this run's own mean.
+    let text = include_str!("../scenarios/field-trial-calibrated.toml");
+    let mut s = Scenario::from_toml(text).unwrap_or_else(|e| panic!("{e}"));
+    s.tracker.method = TrackerMethod::Paper;
+    s.lawnmower.enabled = false;
+    let setup = Setup::new(s).unwrap_or_else(|e| panic!("{e}"));
+    let combined: Vec<f64> = (1..=20)
+        .map(|seed| {
+            let t = run_trial(&setup, seed).unwrap_or_else(|e| panic!("{e}"));
+            100.0 * t.metrics(&setup).inspection_combined
+        })
+        .collect();
+    let n = combined.len() as f64;
+    let mean = combined.iter().sum::<f64>() / n;
+    let sd = (combined.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let se = sd / n.sqrt();
+    eprintln!("calibrated, paper's rules: combined {mean:.1} ± {sd:.1} (se {se:.1})");
+    assert!(
+        (52.27 - 2.0 * se..=59.09 + 2.0 * se).contains(&mean),
+        "combined {mean} (se {se})"
+    );
+}
