@@ -74,24 +74,17 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
                     },
                 )
             })?;
-        let improvements = given;
         check(
-            !(improvements.route_bearing_sigma_rad.is_nan()
-                || improvements.route_bearing_sigma_rad <= 0.0),
+            !(given.route_bearing_sigma_rad.is_nan() || given.route_bearing_sigma_rad <= 0.0),
             Field::RouteBearingSigma,
         )?;
         check(
-            improvements.local_search_m.is_finite() && improvements.local_search_m >= 0.0,
+            given.local_search_m.is_finite() && given.local_search_m >= 0.0,
             Field::LocalSearch,
         )?;
+        check(given.follow_miss_frames >= 1, Field::FollowMissFrames)?;
         check(
-            improvements.follow_miss_frames >= 1,
-            Field::FollowMissFrames,
-        )?;
-        check(
-            improvements
-                .acquisition
-                .is_none_or(|a| quarter_turn(a.beta_rad)),
+            given.acquisition.is_none_or(|a| quarter_turn(a.beta_rad)),
             Field::AcquisitionAngle,
         )?;
         let mut route = settings.route;

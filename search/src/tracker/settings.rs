@@ -237,7 +237,10 @@ impl TrackerSettings {
     }
 
     /// The same settings with only the improvements of `enabled` in force, at this
-    /// workspace's parameters where none were set ([`Improvements::DEFAULT`]).
+    /// workspace's parameters where none were set ([`Improvements::DEFAULT`]). A switch only
+    /// gates its parameter: start from [`Self::paper_trial`], whose ILOS gain, route kernel
+    /// and anchors and detector line checks are this workspace's ([`Self::paper_method`]
+    /// holds the paper's values there, which a switch turned on leaves as they are).
     ///
     /// ```
     /// use cable_detect_tiles::Camera;
