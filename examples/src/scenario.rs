@@ -361,7 +361,7 @@ pub enum TrackerMethod {
     /// improvements (its tracker module docs).
     #[default]
     Improved,
-    /// `TrackerSettings::paper_method`: the paper's rules alone.
+    /// `TrackerSettings::paper_method`: the paper's method end to end, no improvement.
     Paper,
 }
 
