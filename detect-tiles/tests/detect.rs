@@ -340,3 +340,48 @@ proptest! {
         }
     }
 }
+
+/// Every one of the 512 subsets of a 3 x 3 grid, as a grid.
+fn subset(mask: usize) -> TileGrid<3> {
+    let mut b = [[false; 3]; 3];
+    for (i, row) in b.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = mask & (1 << (3 * i + j)) != 0;
+        }
+    }
+    TileGrid::from_bools(b)
+}
+
+#[test]
+#[cfg_attr(miri, ignore)] // 1024 fits: over 3 ms natively under Miri
+fn without_line_checks_every_set_of_two_tiles_is_a_line() {
+    // The paper's rule: at least two tiles give a bearing. With the line checks the lines
+    // are a strict subset (all nine, the isotropic and the scattered sets are refused), and
+    // a set that is a line either way gives the same observation.
+    for camera in [paper_camera(), square_camera()] {
+        let checked = DetectorConfig::for_camera::<3>(&camera);
+        assert!(checked.line_checks());
+        let paper = checked.with_line_checks(false);
+        assert!(!paper.line_checks());
+        let mut refused_by_checks = 0;
+        for mask in 0..512usize {
+            let grid = subset(mask);
+            let (with, without) = (checked.detect(&camera, &grid), paper.detect(&camera, &grid));
+            match mask.count_ones() {
+                0 => assert_eq!(without, Detection::NoDetection),
+                1 => assert!(matches!(without, Detection::TooFewTiles { detected: 1 })),
+                _ => {
+                    let obs = without.observation().copied();
+                    assert!(obs.is_some(), "mask {mask:09b}: {without:?}");
+                    match with {
+                        Detection::Line(o) => assert_eq!(Some(o), obs),
+                        Detection::AllTiles | Detection::NotALine(_) => refused_by_checks += 1,
+                        d => panic!("mask {mask:09b}: {d:?}"),
+                    }
+                }
+            }
+        }
+        // All nine at least, and the scattered corner sets.
+        assert!(refused_by_checks > 1, "{refused_by_checks}");
+    }
+}
