@@ -91,7 +91,10 @@ impl RouteMapSettings {
     /// the trial's 100 nodes it is `1e-6 m^-2` of information in all, against `0.33 m^-2`
     /// for one run of three observations at 3 m, so a run moves the route 99.97 % of the
     /// way (the shared `sigma_max` anchors of [`Self::paper_trial`]: about 95 %). A hundred
-    /// times weaker changes no result (the tests compare the two).
+    /// times weaker moves no node by a millimetre (`tests/route_paper_method.rs`), and in
+    /// the workspace's simulator it left the paper's rules' 20-seed inspection figures on the
+    /// field trial, its GPU variant and the earlier simulation's rates unchanged to the last
+    /// digit (survey efficiency within 1e-6 points, route error within 4 micrometres).
     pub const WELL_POSED_ANCHOR_SIGMA_M: f64 = 1.0e4;
 
     /// The paper's cost function: [`Self::paper_trial`] with plain least squares
