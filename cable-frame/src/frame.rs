@@ -156,6 +156,28 @@ impl CableFrame {
         Ok(())
     }
 
+    /// The world frame itself: origin at the world origin, `x_c` north, `y_c` east (what
+    /// [`Self::try_from_origin_heading`] gives for the origin and heading 0), for `const`
+    /// contexts.
+    ///
+    /// ```
+    /// use cable_frame::CableFrame;
+    /// use nalgebra::Point2;
+    /// let built = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0)?;
+    /// assert_eq!(CableFrame::IDENTITY, built);
+    /// # Ok::<(), cable_frame::Error>(())
+    /// ```
+    pub const IDENTITY: Self = {
+        let identity = Isometry2::from_parts(
+            nalgebra::Translation2::new(0.0, 0.0),
+            nalgebra::UnitComplex::new_unchecked(nalgebra::Complex::new(1.0, 0.0)),
+        );
+        Self {
+            h_ic: identity,
+            h_ci: identity,
+        }
+    };
+
     /// A frame with the given origin (north, east) and along-axis heading, for when the
     /// frame is known rather than fitted (a follow-up survey, a test).
     ///

@@ -36,7 +36,7 @@ impl SurveyInterval {
     /// # Errors
     /// [`Error::NonFinite`] for NaN or infinite bounds, [`Error::EmptyInterval`] unless
     /// `start_m < end_m`.
-    pub fn try_new(start_m: f64, end_m: f64) -> Result<Self, Error> {
+    pub const fn try_new(start_m: f64, end_m: f64) -> Result<Self, Error> {
         if !(start_m.is_finite() && end_m.is_finite()) {
             return Err(Error::NonFinite);
         }

@@ -61,6 +61,31 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// A square 90 x 90 degree camera at 1 m altitude, mounted at the body origin: a 2 m x 2 m
+    /// footprint, the one field of view whose footprint needs no tangent (`tan 45° = 1`), so
+    /// it exists in `const` contexts (a placeholder until the real camera is known, as in an
+    /// idle tracker). [`Self::try_new`] gives the same camera to within `f32` rounding.
+    ///
+    /// ```
+    /// use cable_detect_tiles::Camera;
+    /// use core::f32::consts::FRAC_PI_2;
+    /// let built = Camera::try_new(FRAC_PI_2, FRAC_PI_2, 1.0)?;
+    /// assert_eq!(Camera::SQUARE_90_DEG.width_m(), 2.0);
+    /// assert!((built.width_m() - 2.0).abs() < 1e-6 && (built.height_m() - 2.0).abs() < 1e-6);
+    /// # Ok::<(), cable_detect_tiles::Error>(())
+    /// ```
+    pub const SQUARE_90_DEG: Self = Self {
+        width_m: 2.0,
+        height_m: 2.0,
+        mount: BodyPoint {
+            forward_m: 0.0,
+            starboard_m: 0.0,
+        },
+        hfov_rad: core::f32::consts::FRAC_PI_2,
+        vfov_rad: core::f32::consts::FRAC_PI_2,
+        altitude_m: 1.0,
+    };
+
     /// A camera with horizontal (athwartships) field of view `hfov_rad` and vertical
     /// (fore-aft) field of view `vfov_rad`, at `altitude_m` above a flat seabed, mounted at
     /// the body origin.

@@ -74,7 +74,7 @@ impl DetectorConfig {
     /// [`Error::MinTilesTooSmall`] for `min_tiles < 2`, [`Error::NonFinite`] for a NaN or
     /// infinite threshold, [`Error::NegativeResidual`] for a negative residual,
     /// [`Error::RatioOutOfRange`] for a ratio outside `[0, 1]`.
-    pub fn try_new(
+    pub const fn try_new(
         min_tiles: usize,
         max_rms_residual_m: f32,
         max_eigen_ratio: f32,
@@ -88,7 +88,8 @@ impl DetectorConfig {
         if max_rms_residual_m < 0.0 {
             return Err(Error::NegativeResidual);
         }
-        if !(0.0..=1.0).contains(&max_eigen_ratio) {
+        // Not `RangeInclusive::contains`, which is not `const`.
+        if !(max_eigen_ratio >= 0.0 && max_eigen_ratio <= 1.0) {
             return Err(Error::RatioOutOfRange);
         }
         Ok(Self {
