@@ -119,7 +119,8 @@ pub struct Envelope<const N: usize> {
 impl<const N: usize> Envelope<N> {
     /// Integrates the profile of `params` with step `step_m` and tabulates up to `N` nodes.
     ///
-    /// Time: `N` RK4 steps, once. Stack: the returned value (`8 N` bytes and change).
+    /// Time: `N` RK4 steps, once. Stack: the returned value (`8 N` bytes and change); to
+    /// build a large table where it will live instead, [`Self::rebuild`] it in place.
     ///
     /// ```
     /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
@@ -134,13 +135,59 @@ impl<const N: usize> Envelope<N> {
     /// # Errors
     /// Those of [`ProfileIter::try_new`] for the step.
     pub fn try_new(params: CableParams, limits: SigmaLimits, step_m: f64) -> Result<Self, Error> {
+        let mut envelope = Self::empty();
+        envelope.rebuild(params, limits, step_m)?;
+        Ok(envelope)
+    }
+
+    /// An envelope with an empty table, for a `static` initialiser (then [`Self::rebuild`]
+    /// it in place): `sigma_max` everywhere, of the paper trial's limits
+    /// ([`SigmaLimits::PAPER_TRIAL`]), for the paper trial's cable.
+    ///
+    /// ```
+    /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
+    /// static mut ENVELOPE: Envelope<2048> = Envelope::empty();
+    /// let mut envelope = Envelope::<2048>::empty();
+    /// assert_eq!((envelope.table().len(), envelope.sigma_m(0.0)), (0, 14.14));
+    /// envelope.rebuild(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
+    /// assert_eq!(envelope.sigma_m(0.0), 3.0);
+    /// # Ok::<(), cable_catenary::Error>(())
+    /// ```
+    #[must_use]
+    pub const fn empty() -> Self {
+        const { assert!(N >= 2, "an envelope table needs at least two nodes") };
+        Self {
+            params: CableParams::PAPER_TRIAL,
+            limits: SigmaLimits::PAPER_TRIAL,
+            step_m: 1.0,
+            len: 0,
+            lateral_m: [0.0; N],
+            end: ProfileEnd::Truncated,
+            error_bound_m: 0.0,
+        }
+    }
+
+    /// Integrates the profile of `params` with step `step_m` into this envelope's own table,
+    /// as [`Self::try_new`] does into a new one: no envelope is built on the stack.
+    ///
+    /// Time: `N` RK4 steps. Stack: the integrator's state, a few hundred bytes whatever `N`.
+    ///
+    /// # Errors
+    /// Those of [`ProfileIter::try_new`] for the step, checked before anything is written:
+    /// on error the envelope is exactly as it was.
+    pub fn rebuild(
+        &mut self,
+        params: CableParams,
+        limits: SigmaLimits,
+        step_m: f64,
+    ) -> Result<(), Error> {
         const { assert!(N >= 2, "an envelope table needs at least two nodes") };
         let mut profile = ProfileIter::try_new(params, step_m, f64::INFINITY)?;
-        let mut lateral_m = [0.0; N];
+        // Validated: from here on nothing fails.
         let mut len = 0;
         let mut error_bound_m: f64 = 0.0;
         let mut previous: Option<(f64, f64)> = None;
-        for (slot, node) in lateral_m.iter_mut().zip(profile.by_ref()) {
+        for (slot, node) in self.lateral_m.iter_mut().zip(profile.by_ref()) {
             *slot = node.y_m;
             len += 1;
             if let Some((y0, t0)) = previous {
@@ -155,16 +202,18 @@ impl<const N: usize> Envelope<N> {
             }
             previous = Some((node.y_m, node.tension_n));
         }
-        let end = profile.end().unwrap_or(ProfileEnd::Truncated);
-        Ok(Self {
-            params,
-            limits,
-            step_m,
-            len,
-            lateral_m,
-            end,
-            error_bound_m,
-        })
+        // The rest of the table is never read (`table()` stops at `len`); zeroed anyway, so
+        // that an envelope's contents depend only on its inputs.
+        if let Some(rest) = self.lateral_m.get_mut(len..) {
+            rest.fill(0.0);
+        }
+        self.params = params;
+        self.limits = limits;
+        self.step_m = step_m;
+        self.len = len;
+        self.end = profile.end().unwrap_or(ProfileEnd::Truncated);
+        self.error_bound_m = error_bound_m;
+        Ok(())
     }
 
     /// The envelope `sigma(d)` at along-route distance `distance_m` from the nearest
