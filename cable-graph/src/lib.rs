@@ -45,8 +45,9 @@ pub use kernel::{Kernel, RobustHessian};
 pub use problem::ChainProblem;
 pub use report::{Criterion, Report, Termination};
 pub use route::{
-    AnchorCorrelation, FactorSlot, FilterOutcome, NodeSlot, ObservationSlot, RouteBuffers,
-    RouteError, RouteMap, RouteMapConfig, RouteNode, RouteSlices, RouteStorage, SolveReport,
+    AnchorCorrelation, FactorSlot, FilterOutcome, NodeSlot, ObservationSlot, OwnedRouteMap,
+    RouteBuffers, RouteError, RouteMap, RouteMapConfig, RouteNode, RouteSlices, RouteStorage,
+    RouteStore, SolveReport,
 };
 pub use solver::{Method, Solver, SolverConfig};
 pub use workspace::{FixedWorkspace, NodeScratch, Workspace};

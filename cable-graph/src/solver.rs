@@ -104,19 +104,24 @@ pub struct SolverConfig {
 
 impl Default for SolverConfig {
     fn default() -> Self {
-        SolverConfig {
-            method: Method::LevenbergMarquardt,
-            max_iterations: 100,
-            gradient_tolerance: 1e-9,
-            step_tolerance_m: 1e-10,
-            initial_lambda: 0.0,
-            lambda_floor: 1e-6,
-            lambda_factor: 10.0,
-            lambda_max: 1e12,
-            robust_hessian: RobustHessian::Newton,
-            window_tolerance_m: 1e-3,
-        }
+        Self::DEFAULT
     }
+}
+
+impl SolverConfig {
+    /// The defaults, for `const` contexts ([`Default::default`] is the same).
+    pub const DEFAULT: Self = SolverConfig {
+        method: Method::LevenbergMarquardt,
+        max_iterations: 100,
+        gradient_tolerance: 1e-9,
+        step_tolerance_m: 1e-10,
+        initial_lambda: 0.0,
+        lambda_floor: 1e-6,
+        lambda_factor: 10.0,
+        lambda_max: 1e12,
+        robust_hessian: RobustHessian::Newton,
+        window_tolerance_m: 1e-3,
+    };
 }
 
 /// A validated solver. Cheap to copy; holds no state between solves.
@@ -126,6 +131,11 @@ pub struct Solver {
 }
 
 impl Solver {
+    /// The solver of [`SolverConfig::DEFAULT`], which `try_new` accepts (tested).
+    pub(crate) const DEFAULT: Self = Self {
+        config: SolverConfig::DEFAULT,
+    };
+
     /// Check `config` and build a solver.
     ///
     /// ```

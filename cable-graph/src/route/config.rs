@@ -71,7 +71,7 @@ impl RouteMapSettings {
     /// scale 1 (whitened units), 50 solver iterations, anchors of the envelope's `sigma_max`
     /// shared over a catenary length, along-track shape sigma 0.01 m.
     #[must_use]
-    pub fn paper_trial() -> Self {
+    pub const fn paper_trial() -> Self {
         Self {
             observation_sigma_m: 3.0,
             d_obs_m: 2.0,
@@ -173,14 +173,14 @@ impl RouteMapConfig {
     /// assert_eq!(config.anchor_sigma_m(), None);
     /// ```
     #[must_use]
-    pub fn paper_trial() -> Self {
+    pub const fn paper_trial() -> Self {
         // The paper's values pass every check of `try_from` (the doctest of `settings`
         // builds them through it and compares).
         Self::from_checked(RouteMapSettings::paper_trial())
     }
 
     /// The configuration of settings that have passed the checks of `try_from`.
-    fn from_checked(s: RouteMapSettings) -> Self {
+    const fn from_checked(s: RouteMapSettings) -> Self {
         Self {
             observation_sigma_m: s.observation_sigma_m,
             d_obs_m: s.d_obs_m,

@@ -54,6 +54,8 @@ pub enum ConfigField {
     /// The envelope's `sigma_max`: it must be finite and positive (it is the anchor's
     /// default standard deviation).
     SigmaMax,
+    /// The envelope table's step (in place: [`RouteMap::restart`](super::RouteMap::restart)).
+    EnvelopeStep,
 }
 
 impl fmt::Display for ConfigField {
@@ -67,6 +69,7 @@ impl fmt::Display for ConfigField {
             Self::AnchorSigma => "anchor sigma",
             Self::AlongSigma => "along-track shape sigma",
             Self::SigmaMax => "the envelope's sigma_max",
+            Self::EnvelopeStep => "the envelope table's step",
         })
     }
 }

@@ -12,6 +12,14 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
+    /// The grid of an idle map: no nodes.
+    pub const EMPTY: Self = Self {
+        first_m: 0.0,
+        last_m: 0.0,
+        spacing_m: 0.0,
+        n: 0,
+    };
+
     /// The interval `i` in `0 ..= n-2` with `x_i <= along < x_{i+1}` (the last interval is
     /// closed); points before the first node give 0, beyond the last `n - 2`. NaN gives 0.
     ///

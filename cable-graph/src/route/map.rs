@@ -1,7 +1,9 @@
 //! The route map: prior nodes, the consecutive-observation filter, association, the robust
 //! solve and the queries the tracker needs.
 
-use cable_catenary::Envelope;
+use core::marker::PhantomData;
+
+use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::{CablePoint, SurveyInterval};
 use nalgebra::{Matrix2, Vector2};
 
@@ -12,6 +14,7 @@ use super::grid::Grid;
 use super::nearest;
 use super::outcome::{FilterOutcome, RouteNode, SolveReport};
 use super::storage::{FactorSlot, NodeSlot, ObservationSlot, RouteStorage};
+use super::store::RouteStore;
 use super::window::{self, GainBound, Lanes};
 use crate::{
     Between, ChainProblem, Kernel, Solver, SolverConfig, Unary, Workspace, marginal_covariances,
@@ -45,15 +48,75 @@ struct Evidence {
     factors: (usize, usize),
 }
 
+/// What a new route's prior and configuration were checked to give, before anything is
+/// written.
+#[derive(Clone, Copy, Debug)]
+struct Checked {
+    grid: Grid,
+    interval: SurveyInterval,
+    solver: Solver,
+}
+
+impl Checked {
+    /// Checks `prior`, the node capacity, the envelope's `sigma_max` (the anchor's default
+    /// standard deviation) and the solver settings, in that order.
+    fn new(
+        config: &RouteMapConfig,
+        limits: SigmaLimits,
+        prior: &[CablePoint],
+        node_capacity: usize,
+    ) -> Result<Self, RouteError> {
+        let n = prior.len();
+        let grid = check_prior(prior)?;
+        if n > node_capacity {
+            return Err(RouteError::StorageTooSmall {
+                what: Capacity::Nodes,
+                required: n,
+                provided: node_capacity,
+            });
+        }
+        let sigma_max = limits.max_m();
+        if !(sigma_max.is_finite() && sigma_max > 0.0) {
+            return Err(RouteError::InvalidConfig(
+                super::error::ConfigField::SigmaMax,
+            ));
+        }
+        let solver = Solver::try_new(SolverConfig {
+            max_iterations: config.max_iterations(),
+            ..SolverConfig::default()
+        })
+        .map_err(|_| RouteError::InvalidConfig(super::error::ConfigField::MaxIterations))?;
+        let interval = SurveyInterval::try_new(grid.first_m, grid.last_m)
+            .map_err(|_| RouteError::PriorNotIncreasing { index: n - 1 })?;
+        Ok(Self {
+            grid,
+            interval,
+            solver,
+        })
+    }
+}
+
+/// The interval of an idle map, which has no route: a placeholder, never read as one.
+const IDLE_INTERVAL: SurveyInterval = match SurveyInterval::try_new(0.0, 1.0) {
+    Ok(interval) => interval,
+    // Evaluated at compile time: this arm cannot be reached at run time.
+    Err(_) => panic!("[0, 1] is an interval"),
+};
+
 /// The cable route map (see the [module docs](super)).
 ///
-/// `E` is the capacity of the catenary envelope's table.
+/// `E` is the capacity of the catenary envelope's table. `S` is where its arrays live
+/// ([`RouteStore`]): borrowed caller slices, [`RouteStorage<'a>`](RouteStorage) (the
+/// default, `'a` their lifetime), or owned arrays,
+/// [`RouteBuffers`](super::RouteBuffers) (then `'a` is unused: [`OwnedRouteMap`]).
 #[derive(Debug)]
-pub struct RouteMap<'a, const E: usize> {
+pub struct RouteMap<'a, const E: usize, S = RouteStorage<'a>> {
     config: RouteMapConfig,
     solver: Solver,
     envelope: Envelope<E>,
-    storage: RouteStorage<'a>,
+    storage: S,
+    /// The borrowed storage's lifetime, for the default `S`.
+    borrow: PhantomData<&'a mut ()>,
     grid: Grid,
     interval: SurveyInterval,
     anchor_information: f64,
@@ -68,7 +131,7 @@ pub struct RouteMap<'a, const E: usize> {
     last_time_s: f64,
 }
 
-impl<'a, const E: usize> RouteMap<'a, E> {
+impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// A route map over `prior` (cable-frame nodes evenly spaced along `x_c`, increasing, as
     /// [`CableFrame::resample_into`](cable_frame::CableFrame::resample_into) makes them).
     ///
@@ -104,69 +167,147 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         config: RouteMapConfig,
         envelope: Envelope<E>,
         prior: &[CablePoint],
-        storage: RouteStorage<'a>,
+        storage: S,
     ) -> Result<Self, RouteError> {
-        let n = prior.len();
-        let grid = check_prior(prior)?;
-        if n > storage.node_capacity() {
-            return Err(RouteError::StorageTooSmall {
-                what: Capacity::Nodes,
-                required: n,
-                provided: storage.node_capacity(),
-            });
-        }
-        // The envelope owns the limits; its sigma_max is the anchor's default sigma.
-        let sigma_max = envelope.limits().max_m();
-        let anchor_sigma = config.anchor_sigma_m().unwrap_or(sigma_max);
-        if !(sigma_max.is_finite() && sigma_max > 0.0) {
-            return Err(RouteError::InvalidConfig(
-                super::error::ConfigField::SigmaMax,
-            ));
-        }
-        let solver = Solver::try_new(SolverConfig {
-            max_iterations: config.max_iterations(),
-            ..SolverConfig::default()
-        })
-        .map_err(|_| RouteError::InvalidConfig(super::error::ConfigField::MaxIterations))?;
-        let interval = SurveyInterval::try_new(grid.first_m, grid.last_m)
-            .map_err(|_| RouteError::PriorNotIncreasing { index: n - 1 })?;
-        let group = match config.anchor_correlation() {
-            AnchorCorrelation::Independent => 1.0,
-            AnchorCorrelation::CatenaryLength => {
-                let length_m = envelope
-                    .distance_to_reach_m(sigma_max)
-                    .unwrap_or_else(|| envelope.covered_m());
-                libm::round(length_m / grid.spacing_m).clamp(1.0, n as f64)
-            }
-        };
-        let anchor_information = 1.0 / (group * anchor_sigma * anchor_sigma);
+        let checked = Checked::new(
+            &config,
+            envelope.limits(),
+            prior,
+            storage.view().node_capacity(),
+        )?;
+        let mut map = Self::idle_with(storage, envelope);
+        map.install(config, checked, prior)?;
+        Ok(map)
+    }
 
-        for (slot, p) in storage.nodes.iter_mut().zip(prior) {
-            *slot = NodeSlot {
-                prior: *p,
-                ..NodeSlot::ZERO
-            };
-        }
-        for (x, p) in storage.estimate.iter_mut().zip(prior) {
-            *x = Vector2::new(p.along_m, p.normal_m);
-        }
-        let mut map = Self {
-            config,
-            solver,
+    /// A map with no route yet, in `storage`, for a `static` initialiser: it holds no nodes
+    /// ([`Self::is_empty`]), refuses observations and solves
+    /// ([`RouteError::TooFewNodes`]), and answers queries as a map without observations
+    /// would beyond its route (`lateral_m` is `None`, `sigma_m` the paper trial's
+    /// `sigma_max`). [`Self::restart`] gives it a route in place.
+    ///
+    /// ```
+    /// use cable_catenary::{CableParams, SigmaLimits};
+    /// use cable_frame::CablePoint;
+    /// use cable_graph::{OwnedRouteMap, RouteBuffers, RouteMapConfig};
+    /// // The map, its envelope table and its arrays: one value, built at compile time.
+    /// static mut MAP: OwnedRouteMap<512, 100, 64> = OwnedRouteMap::idle(RouteBuffers::new());
+    /// let mut map = Box::new(OwnedRouteMap::<512, 100, 64>::idle(RouteBuffers::new()));
+    /// assert!(map.is_empty());
+    /// let prior: Vec<CablePoint> = (0..100).map(|i| CablePoint::new(1.2 * i as f64, 7.5)).collect();
+    /// let (cable, limits) = (CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL);
+    /// map.restart(RouteMapConfig::paper_trial(), cable, limits, 0.5, &prior)?;
+    /// assert_eq!((map.len(), map.lateral_m(60.0)), (100, Some(7.5)));
+    /// # Ok::<(), cable_graph::RouteError>(())
+    /// ```
+    #[must_use]
+    pub const fn idle(storage: S) -> Self {
+        Self::idle_with(storage, Envelope::empty())
+    }
+
+    const fn idle_with(storage: S, envelope: Envelope<E>) -> Self {
+        Self {
+            config: RouteMapConfig::paper_trial(),
+            solver: Solver::DEFAULT,
             envelope,
             storage,
-            grid,
-            interval,
-            anchor_information,
+            borrow: PhantomData,
+            grid: Grid::EMPTY,
+            interval: IDLE_INTERVAL,
+            anchor_information: 0.0,
             committed: 0,
             factors: 0,
             run: None,
             evidence: None,
             last_time_s: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Makes this map, in place, the one [`Self::try_new`] would build over `prior` with
+    /// `config` and the envelope [`Envelope::try_new`] would integrate for `cable`, `limits`
+    /// and `envelope_step_m`: the envelope table is rebuilt in its place
+    /// ([`Envelope::rebuild`]) and the prior written into the storage the map holds, so no
+    /// map, envelope or storage is built on the stack (for the owned
+    /// [`RouteBuffers`](super::RouteBuffers) of a microcontroller's `static`). Whatever the
+    /// map held before (a route, observations, or nothing: [`Self::idle`]) is dropped.
+    ///
+    /// # Errors
+    /// Those of [`Self::try_new`] for the prior, the storage (its capacity) and the
+    /// configuration, and [`RouteError::InvalidConfig`] with
+    /// [`ConfigField::EnvelopeStep`](super::ConfigField) for a step the catenary refuses.
+    /// Everything is checked before anything is written, so on error the map is exactly as
+    /// it was. (The one later failure would be [`RouteError::Solver`] from the first
+    /// marginal computation, which a validated map does not produce; the map would then be
+    /// left idle.)
+    pub fn restart(
+        &mut self,
+        config: RouteMapConfig,
+        cable: CableParams,
+        limits: SigmaLimits,
+        envelope_step_m: f64,
+        prior: &[CablePoint],
+    ) -> Result<(), RouteError> {
+        let checked = Checked::new(&config, limits, prior, self.storage.view().node_capacity())?;
+        // The step is the envelope's only input left to check; `rebuild` checks it before
+        // it writes anything, and it is the first write.
+        self.envelope
+            .rebuild(cable, limits, envelope_step_m)
+            .map_err(|_| RouteError::InvalidConfig(super::error::ConfigField::EnvelopeStep))?;
+        self.install(config, checked, prior)
+    }
+
+    /// Writes a checked prior and configuration into the map (over its current envelope):
+    /// the route, cleared observations, and the first marginals.
+    fn install(
+        &mut self,
+        config: RouteMapConfig,
+        checked: Checked,
+        prior: &[CablePoint],
+    ) -> Result<(), RouteError> {
+        let Checked {
+            grid,
+            interval,
+            solver,
+        } = checked;
+        let n = grid.n;
+        let sigma_max = self.envelope.limits().max_m();
+        let anchor_sigma = config.anchor_sigma_m().unwrap_or(sigma_max);
+        let group = match config.anchor_correlation() {
+            AnchorCorrelation::Independent => 1.0,
+            AnchorCorrelation::CatenaryLength => {
+                let length_m = self
+                    .envelope
+                    .distance_to_reach_m(sigma_max)
+                    .unwrap_or_else(|| self.envelope.covered_m());
+                libm::round(length_m / grid.spacing_m).clamp(1.0, n as f64)
+            }
         };
+        let slices = self.storage.view_mut();
+        for (slot, p) in slices.nodes.iter_mut().zip(prior) {
+            *slot = NodeSlot {
+                prior: *p,
+                ..NodeSlot::ZERO
+            };
+        }
+        for (x, p) in slices.estimate.iter_mut().zip(prior) {
+            *x = Vector2::new(p.along_m, p.normal_m);
+        }
+        self.config = config;
+        self.solver = solver;
+        self.grid = grid;
+        self.interval = interval;
+        self.anchor_information = 1.0 / (group * anchor_sigma * anchor_sigma);
+        self.committed = 0;
+        self.factors = 0;
+        self.run = None;
+        self.evidence = None;
+        self.last_time_s = f64::NEG_INFINITY;
         // All residuals are zero: this only computes the marginals.
-        map.solve_full()?;
-        Ok(map)
+        if let Err(e) = self.solve_full() {
+            self.grid = Grid::EMPTY;
+            return Err(e);
+        }
+        Ok(())
     }
 
     /// Feeds one observation (cable-frame position, time of its image) to the consecutive
@@ -189,6 +330,10 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         observation: CablePoint,
         time_s: f64,
     ) -> Result<FilterOutcome, RouteError> {
+        if self.grid.n < 2 {
+            // An idle map: no route to observe.
+            return Err(RouteError::TooFewNodes);
+        }
         if !(observation.is_finite() && time_s.is_finite()) {
             return Err(RouteError::NonFiniteObservation);
         }
@@ -289,6 +434,10 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn resolve(&mut self, windowed: bool) -> Result<SolveReport, RouteError> {
         let n = self.grid.n;
+        if n < 2 {
+            // An idle map: nothing to solve.
+            return Err(RouteError::TooFewNodes);
+        }
         let tolerance = self.solver.config().window_tolerance_m;
         let tau = 0.5 * tolerance;
         // Evidence that already spans half the chain with the first margins gets the full
@@ -355,7 +504,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             nodes,
             observations,
             ..
-        } = &mut self.storage;
+        } = self.storage.view_mut();
         nearest::rebuild(
             nodes.get_mut(..n).unwrap_or(&mut []),
             observations.get(..committed).unwrap_or(&[]),
@@ -437,7 +586,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
 
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn estimate_at(&self, i: usize) -> Option<Vector2<f64>> {
-        self.storage.estimate.get(i).copied()
+        self.storage.view().estimate.get(i).copied()
     }
 
     /// Writes each observed node's lateral observation curvature at the current estimate
@@ -454,7 +603,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             estimate,
             factors,
             ..
-        } = &mut self.storage;
+        } = self.storage.view_mut();
         let nodes = nodes.get_mut(..n).unwrap_or(&mut []);
         let sources = factors.get(..self.factors).unwrap_or(&[]);
         for f in sources {
@@ -476,10 +625,16 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn evidence_residual(&self, evidence: &Evidence) -> Lanes {
         let nodes = self.nodes_slice();
-        let estimate = self.storage.estimate.get(..self.grid.n).unwrap_or(&[]);
+        let estimate = self
+            .storage
+            .view()
+            .estimate
+            .get(..self.grid.n)
+            .unwrap_or(&[]);
         let mut r = [0.0_f64, 0.0_f64];
         let run_factors = self
             .storage
+            .view()
             .factors
             .get(evidence.factors.0..evidence.factors.1)
             .unwrap_or(&[]);
@@ -522,7 +677,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             unary,
             workspace,
             ..
-        } = &mut self.storage;
+        } = self.storage.view_mut();
         let nodes = nodes.get_mut(..n).ok_or(too_small(n))?;
         let estimate = estimate.get_mut(..n).ok_or(too_small(n))?;
         // The window's shape factors and the two that join it to its held neighbours.
@@ -605,12 +760,11 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         if !(along_m >= self.grid.first_m && along_m <= self.grid.last_m) {
             return None;
         }
-        let i = self.grid.cell(self.storage.nodes, along_m);
-        let (a, b) = (self.storage.nodes.get(i)?, self.storage.nodes.get(i + 1)?);
-        let (ya, yb) = (
-            self.storage.estimate.get(i)?.y,
-            self.storage.estimate.get(i + 1)?.y,
-        );
+        let nodes = self.nodes_slice();
+        let estimate = self.storage.view().estimate;
+        let i = self.grid.cell(nodes, along_m);
+        let (a, b) = (nodes.get(i)?, nodes.get(i + 1)?);
+        let (ya, yb) = (estimate.get(i)?.y, estimate.get(i + 1)?.y);
         let dx = b.prior.along_m - a.prior.along_m;
         let t = ((along_m - a.prior.along_m) / dx).clamp(0.0, 1.0);
         Some(ya + t * (yb - ya))
@@ -632,10 +786,11 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// The nodes, in order of increasing `x_c`.
     pub fn nodes(&self) -> impl Iterator<Item = RouteNode> + '_ {
         let n = self.grid.n;
+        let slices = self.storage.view();
         self.nodes_slice()
             .iter()
-            .zip(self.storage.estimate.iter().take(n))
-            .zip(self.storage.covariance.iter().take(n))
+            .zip(slices.estimate.iter().take(n))
+            .zip(slices.covariance.iter().take(n))
             .map(|((slot, x), c)| RouteNode {
                 prior: slot.prior,
                 estimate: CablePoint::new(x.x, x.y),
@@ -651,6 +806,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     /// run sorted by `x_c`.
     pub fn observations(&self) -> impl Iterator<Item = (CablePoint, f64)> + '_ {
         self.storage
+            .view()
             .observations
             .iter()
             .take(self.committed)
@@ -668,13 +824,10 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn start_follow_up(&mut self) -> Result<(), RouteError> {
         let n = self.grid.n;
-        for (slot, x) in self
-            .storage
-            .nodes
-            .iter_mut()
-            .zip(self.storage.estimate.iter_mut())
-            .take(n)
-        {
+        let RouteStorage {
+            nodes, estimate, ..
+        } = self.storage.view_mut();
+        for (slot, x) in nodes.iter_mut().zip(estimate.iter_mut()).take(n) {
             slot.prior.normal_m = x.y;
             slot.curvature = 0.0;
             *x = Vector2::new(slot.prior.along_m, slot.prior.normal_m);
@@ -703,10 +856,11 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         self.grid.n
     }
 
-    /// Always false: a route has at least two nodes.
+    /// Whether the map holds no route: only an idle one ([`Self::idle`]) does, as a route
+    /// has at least two nodes.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        false
+        self.grid.n < 2
     }
 
     /// Node spacing `h` along `x_c`, m.
@@ -740,20 +894,19 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     }
 
     fn nodes_slice(&self) -> &[NodeSlot] {
-        self.storage.nodes.get(..self.grid.n).unwrap_or(&[])
+        self.storage.view().nodes.get(..self.grid.n).unwrap_or(&[])
     }
 
     fn start_run(&mut self, slot: ObservationSlot) -> Result<FilterOutcome, RouteError> {
         let start = self.committed;
-        let capacity = self.storage.observations.len();
-        let target =
-            self.storage
-                .observations
-                .get_mut(start)
-                .ok_or(RouteError::CapacityExhausted {
-                    what: Capacity::Observations,
-                    capacity,
-                })?;
+        let RouteStorage { observations, .. } = self.storage.view_mut();
+        let capacity = observations.len();
+        let target = observations
+            .get_mut(start)
+            .ok_or(RouteError::CapacityExhausted {
+                what: Capacity::Observations,
+                capacity,
+            })?;
         *target = slot;
         self.run = Some(Run {
             start,
@@ -766,17 +919,14 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     }
 
     fn extend_run(&mut self, run: Run, slot: ObservationSlot) -> Result<FilterOutcome, RouteError> {
-        let capacity = self.storage.observations.len();
+        let RouteStorage { observations, .. } = self.storage.view_mut();
+        let capacity = observations.len();
         let exhausted = RouteError::CapacityExhausted {
             what: Capacity::Observations,
             capacity,
         };
         let end = run.start + run.len;
-        let run_slots = self
-            .storage
-            .observations
-            .get_mut(run.start..=end)
-            .ok_or(exhausted)?;
+        let run_slots = observations.get_mut(run.start..=end).ok_or(exhausted)?;
         let position = insert_sorted(run_slots, slot);
         let len = run.len + 1;
         let extended = Run {
@@ -794,7 +944,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
         };
         let count = self.associate_run(&accepted, false);
         let n = self.grid.n;
-        let factor_capacity = self.storage.factor_capacity(n);
+        let factor_capacity = self.storage.view().factor_capacity(n);
         if run.factor_start + count > factor_capacity {
             self.remove_slot(&accepted, position);
             return Err(RouteError::CapacityExhausted {
@@ -849,7 +999,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             nodes,
             observations,
             ..
-        } = &mut self.storage;
+        } = self.storage.view_mut();
         let slots = observations
             .get(run.start..run.start + run.len)
             .unwrap_or(&[]);
@@ -884,7 +1034,7 @@ impl<'a, const E: usize> RouteMap<'a, E> {
             factors,
             observations,
             ..
-        } = &mut self.storage;
+        } = self.storage.view_mut();
         let nodes = nodes.get(..n).unwrap_or(&[]);
         let slots = observations
             .get(run.start..run.start + run.len)
@@ -901,16 +1051,19 @@ impl<'a, const E: usize> RouteMap<'a, E> {
     fn remove_slot(&mut self, run: &Run, position: usize) {
         // `rotate_left(1)` asserts `1 <= len`. The tail is never empty here (`position` is
         // inside the run), but the compiler cannot see that, so the check says it.
-        if let Some(tail) = self
-            .storage
-            .observations
-            .get_mut(run.start + position..run.start + run.len)
+        let RouteStorage { observations, .. } = self.storage.view_mut();
+        if let Some(tail) = observations.get_mut(run.start + position..run.start + run.len)
             && !tail.is_empty()
         {
             tail.rotate_left(1);
         }
     }
 }
+
+/// A route map that owns its storage, for a `static` on a microcontroller: envelope table
+/// `E`, `NODES` nodes, `OBS` observations ([`RouteBuffers`](super::RouteBuffers)).
+pub type OwnedRouteMap<const E: usize, const NODES: usize, const OBS: usize> =
+    RouteMap<'static, E, super::RouteBuffers<NODES, OBS>>;
 
 /// Writes the solver's unary factors of the nodes `first ..` (`nodes` are theirs) sorted by
 /// node (a counting sort over the nodes), numbered from 0 at `first`: each node's anchor

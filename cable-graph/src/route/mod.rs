@@ -92,13 +92,15 @@ mod map;
 mod nearest;
 mod outcome;
 mod storage;
+mod store;
 mod window;
 
 pub use config::{AnchorCorrelation, RouteMapConfig, RouteMapSettings};
 pub use error::{Capacity, ConfigField, RouteError};
-pub use map::RouteMap;
+pub use map::{OwnedRouteMap, RouteMap};
 pub use outcome::{FilterOutcome, RouteNode, SolveReport};
 pub use storage::{
     BETWEEN_ZERO, FactorSlot, NodeSlot, ObservationSlot, RouteBuffers, RouteSlices, RouteStorage,
     UNARY_ZERO,
 };
+pub use store::RouteStore;

@@ -35,6 +35,7 @@ use cable_frame::CablePoint;
 use nalgebra::{Matrix2, Vector2};
 
 use super::error::{Capacity, RouteError};
+use super::store::sealed::View;
 use crate::{Between, NodeScratch, Unary};
 
 /// Per-node state of the route map. Opaque: initialise arrays with [`NodeSlot::ZERO`].
@@ -283,6 +284,22 @@ impl<'a> RouteStorage<'a> {
             .saturating_add(observations.saturating_mul(size_of::<ObservationSlot>()))
     }
 
+    /// The same slices, borrowed for a shorter time.
+    #[inline(always)]
+    pub(crate) fn reborrow(&mut self) -> RouteStorage<'_> {
+        RouteStorage {
+            nodes: self.nodes,
+            estimate: self.estimate,
+            covariance: self.covariance,
+            between: self.between,
+            factors: self.factors,
+            unary: self.unary,
+            workspace: self.workspace,
+            observations: self.observations,
+            node_capacity: self.node_capacity,
+        }
+    }
+
     /// The largest route (in nodes) this storage holds.
     #[must_use]
     pub fn node_capacity(&self) -> usize {
@@ -361,6 +378,21 @@ impl<const NODES: usize, const OBS: usize> RouteBuffers<NODES, OBS> {
             workspace: &mut self.workspace,
             observations: &mut self.observations,
             node_capacity: NODES,
+        }
+    }
+
+    /// The arrays as shared slices.
+    #[inline(always)]
+    pub(crate) fn shared(&self) -> View<'_> {
+        View {
+            nodes: &self.nodes,
+            estimate: &self.estimate,
+            covariance: &self.covariance,
+            between: &self.between,
+            factors: self.factors.as_flattened(),
+            unary: self.unary.as_flattened(),
+            workspace: &self.workspace,
+            observations: &self.observations,
         }
     }
 }
