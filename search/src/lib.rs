@@ -25,7 +25,7 @@ pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
     Acquisition, Command, Field, FrameResult, GuidanceSettings, Improvements, LosSettings,
-    MAX_RANGE_M, Mode, ReturnSettings, RouteCorridor, RouteStorageLengths, StepInput, StepReport,
-    Tracker, TrackerConfig, TrackerError, TrackerSettings, ZigZagSettings,
+    MAX_RANGE_M, Mode, OwnedTracker, ReturnSettings, RouteCorridor, RouteStorageLengths, StepInput,
+    StepReport, Tracker, TrackerConfig, TrackerError, TrackerSettings, ZigZagSettings,
 };
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

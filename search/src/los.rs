@@ -308,6 +308,16 @@ impl IlosConfig {
     /// Default crab limit of the anti-windup clamp, rad (about 69 degrees).
     pub const DEFAULT_MAX_CRAB_RAD: f64 = 1.2;
 
+    /// Plain LOS with a 1 m lookahead and a 45 degree crab limit (`tan 45° = 1`, so it
+    /// needs no tangent): what `try_new(1.0, 0.0)` and `with_max_crab_rad(FRAC_PI_4)` give,
+    /// in `const` contexts (an idle tracker's placeholder).
+    pub(crate) const PLAIN_UNIT: Self = Self {
+        lookahead_m: 1.0,
+        kappa_mps: 0.0,
+        max_crab_rad: core::f64::consts::FRAC_PI_4,
+        max_integral_offset_m: 1.0,
+    };
+
     /// ILOS with lookahead `Delta = lookahead_m` and integral gain `kappa = kappa_mps`
     /// (`kappa = 0` is plain LOS used as a heading law), crab limit
     /// [`Self::DEFAULT_MAX_CRAB_RAD`].
@@ -403,7 +413,7 @@ impl Ilos {
     /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
-    pub fn new(config: IlosConfig) -> Self {
+    pub const fn new(config: IlosConfig) -> Self {
         Self {
             config,
             integral_s: 0.0,

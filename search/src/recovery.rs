@@ -51,7 +51,7 @@ impl ReturnConfig {
     /// assert_eq!(ReturnConfig::paper_trial().threshold_m(), 10.0);
     /// ```
     #[must_use]
-    pub fn paper_trial() -> Self {
+    pub const fn paper_trial() -> Self {
         Self {
             threshold_m: Self::PAPER_THRESHOLD_M,
             tangent_baseline_m: Self::DEFAULT_TANGENT_BASELINE_M,
@@ -103,13 +103,13 @@ impl ReturnConfig {
 
     /// The threshold beyond the envelope, m.
     #[must_use]
-    pub fn threshold_m(&self) -> f64 {
+    pub const fn threshold_m(&self) -> f64 {
         self.threshold_m
     }
 
     /// The route-direction baseline `b`, m.
     #[must_use]
-    pub fn tangent_baseline_m(&self) -> f64 {
+    pub const fn tangent_baseline_m(&self) -> f64 {
         self.tangent_baseline_m
     }
 }
@@ -151,7 +151,7 @@ impl ReturnToRoute {
     /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
-    pub fn new(config: ReturnConfig) -> Self {
+    pub const fn new(config: ReturnConfig) -> Self {
         Self {
             config,
             active: false,

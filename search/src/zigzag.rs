@@ -210,7 +210,7 @@ impl ZigZagConfig {
     /// assert!((c.beta_rad(14.14, limits).to_degrees() - 50.0).abs() < 1e-12);
     /// ```
     #[must_use]
-    pub fn paper_trial() -> Self {
+    pub const fn paper_trial() -> Self {
         Self {
             beta_min_rad: 30f64.to_radians(),
             beta_max_rad: 50f64.to_radians(),
@@ -252,13 +252,13 @@ impl ZigZagConfig {
 
     /// `beta_min`, rad.
     #[must_use]
-    pub fn beta_min_rad(&self) -> f64 {
+    pub const fn beta_min_rad(&self) -> f64 {
         self.beta_min_rad
     }
 
     /// `beta_max`, rad.
     #[must_use]
-    pub fn beta_max_rad(&self) -> f64 {
+    pub const fn beta_max_rad(&self) -> f64 {
         self.beta_max_rad
     }
 
@@ -346,7 +346,7 @@ impl ZigZag {
     /// # Ok::<(), cable_search::Error>(())
     /// ```
     #[must_use]
-    pub fn new(config: ZigZagConfig) -> Self {
+    pub const fn new(config: ZigZagConfig) -> Self {
         Self {
             config,
             next_side: None,

@@ -107,6 +107,55 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
     }
 }
 
+impl TrackerConfig {
+    /// The configuration of an idle tracker, which has no route yet and refuses to step
+    /// ([`Tracker::idle`](super::Tracker::idle)): the paper's method with plain LOS of a 1 m
+    /// lookahead and a placeholder camera ([`Camera::SQUARE_90_DEG`]), every part one the
+    /// checks of `try_from` accept, built in `const` context. A restart replaces it.
+    pub(crate) const IDLE: Self = {
+        let camera = Camera::SQUARE_90_DEG;
+        let detector = match DetectorConfig::try_new(2, 0.0, 1.0) {
+            Ok(detector) => detector,
+            // Evaluated at compile time: this arm cannot be reached at run time.
+            Err(_) => panic!("a valid detector configuration"),
+        };
+        let zigzag = ZigZagConfig::paper_trial();
+        let ret = ReturnConfig::paper_trial();
+        let route = cable_graph::route::RouteMapSettings::paper_trial();
+        Self {
+            settings: TrackerSettings {
+                guidance: super::settings::GuidanceSettings {
+                    waypoint_distance_m: 1.0,
+                    los: super::settings::LosSettings {
+                        lookahead_m: 1.0,
+                        kappa_mps: 0.0,
+                    },
+                    zigzag: super::settings::ZigZagSettings {
+                        beta_min_rad: zigzag.beta_min_rad(),
+                        beta_max_rad: zigzag.beta_max_rad(),
+                    },
+                    ret: super::settings::ReturnSettings {
+                        threshold_m: ret.threshold_m(),
+                        tangent_baseline_m: ret.tangent_baseline_m(),
+                    },
+                },
+                improvements: None,
+                route,
+                limits: SigmaLimits::PAPER_TRIAL,
+                cable: CableParams::PAPER_TRIAL,
+                envelope_step_m: 1.0,
+                camera,
+                detector,
+            },
+            improvements: Improvements::PAPER,
+            ilos: IlosConfig::PLAIN_UNIT,
+            zigzag,
+            ret,
+            route: RouteMapConfig::paper_trial(),
+        }
+    };
+}
+
 fn positive(value: f64) -> bool {
     value.is_finite() && value > 0.0
 }

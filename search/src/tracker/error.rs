@@ -81,6 +81,10 @@ pub enum TrackerError {
     IntervalOutsideRoute,
     /// A tracker setting is out of its range: the field says which, and its range.
     InvalidConfig(Field),
+    /// A step of an idle tracker, which has no route yet
+    /// ([`Tracker::idle`](super::Tracker::idle); [`Tracker::restart`](super::Tracker::restart)
+    /// gives it one).
+    NoRoute,
     /// The route map refused its settings (the [`RouteError::InvalidConfig`] field says
     /// which), its prior or its storage.
     ///
@@ -104,6 +108,7 @@ impl fmt::Display for TrackerError {
             Self::IntervalOutsideRoute => {
                 f.write_str("the survey interval reaches beyond the route's nodes")
             }
+            Self::NoRoute => f.write_str("the tracker has no route yet: restart it from a prior"),
             Self::InvalidConfig(field) => write!(f, "tracker settings: {field}"),
             Self::Route(e) => write!(f, "route map: {e}"),
             Self::Catenary(e) => write!(f, "catenary: {e}"),

@@ -30,24 +30,26 @@
 use cable_catenary::Envelope;
 use cable_frame::CablePoint;
 
+use cable_graph::{RouteStorage, RouteStore};
+
 use super::route_corridor::RouteCorridor;
 use crate::Corridor;
 
 /// The local corridor (module docs) over a route corridor.
 #[derive(Clone, Copy, Debug)]
-pub struct LocalCorridor<'r, 'm, 'a, const E: usize> {
-    route: &'r RouteCorridor<'m, 'a, E>,
+pub struct LocalCorridor<'r, 'm, 'a, const E: usize, S = RouteStorage<'a>> {
+    route: &'r RouteCorridor<'m, 'a, E, S>,
     envelope: &'r Envelope<E>,
     anchor: CablePoint,
     offset_m: f64,
     trust_m: f64,
 }
 
-impl<'r, 'm, 'a, const E: usize> LocalCorridor<'r, 'm, 'a, E> {
+impl<'r, 'm, 'a, const E: usize, S: RouteStore> LocalCorridor<'r, 'm, 'a, E, S> {
     /// The corridor about `anchor` (an observation), trusted over `trust_m` from it; `None`
     /// when the anchor lies outside the route's along range.
     pub fn new(
-        route: &'r RouteCorridor<'m, 'a, E>,
+        route: &'r RouteCorridor<'m, 'a, E, S>,
         envelope: &'r Envelope<E>,
         anchor: CablePoint,
         trust_m: f64,
@@ -86,7 +88,7 @@ impl<'r, 'm, 'a, const E: usize> LocalCorridor<'r, 'm, 'a, E> {
     }
 }
 
-impl<const E: usize> Corridor for LocalCorridor<'_, '_, '_, E> {
+impl<const E: usize, S: RouteStore> Corridor for LocalCorridor<'_, '_, '_, E, S> {
     fn centre_m(&self, along_m: f64) -> Option<f64> {
         match self.band(along_m) {
             Some((lo, hi)) => Some(0.5 * (lo + hi)),

@@ -4,7 +4,7 @@
 use cable_catenary::Envelope;
 use cable_detect_tiles::{CableObservation, Detection, SurveyDirection};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval, wrap_angle_rad};
-use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
+use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage, RouteStore};
 
 use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
 use super::config::TrackerConfig;
@@ -21,16 +21,18 @@ const INTERVAL_TOLERANCE: f64 = 1e-9;
 /// The cable tracker: one allocation-free object that turns poses and classifier results
 /// into guidance commands, and keeps the route map up to date.
 ///
-/// `N` is the tile grid size, `E` the catenary envelope table's capacity.
+/// `N` is the tile grid size, `E` the catenary envelope table's capacity, `S` where the
+/// route map's arrays live: borrowed slices (the default, `'a` their lifetime) or owned
+/// arrays ([`OwnedTracker`](super::OwnedTracker)).
 #[derive(Debug)]
-pub struct Tracker<'a, const N: usize, const E: usize> {
-    config: TrackerConfig,
-    frame: CableFrame,
-    interval: SurveyInterval,
-    direction: SurveyDirection,
-    route: RouteMap<'a, E>,
-    state: State,
-    last_time_s: f64,
+pub struct Tracker<'a, const N: usize, const E: usize, S = RouteStorage<'a>> {
+    pub(super) config: TrackerConfig,
+    pub(super) frame: CableFrame,
+    pub(super) interval: SurveyInterval,
+    pub(super) direction: SurveyDirection,
+    pub(super) route: RouteMap<'a, E, S>,
+    pub(super) state: State,
+    pub(super) last_time_s: f64,
 }
 
 /// The guidance state: the phase, the controllers it drives, and the survey-level facts.
@@ -59,12 +61,20 @@ enum RouteAction {
     FinalSolve,
 }
 
+/// The interval check of [`Tracker::try_new`]: whether `interval` lies within `span`, the
+/// route's extent, up to a relative tolerance.
+pub(super) fn interval_within(interval: SurveyInterval, start_m: f64, end_m: f64) -> bool {
+    let scale =
+        INTERVAL_TOLERANCE * libm::fmax(1.0, libm::fmax(libm::fabs(start_m), libm::fabs(end_m)));
+    !(interval.start_m() < start_m - scale || interval.end_m() > end_m + scale)
+}
+
 /// The largest distance from the cable frame's origin, along or across, that a step accepts,
 /// metres: a hundred thousand kilometres, beyond any route, and far below where the
 /// guidance's squared distances overflow.
 pub const MAX_RANGE_M: f64 = 1e8;
 
-impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
+impl<'a, const N: usize, const E: usize, S: RouteStore> Tracker<'a, N, E, S> {
     /// A tracker for a survey of `interval` (along `x_c`, within the prior's nodes) in
     /// `direction`, over the route map built from `prior` (cable-frame nodes of `frame`,
     /// evenly spaced) in `storage`. It starts in [`Mode::Search`].
@@ -104,19 +114,13 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         interval: SurveyInterval,
         direction: SurveyDirection,
         prior: &[CablePoint],
-        storage: RouteStorage<'a>,
+        storage: S,
     ) -> Result<Self, TrackerError> {
-        let ilos = Ilos::new(config.ilos());
         let envelope =
             Envelope::<E>::try_new(config.cable(), config.limits(), config.envelope_step_m())?;
         let route = RouteMap::try_new(config.route(), envelope, prior, storage)?;
         let span = route.interval();
-        let scale = INTERVAL_TOLERANCE
-            * libm::fmax(
-                1.0,
-                libm::fmax(libm::fabs(span.start_m()), libm::fabs(span.end_m())),
-            );
-        if interval.start_m() < span.start_m() - scale || interval.end_m() > span.end_m() + scale {
+        if !interval_within(interval, span.start_m(), span.end_m()) {
             return Err(TrackerError::IntervalOutsideRoute);
         }
         Ok(Self {
@@ -125,14 +129,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
             interval,
             direction,
             route,
-            state: State {
-                phase: Phase::SEARCH,
-                ilos,
-                zigzag: ZigZag::new(config.zigzag()),
-                ret: ReturnToRoute::new(config.ret()),
-                anchor: None,
-                acquisition_left: config.acquisition().map_or(0, |a| a.legs),
-            },
+            state: State::start(&config),
             last_time_s: f64::NEG_INFINITY,
         })
     }
@@ -206,7 +203,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
 
     /// The route map.
     #[must_use]
-    pub fn route(&self) -> &RouteMap<'a, E> {
+    pub fn route(&self) -> &RouteMap<'a, E, S> {
         &self.route
     }
 
@@ -242,6 +239,9 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
 
     /// The vehicle's cable-frame position, once the time and the pose are checked.
     fn validate(&self, input: &StepInput<N>) -> Result<CablePoint, TrackerError> {
+        if self.route.is_empty() {
+            return Err(TrackerError::NoRoute);
+        }
         if !input.time_s.is_finite() {
             return Err(TrackerError::NonFinite);
         }
@@ -399,9 +399,9 @@ impl State {
 
     /// The step's facts that need the corridor: the return-to-route hysteresis and whether
     /// the follow holds (not in Done, nor past the end: rules 1 and 2 come first).
-    fn sense<const E: usize>(
+    fn sense<const E: usize, S: RouteStore>(
         &mut self,
-        corridor: &RouteCorridor<'_, '_, E>,
+        corridor: &RouteCorridor<'_, '_, E, S>,
         config: &TrackerConfig,
         facts: &mut Facts,
         position: CablePoint,
@@ -470,9 +470,9 @@ impl State {
     }
 
     /// The command of the phase the step ended in.
-    fn command<const E: usize>(
+    fn command<const E: usize, S: RouteStore>(
         &mut self,
-        context: &Context<'_, '_, '_, E>,
+        context: &Context<'_, '_, '_, E, S>,
         pose: &Pose2,
         position: CablePoint,
         dt_s: f64,

@@ -133,6 +133,7 @@ mod config;
 mod error;
 mod local;
 mod machine;
+mod owned;
 mod phase;
 mod route_corridor;
 mod search;
@@ -143,6 +144,7 @@ mod types;
 pub use config::TrackerConfig;
 pub use error::{Field, TrackerError};
 pub use machine::{MAX_RANGE_M, Tracker};
+pub use owned::OwnedTracker;
 pub use route_corridor::RouteCorridor;
 pub use settings::{
     Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,

@@ -1,7 +1,7 @@
 //! The route map as a [`Corridor`]: the estimated route and its catenary envelope, over the
 //! planned survey interval.
 
-use cable_graph::RouteMap;
+use cable_graph::{RouteMap, RouteStorage, RouteStore};
 
 use crate::Corridor;
 
@@ -9,13 +9,13 @@ use crate::Corridor;
 /// `half_width(x_c) = route.sigma_m(x_c)`, restricted to `[first, last]` (the survey
 /// interval, which lies within the route).
 #[derive(Clone, Copy, Debug)]
-pub struct RouteCorridor<'m, 'a, const E: usize> {
-    route: &'m RouteMap<'a, E>,
+pub struct RouteCorridor<'m, 'a, const E: usize, S = RouteStorage<'a>> {
+    route: &'m RouteMap<'a, E, S>,
     first_m: f64,
     last_m: f64,
 }
 
-impl<'m, 'a, const E: usize> RouteCorridor<'m, 'a, E> {
+impl<'m, 'a, const E: usize, S: RouteStore> RouteCorridor<'m, 'a, E, S> {
     /// The corridor of `route` over `[first_m, last_m]` (clipped to the route's nodes).
     ///
     /// ```
@@ -36,7 +36,7 @@ impl<'m, 'a, const E: usize> RouteCorridor<'m, 'a, E> {
     /// # Ok::<(), Box<dyn core::error::Error>>(())
     /// ```
     #[must_use]
-    pub fn new(route: &'m RouteMap<'a, E>, first_m: f64, last_m: f64) -> Self {
+    pub fn new(route: &'m RouteMap<'a, E, S>, first_m: f64, last_m: f64) -> Self {
         let interval = route.interval();
         Self {
             route,
@@ -46,7 +46,7 @@ impl<'m, 'a, const E: usize> RouteCorridor<'m, 'a, E> {
     }
 }
 
-impl<const E: usize> Corridor for RouteCorridor<'_, '_, E> {
+impl<const E: usize, S: RouteStore> Corridor for RouteCorridor<'_, '_, E, S> {
     fn centre_m(&self, along_m: f64) -> Option<f64> {
         if along_m >= self.first_m && along_m <= self.last_m {
             self.route.lateral_m(along_m)

@@ -5,6 +5,7 @@
 use cable_catenary::Envelope;
 use cable_detect_tiles::SurveyDirection;
 use cable_frame::{CableFrame, CablePoint};
+use cable_graph::{RouteStorage, RouteStore};
 
 use super::config::TrackerConfig;
 use super::local::LocalCorridor;
@@ -16,9 +17,9 @@ use crate::{Corridor, LosOutput, PathSegment};
 
 /// What the search reads of the tracker in one step.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Context<'c, 'm, 'a, const E: usize> {
+pub(super) struct Context<'c, 'm, 'a, const E: usize, S = RouteStorage<'a>> {
     /// The route map's corridor over the survey interval, built once per step.
-    pub corridor: &'c RouteCorridor<'m, 'a, E>,
+    pub corridor: &'c RouteCorridor<'m, 'a, E, S>,
     /// The route map's catenary envelope.
     pub envelope: &'c Envelope<E>,
     /// The route map's accepted observations.
@@ -34,9 +35,9 @@ impl State {
     /// of it) no leg can be planned; the vehicle then heads for the route `L_wp` ahead.
     /// Returns the command and the Search phase's new data (the leg, whether it is an
     /// acquisition leg).
-    pub(super) fn search<const E: usize>(
+    pub(super) fn search<const E: usize, S: RouteStore>(
         &mut self,
-        context: &Context<'_, '_, '_, E>,
+        context: &Context<'_, '_, '_, E, S>,
         segment: Option<PathSegment>,
         acquisition_leg: bool,
         position: CablePoint,
@@ -72,9 +73,9 @@ impl State {
     }
 
     /// The next leg from `position`, and whether it is an acquisition leg.
-    fn plan_leg<const E: usize>(
+    fn plan_leg<const E: usize, S: RouteStore>(
         &mut self,
-        context: &Context<'_, '_, '_, E>,
+        context: &Context<'_, '_, '_, E, S>,
         position: CablePoint,
     ) -> (Option<PathSegment>, bool) {
         let corridor = context.corridor;

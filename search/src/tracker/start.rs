@@ -6,14 +6,14 @@ use cable_detect_tiles::SurveyDirection;
 use cable_frame::nalgebra::{Matrix2, Point2, Vector2};
 use cable_frame::{CableFrame, CablePoint};
 use cable_graph::{
-    Between, FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteStorage, Unary,
+    Between, FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteStorage, RouteStore, Unary,
 };
 
 use super::config::TrackerConfig;
 use super::error::TrackerError;
 use super::machine::Tracker;
 
-impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
+impl<'a, const N: usize, const E: usize, S: RouteStore> Tracker<'a, N, E, S> {
     /// A tracker for a survey of the whole of `prior`, a polyline of world (NED) points in
     /// survey order: the cable frame is fitted to it ([`CableFrame::fit`]), the survey
     /// interval is its extent along the frame ([`CableFrame::prior_interval`]), and it is
@@ -52,7 +52,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E> {
         prior: &[Point2<f64>],
         nodes: &mut [CablePoint],
         direction: SurveyDirection,
-        storage: RouteStorage<'a>,
+        storage: S,
     ) -> Result<Self, TrackerError> {
         let frame = CableFrame::fit(prior)?;
         let interval = frame.prior_interval(prior)?;
