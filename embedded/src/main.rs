@@ -1,7 +1,11 @@
 //! The cable tracker on a bare-metal Cortex-M4F, with no allocator.
 //!
-//! The program owns a [`Tracker`] for a 100-node route (1.2 m spacing, 118.8 m) in static
-//! memory and runs it closed loop on synthetic input: a straight cable along north at east
+//! The program owns an [`OwnedTracker`] for a 100-node route (1.2 m spacing, 118.8 m): the
+//! tracker, its envelope table and its route storage are one `static`, built at compile time
+//! idle ([`Tracker::idle`](cable_search::Tracker::idle)) and given its route in place
+//! ([`Tracker::restart`](cable_search::Tracker::restart)), so no stack frame ever holds it.
+//! The prior route is a `static` too (in flash), as a mission's would be. It runs the tracker
+//! closed loop on synthetic input: a straight cable along north at east
 //! 0, a prior route 7.5 m to the east of it (the paper's trial offset), a vehicle at 1 m/s
 //! that steers by the tracker's heading command at 10 Hz, and a 3 x 3 tile classifier that
 //! marks the tiles whose centres lie within half a tile of the cable, delivered one image
@@ -12,7 +16,8 @@
 //! What it shows: the tracker, the route map, the envelope and every crate below them link
 //! and run with no heap (there is no `#[global_allocator]`, and no `alloc` crate: linking
 //! anything that allocates fails), no `std`, and the whole state in `.data`/`.bss`. The
-//! numbers (flash, RAM, largest stack frames) are in the CI log and the workspace README.
+//! numbers (flash, RAM, largest stack frames, instructions per step) are in the CI log and
+//! in README.md here.
 //!
 //! With the `defmt` feature it logs every change of mode (the step's report) and each
 //! survey's outcome through `defmt` over RTT (`cargo build --release --features defmt`; a
@@ -20,12 +25,13 @@
 //!
 //! With the `qemu` feature the same program is linked for QEMU's `mps2-an386` board
 //! (memory/qemu-mps2-an386.x) and reports both surveys over semihosting, ending the emulation with a
-//! pass or fail exit status (src/qemu.rs):
+//! pass or fail exit status, with the instructions each kind of step took (src/qemu.rs; run
+//! QEMU with `-icount shift=3` for them to count instructions):
 //!
 //! ```text
 //! cargo build --release --features qemu --target-dir target/qemu
 //! qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native \
-//!     -kernel target/qemu/thumbv7em-none-eabihf/release/embedded-tracker
+//!     -icount shift=3 -kernel target/qemu/thumbv7em-none-eabihf/release/embedded-tracker
 //! ```
 #![no_std]
 #![no_main]
@@ -44,7 +50,7 @@ use cable_catenary::CableParams;
 use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{BodyOffset, CableFrame, CablePoint, Pose2, SurveyInterval};
 use cable_graph::RouteBuffers;
-use cable_search::{FrameResult, Mode, StepInput, Tracker, TrackerSettings};
+use cable_search::{FrameResult, Mode, OwnedTracker, StepInput, TrackerSettings};
 use cortex_m_rt::entry;
 use nalgebra::Point2;
 
@@ -55,8 +61,7 @@ const NODES: usize = 100;
 /// Observation storage (accepted observations plus the pending run).
 const OBS: usize = 256;
 /// Envelope table step, m, and capacity: the paper's cable needs about 260 nodes at 0.5 m
-/// (1,290 at the paper-trial config's 0.1 m, which is 5x the table and, as the tracker is
-/// built by value, about 5x the set-up stack: 64 KB measured).
+/// (1,290 at the paper-trial config's 0.1 m, 5x the table's 2.5 kB of RAM).
 const ENVELOPE_STEP_M: f64 = 0.5;
 const ENVELOPE: usize = 320;
 /// Node spacing of the prior, m.
@@ -71,6 +76,21 @@ const STEPS_PER_IMAGE: u32 = 5;
 const SPEED_MPS: f64 = 1.0;
 /// Step limit per survey (a survey of the 118.8 m route takes a few hundred seconds).
 const MAX_STEPS: u32 = 6000;
+
+/// The tracker of this program: tracker, envelope table and route storage in one value.
+type SurveyTracker = OwnedTracker<TILES, ENVELOPE, NODES, OBS>;
+
+/// The prior route: `NODES` nodes 1.2 m apart along `x_c`, 7.5 m to the east of the cable.
+/// In flash, built at compile time, as a mission's route would be stored.
+static PRIOR: [CablePoint; NODES] = {
+    let mut prior = [CablePoint::new(0.0, 0.0); NODES];
+    let mut i = 0;
+    while i < NODES {
+        prior[i] = CablePoint::new(SPACING_M * i as f64, PRIOR_OFFSET_M);
+        i += 1;
+    }
+    prior
+};
 
 /// A panic cannot be reported without a console: park the core. (With `panic = "abort"` and
 /// no unwinding, this is the only panic path, and the tracker's code has none reachable.)
@@ -103,65 +123,73 @@ struct Outcome {
 
 #[entry]
 fn main() -> ! {
-    // cortex-m-rt turns these into `&'static mut` references, safely: `main` runs once.
-    static mut BUFFERS: RouteBuffers<NODES, OBS> = RouteBuffers::new();
-    static mut TRACKER: Option<Tracker<'static, TILES, ENVELOPE>> = None;
+    // cortex-m-rt turns this into a `&'static mut` reference, safely: `main` runs once. The
+    // tracker and all its storage, idle: the initialiser is evaluated at compile time.
+    static mut TRACKER: SurveyTracker = SurveyTracker::idle(RouteBuffers::new());
+    let tracker: &'static mut SurveyTracker = TRACKER;
 
-    let Some(tracker) = setup(BUFFERS, TRACKER) else {
-        park()
+    #[cfg(feature = "qemu")]
+    let Some(mut meter) = qemu::Meter::start() else {
+        qemu::failed("SysTick is taken")
     };
-    let first = survey(tracker, 0.0);
+    if setup(tracker).is_none() {
+        #[cfg(feature = "qemu")]
+        qemu::failed("the tracker could not be started");
+        #[cfg(not(feature = "qemu"))]
+        park()
+    }
+    let first = survey(
+        tracker,
+        0.0,
+        #[cfg(feature = "qemu")]
+        &mut meter,
+    );
     #[cfg(feature = "defmt")]
     defmt::info!("initial survey: {}", first);
     core::hint::black_box(first);
     // The follow-up goes on in the same time line: the tracker refuses a time that runs back.
-    let second = tracker
-        .start_follow_up()
-        .ok()
-        .map(|()| survey(tracker, first.end_time_s + DT_S));
+    let second = tracker.start_follow_up().ok().map(|()| {
+        survey(
+            tracker,
+            first.end_time_s + DT_S,
+            #[cfg(feature = "qemu")]
+            &mut meter,
+        )
+    });
     #[cfg(feature = "defmt")]
     defmt::info!("follow-up survey: {}", second);
     core::hint::black_box(second);
     #[cfg(feature = "qemu")]
-    qemu::report(&first, second.as_ref());
+    qemu::report(&first, second.as_ref(), &meter);
     #[cfg(not(feature = "qemu"))]
     park()
 }
 
-/// Builds the tracker into its static slot. Not inlined, so that its stack frame (the
-/// tracker is built by value, then moved into the slot) is reported on its own.
+/// Gives the idle tracker its route, in place. Not inlined, so that its stack frame (the
+/// settings and configuration, a few hundred bytes: nothing the size of the tracker) is
+/// reported on its own.
 #[inline(never)]
-fn setup(
-    buffers: &'static mut RouteBuffers<NODES, OBS>,
-    slot: &'static mut Option<Tracker<'static, TILES, ENVELOPE>>,
-) -> Option<&'static mut Tracker<'static, TILES, ENVELOPE>> {
+fn setup(tracker: &mut SurveyTracker) -> Option<()> {
     let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).ok()?;
     let mut settings = TrackerSettings::paper_trial(camera);
     settings.cable = CableParams::PAPER_TRIAL;
     settings.envelope_step_m = ENVELOPE_STEP_M;
     let config = settings.build().ok()?;
     let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).ok()?;
-    let mut prior = [CablePoint::default(); NODES];
-    for (i, p) in prior.iter_mut().enumerate() {
-        *p = CablePoint::new(SPACING_M * i as f64, PRIOR_OFFSET_M);
-    }
     let interval = SurveyInterval::try_new(0.0, SPACING_M * (NODES - 1) as f64).ok()?;
-    let tracker = Tracker::try_new(
-        config,
-        frame,
-        interval,
-        SurveyDirection::Increasing,
-        &prior,
-        buffers.storage(),
-    )
-    .ok()?;
-    Some(slot.insert(tracker))
+    tracker
+        .restart(config, frame, interval, SurveyDirection::Increasing, &PRIOR)
+        .ok()
 }
 
 /// Runs one survey closed loop, from `start_time_s`, until the tracker is done (or the step
 /// limit).
 #[inline(never)]
-fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) -> Outcome {
+fn survey(
+    tracker: &mut SurveyTracker,
+    start_time_s: f64,
+    #[cfg(feature = "qemu")] meter: &mut qemu::Meter,
+) -> Outcome {
     let interval = tracker.interval();
     let start_along_m = match tracker.direction() {
         SurveyDirection::Increasing => interval.start_m() - 2.0,
@@ -194,6 +222,8 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) ->
         } else {
             None
         };
+        #[cfg(feature = "qemu")]
+        let (arrived, started) = (frame.is_some(), meter.now());
         let Ok(report) = tracker.step(&StepInput {
             time_s,
             pose,
@@ -201,6 +231,8 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) ->
         }) else {
             break;
         };
+        #[cfg(feature = "qemu")]
+        meter.record(started, arrived, &report);
         #[cfg(feature = "defmt")]
         if step == 0 || report.command.mode != last_mode {
             defmt::info!("t = {} s: {}", time_s, report);
