@@ -328,7 +328,9 @@ impl<'a> RouteStorage<'a> {
 /// `RouteStorage::bytes_for(NODES, 2 NODES, OBS) + 48` bytes (`between` holds `NODES`
 /// entries, one unused): `464 NODES + 24 OBS`, so 100 nodes and 256 observations take about
 /// 53 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
-/// `Box`.
+/// `Box`, or hand it to the map, which then owns it ([`OwnedRouteMap`](super::OwnedRouteMap):
+/// map and storage in one value, built in place by `RouteMap::idle` and
+/// [`RouteMap::restart`](super::RouteMap::restart)).
 ///
 /// ```
 /// use cable_graph::RouteBuffers;
