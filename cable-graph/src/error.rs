@@ -101,6 +101,10 @@ pub enum Error {
     /// (a chain with no unary factor at all, for example). Only the marginal computation
     /// reports this as an error; a solve reports it in its [`Report`](crate::Report).
     SingularHessian,
+    /// [`Solver::solve_decoupled`](crate::Solver::solve_decoupled) given a problem whose
+    /// information matrices are not all diagonal, or whose unary factors are not sorted by
+    /// node: it needs the general path, [`Solver::solve`](crate::Solver::solve).
+    NotDecoupled,
 }
 
 impl fmt::Display for Error {
@@ -138,6 +142,9 @@ impl fmt::Display for Error {
                 "unary factor {factor} refers to node {node}, but the chain has {nodes} nodes"
             ),
             Error::InvalidConfig => f.write_str("solver configuration out of range"),
+            Error::NotDecoupled => f.write_str(
+                "the problem is not diagonal with sorted unary factors: solve it with the general path",
+            ),
             Error::SingularHessian => f.write_str("the Hessian is not positive definite"),
         }
     }

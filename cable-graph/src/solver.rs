@@ -206,6 +206,45 @@ impl Solver {
         nodes: &mut [Vector2<f64>],
         workspace: &mut Workspace<'_>,
     ) -> Result<Report, Error> {
+        let ws = Self::scratch(problem, nodes, workspace)?;
+        // Diagonal informations decouple x and y: diagonal blocks (sorted unary factors only;
+        // the general blocks scatter unsorted ones).
+        if problem.is_diagonal() && problem.is_sorted() {
+            self.iterate_robust_or_not::<Diag2>(problem, nodes, ws)
+        } else {
+            self.iterate_robust_or_not::<Full2>(problem, nodes, ws)
+        }
+    }
+
+    /// [`Self::solve`] of a problem that is diagonal with sorted unary factors
+    /// ([`ChainProblem::is_diagonal`], [`ChainProblem::is_sorted`]), as the route map's are
+    /// by construction: the same result, by the decoupled sweeps only. A program whose
+    /// solves all go through here links none of the general path's code (on the embedded
+    /// tracker, about 40 kB of `.text`).
+    ///
+    /// # Errors
+    /// Those of [`Self::solve`], and [`Error::NotDecoupled`] for a problem that needs the
+    /// general path (`nodes` is then unchanged).
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+    pub fn solve_decoupled(
+        &self,
+        problem: &ChainProblem<'_>,
+        nodes: &mut [Vector2<f64>],
+        workspace: &mut Workspace<'_>,
+    ) -> Result<Report, Error> {
+        let ws = Self::scratch(problem, nodes, workspace)?;
+        if !(problem.is_diagonal() && problem.is_sorted()) {
+            return Err(Error::NotDecoupled);
+        }
+        self.iterate_robust_or_not::<Diag2>(problem, nodes, ws)
+    }
+
+    /// The workspace's first `n` entries, once `nodes` is checked to hold one per node.
+    fn scratch<'w>(
+        problem: &ChainProblem<'_>,
+        nodes: &[Vector2<f64>],
+        workspace: &'w mut Workspace<'_>,
+    ) -> Result<&'w mut [NodeScratch], Error> {
         let n = problem.len();
         if nodes.len() != n {
             return Err(Error::LengthMismatch {
@@ -214,14 +253,7 @@ impl Solver {
                 found: nodes.len(),
             });
         }
-        let ws = workspace.nodes_mut(n)?;
-        // Diagonal informations decouple x and y: diagonal blocks (sorted unary factors only;
-        // the general blocks scatter unsorted ones).
-        if problem.is_diagonal() && problem.is_sorted() {
-            self.iterate_robust_or_not::<Diag2>(problem, nodes, ws)
-        } else {
-            self.iterate_robust_or_not::<Full2>(problem, nodes, ws)
-        }
+        workspace.nodes_mut(n)
     }
 
     /// [`iterate`](Self::iterate) with `ROBUST = problem.is_robust()`.

@@ -41,3 +41,40 @@ fn route_map_entry_points_link_without_panics() {
     assert!(lateral.abs() < 3.0 && (3.0..=14.14).contains(&sigma));
     map.start_follow_up().unwrap();
 }
+
+/// The solver's two entry points on their own (the route map reaches only the decoupled one).
+#[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
+fn solver_entry_points_link_without_panics() {
+    use cable_graph::{Between, ChainProblem, Kernel, NodeScratch, Solver, SolverConfig, Unary};
+    use cable_graph::{Workspace, marginal_covariances};
+    use nalgebra::{Matrix2, Vector2};
+    let between = [Between::isotropic(black_box(Vector2::new(1.0, 0.0)), 0.1); 4];
+    let unary = [
+        Unary::isotropic(0, Vector2::zeros(), 0.01),
+        Unary::isotropic(4, black_box(Vector2::new(4.0, 1.0)), 0.1)
+            .with_kernel(Kernel::Cauchy { c: 1.0 }),
+    ];
+    let problem = ChainProblem::try_new(5, &between, &unary).unwrap();
+    let solver = Solver::try_new(SolverConfig::default()).unwrap();
+    let mut storage = [NodeScratch::ZERO; 5];
+    let mut general = [Vector2::zeros(); 5];
+    let mut decoupled = general;
+    let a = solver
+        .solve(&problem, &mut general, &mut Workspace::new(&mut storage))
+        .unwrap();
+    let b = solver
+        .solve_decoupled(&problem, &mut decoupled, &mut Workspace::new(&mut storage))
+        .unwrap();
+    assert_eq!(a, b);
+    assert_eq!(general, decoupled);
+    let mut covariance = [Matrix2::zeros(); 5];
+    marginal_covariances(
+        &problem,
+        &general,
+        &mut Workspace::new(&mut storage),
+        &mut covariance,
+    )
+    .unwrap();
+    assert!(covariance.iter().all(|c| c.m11 > 0.0));
+}

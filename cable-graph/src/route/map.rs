@@ -727,9 +727,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let problem = ChainProblem::try_new(w, window_between, unary)?;
         let estimate = estimate.get_mut(lo..=hi).ok_or(too_small(n))?;
         let workspace = workspace.get_mut(..w).ok_or(too_small(n))?;
-        let report = self
-            .solver
-            .solve(&problem, estimate, &mut Workspace::new(workspace))?;
+        let report =
+            self.solver
+                .solve_decoupled(&problem, estimate, &mut Workspace::new(workspace))?;
         let covariance = covariance.get_mut(lo..=hi).ok_or(too_small(n))?;
         let marginals = marginal_covariances(
             &problem,
