@@ -80,6 +80,13 @@ const MAX_STEPS: u32 = 6000;
 /// The tracker of this program: tracker, envelope table and route storage in one value.
 type SurveyTracker = OwnedTracker<TILES, ENVELOPE, NODES, OBS>;
 
+// The RAM split that README.md states, checked on this target: the route storage is
+// `464 NODES + 24 OBS` bytes (cable-graph's storage docs) and the envelope table `8 ENVELOPE`.
+const _: () = {
+    assert!(size_of::<RouteBuffers<NODES, OBS>>() == 464 * NODES + 24 * OBS);
+    assert!(size_of::<SurveyTracker>() > size_of::<RouteBuffers<NODES, OBS>>() + 8 * ENVELOPE);
+};
+
 /// The prior route: `NODES` nodes 1.2 m apart along `x_c`, 7.5 m to the east of the cable.
 /// In flash, built at compile time, as a mission's route would be stored.
 static PRIOR: [CablePoint; NODES] = {
