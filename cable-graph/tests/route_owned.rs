@@ -62,6 +62,7 @@ fn state<S: RouteStore>(map: &RouteMap<'_, E, S>) -> State {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn owned_storage_gives_the_borrowed_maps_results_bit_for_bit() {
     let config = RouteMapConfig::paper_trial();
     let mut buffers = Box::new(RouteBuffers::<NODES, OBS>::new());
@@ -99,6 +100,7 @@ fn an_idle_map_holds_no_route_and_refuses_to_observe_or_solve() {
 
 /// An idle map, restarted in place, against `try_new` over the same inputs.
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn a_restart_gives_the_map_try_new_builds() {
     let config = RouteMapConfig::paper_trial();
     let mut fresh: Box<Owned> = Box::new(
@@ -139,6 +141,7 @@ fn a_restart_gives_the_map_try_new_builds() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn a_refused_restart_leaves_the_map_as_it_was() {
     let config = RouteMapConfig::paper_trial();
     let mut map: Box<Owned> = Box::new(

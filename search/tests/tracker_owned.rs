@@ -100,6 +100,7 @@ fn an_idle_tracker_refuses_to_step_until_restarted() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn a_restarted_owned_tracker_flies_the_borrowed_trackers_survey() {
     let mut buffers = Box::new(PaperBuffers::new());
     let mut borrowed = paper_tracker(&mut buffers);
@@ -140,6 +141,7 @@ fn a_restarted_owned_tracker_flies_the_borrowed_trackers_survey() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn a_refused_restart_leaves_the_tracker_as_it_was() {
     let mut buffers = Box::new(PaperBuffers::new());
     let mut reference = paper_tracker(&mut buffers);
