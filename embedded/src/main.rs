@@ -56,10 +56,18 @@ use nalgebra::Point2;
 
 /// Grid size of the classifier (the paper's 3 x 3 tiles).
 const TILES: usize = 3;
-/// Route nodes.
+/// Route nodes: the paper trial's 100, or with the `large-route` feature 448 (536 m), about
+/// the largest route whose tracker fits the part's 256 KiB of RAM with 26 kB left for the
+/// stack (README.md).
+#[cfg(not(feature = "large-route"))]
 const NODES: usize = 100;
+#[cfg(feature = "large-route")]
+const NODES: usize = 448;
 /// Observation storage (accepted observations plus the pending run).
+#[cfg(not(feature = "large-route"))]
 const OBS: usize = 256;
+#[cfg(feature = "large-route")]
+const OBS: usize = 1024;
 /// Envelope table step, m, and capacity: the paper's cable needs about 260 nodes at 0.5 m
 /// (1,290 at the paper-trial config's 0.1 m, 5x the table's 2.5 kB of RAM).
 const ENVELOPE_STEP_M: f64 = 0.5;
@@ -74,8 +82,9 @@ const DT_S: f64 = 0.1;
 const STEPS_PER_IMAGE: u32 = 5;
 /// Vehicle speed, m/s.
 const SPEED_MPS: f64 = 1.0;
-/// Step limit per survey (a survey of the 118.8 m route takes a few hundred seconds).
-const MAX_STEPS: u32 = 6000;
+/// Step limit per survey (a survey of the 118.8 m route takes a few hundred seconds): 60
+/// steps per node.
+const MAX_STEPS: u32 = 60 * NODES as u32;
 
 /// The tracker of this program: tracker, envelope table and route storage in one value.
 type SurveyTracker = OwnedTracker<TILES, ENVELOPE, NODES, OBS>;

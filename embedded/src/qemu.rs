@@ -217,6 +217,13 @@ const TOLERANCE_M: f64 = 1.0;
 
 /// Prints both outcomes and ends the emulation with success or failure.
 pub fn report(first: &Outcome, follow_up: Option<&Outcome>, meter: &Meter) -> ! {
+    hprintln!(
+        "route: {} nodes ({:.1} m), {} observations; the tracker static: {} bytes",
+        crate::NODES,
+        crate::SPACING_M * (crate::NODES - 1) as f64,
+        crate::OBS,
+        core::mem::size_of::<crate::SurveyTracker>()
+    );
     show("initial survey", first);
     match follow_up {
         Some(o) => show("follow-up survey", o),

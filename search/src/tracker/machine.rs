@@ -61,8 +61,8 @@ enum RouteAction {
     FinalSolve,
 }
 
-/// The interval check of [`Tracker::try_new`]: whether `interval` lies within `span`, the
-/// route's extent, up to a relative tolerance.
+/// The interval check of [`Tracker::try_new`]: whether `interval` lies within the route's
+/// extent `[start_m, end_m]`, up to a relative tolerance.
 pub(super) fn interval_within(interval: SurveyInterval, start_m: f64, end_m: f64) -> bool {
     let scale =
         INTERVAL_TOLERANCE * libm::fmax(1.0, libm::fmax(libm::fabs(start_m), libm::fabs(end_m)));
