@@ -25,7 +25,7 @@ pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
     Acquisition, Command, Field, FrameResult, GuidanceSettings, Improvement, ImprovementSet,
-    Improvements, LosSettings, MAX_RANGE_M, Mode, ReturnSettings, RouteCorridor,
+    Improvements, LosSettings, MAX_RANGE_M, Mode, OwnedTracker, ReturnSettings, RouteCorridor,
     RouteStorageLengths, StepInput, StepReport, Tracker, TrackerConfig, TrackerError,
     TrackerSettings, ZigZagSettings,
 };

@@ -71,7 +71,7 @@ impl RouteMapSettings {
     /// scale 1 (whitened units), 50 solver iterations, anchors of the envelope's `sigma_max`
     /// shared over a catenary length, along-track shape sigma 0.01 m.
     #[must_use]
-    pub fn paper_trial() -> Self {
+    pub const fn paper_trial() -> Self {
         Self {
             observation_sigma_m: 3.0,
             d_obs_m: 2.0,
@@ -112,7 +112,7 @@ impl RouteMapSettings {
     /// assert!(paper.build().is_ok());
     /// ```
     #[must_use]
-    pub fn paper_method() -> Self {
+    pub const fn paper_method() -> Self {
         Self::paper_trial()
             .without_robust_kernel()
             .without_prior_anchor()
@@ -120,7 +120,7 @@ impl RouteMapSettings {
 
     /// The same with plain least squares on the observation factors (the paper's).
     #[must_use]
-    pub fn without_robust_kernel(self) -> Self {
+    pub const fn without_robust_kernel(self) -> Self {
         Self {
             kernel: Kernel::Quadratic,
             ..self
@@ -130,7 +130,7 @@ impl RouteMapSettings {
     /// The same with only the anchor that keeps the problem well posed
     /// ([`Self::WELL_POSED_ANCHOR_SIGMA_M`], independent on every node).
     #[must_use]
-    pub fn without_prior_anchor(self) -> Self {
+    pub const fn without_prior_anchor(self) -> Self {
         Self {
             anchor_sigma_m: Some(Self::WELL_POSED_ANCHOR_SIGMA_M),
             anchor_correlation: AnchorCorrelation::Independent,
@@ -227,14 +227,27 @@ impl RouteMapConfig {
     /// assert_eq!(config.anchor_sigma_m(), None);
     /// ```
     #[must_use]
-    pub fn paper_trial() -> Self {
+    pub const fn paper_trial() -> Self {
         // The paper's values pass every check of `try_from` (the doctest of `settings`
         // builds them through it and compares).
         Self::from_checked(RouteMapSettings::paper_trial())
     }
 
+    /// The paper's cost function ([`RouteMapSettings::paper_method`]): the field trial's
+    /// values with plain least squares and only the well-posedness anchor.
+    ///
+    /// ```
+    /// use cable_graph::RouteMapConfig;
+    /// use cable_graph::route::RouteMapSettings;
+    /// assert_eq!(Ok(RouteMapConfig::paper_method()), RouteMapSettings::paper_method().build());
+    /// ```
+    #[must_use]
+    pub const fn paper_method() -> Self {
+        Self::from_checked(RouteMapSettings::paper_method())
+    }
+
     /// The configuration of settings that have passed the checks of `try_from`.
-    fn from_checked(s: RouteMapSettings) -> Self {
+    const fn from_checked(s: RouteMapSettings) -> Self {
         Self {
             observation_sigma_m: s.observation_sigma_m,
             d_obs_m: s.d_obs_m,

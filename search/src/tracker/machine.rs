@@ -8,7 +8,7 @@ use cable_frame::{
     BodyOffset, CableFrame, CablePoint, KpHint, Pose2, SurveyInterval, TrackFrame, TrackPose,
     wrap_angle_rad,
 };
-use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
+use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage, RouteStore};
 
 use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
 use super::config::TrackerConfig;
@@ -28,19 +28,27 @@ const INTERVAL_TOLERANCE: f64 = 1e-9;
 /// `N` is the tile grid size, `E` the catenary envelope table's capacity, `F` the frame
 /// the tracker works in: a straight [`CableFrame`] (the default) or a
 /// [`RouteFrame`](cable_frame::RouteFrame) along a curved prior (see the
-/// [module docs](super) for which to use).
+/// [module docs](super) for which to use), `S` where the route map's arrays live: borrowed
+/// slices (the default, `'a` their lifetime) or owned arrays
+/// ([`OwnedTracker`](super::OwnedTracker)).
 #[derive(Debug)]
-pub struct Tracker<'a, const N: usize, const E: usize, F: TrackFrame = CableFrame> {
-    config: TrackerConfig,
-    frame: F,
-    interval: SurveyInterval,
-    direction: SurveyDirection,
-    route: RouteMap<'a, E>,
-    state: State,
-    last_time_s: f64,
+pub struct Tracker<
+    'a,
+    const N: usize,
+    const E: usize,
+    F: TrackFrame = CableFrame,
+    S = RouteStorage<'a>,
+> {
+    pub(super) config: TrackerConfig,
+    pub(super) frame: F,
+    pub(super) interval: SurveyInterval,
+    pub(super) direction: SurveyDirection,
+    pub(super) route: RouteMap<'a, E, S>,
+    pub(super) state: State,
+    pub(super) last_time_s: f64,
     /// The last step's vehicle position, in the frame and in the world: the centre of the
     /// next step's [`KpHint`] (nothing for a straight frame, which needs no hint).
-    last_fix: F::Fix,
+    pub(super) last_fix: F::Fix,
 }
 
 /// The guidance state: the phase, the controllers it drives, and the survey-level facts.
@@ -69,12 +77,20 @@ enum RouteAction {
     FinalSolve,
 }
 
+/// The interval check of [`Tracker::try_new`]: whether `interval` lies within the route's
+/// extent `[start_m, end_m]`, up to a relative tolerance.
+pub(super) fn interval_within(interval: SurveyInterval, start_m: f64, end_m: f64) -> bool {
+    let scale =
+        INTERVAL_TOLERANCE * libm::fmax(1.0, libm::fmax(libm::fabs(start_m), libm::fabs(end_m)));
+    !(interval.start_m() < start_m - scale || interval.end_m() > end_m + scale)
+}
+
 /// The largest distance from the cable frame's origin, along or across, that a step accepts,
 /// metres: a hundred thousand kilometres, beyond any route, and far below where the
 /// guidance's squared distances overflow.
 pub const MAX_RANGE_M: f64 = 1e8;
 
-impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
+impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'a, N, E, F, S> {
     /// A tracker for a survey of `interval` (along `x_c`, within the prior's nodes) in
     /// `direction`, over the route map built from `prior` (cable-frame nodes of `frame`,
     /// evenly spaced) in `storage`. It starts in [`Mode::Search`].
@@ -114,19 +130,13 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         interval: SurveyInterval,
         direction: SurveyDirection,
         prior: &[CablePoint],
-        storage: RouteStorage<'a>,
+        storage: S,
     ) -> Result<Self, TrackerError> {
-        let ilos = Ilos::new(config.ilos());
         let envelope =
             Envelope::<E>::try_new(config.cable(), config.limits(), config.envelope_step_m())?;
         let route = RouteMap::try_new(config.route(), envelope, prior, storage)?;
         let span = route.interval();
-        let scale = INTERVAL_TOLERANCE
-            * libm::fmax(
-                1.0,
-                libm::fmax(libm::fabs(span.start_m()), libm::fabs(span.end_m())),
-            );
-        if interval.start_m() < span.start_m() - scale || interval.end_m() > span.end_m() + scale {
+        if !interval_within(interval, span.start_m(), span.end_m()) {
             return Err(TrackerError::IntervalOutsideRoute);
         }
         Ok(Self {
@@ -135,14 +145,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             interval,
             direction,
             route,
-            state: State {
-                phase: Phase::SEARCH,
-                ilos,
-                zigzag: ZigZag::new(config.zigzag()),
-                ret: ReturnToRoute::new(config.ret()),
-                anchor: None,
-                acquisition_left: config.acquisition().map_or(0, |a| a.legs),
-            },
+            state: State::start(&config),
             last_time_s: f64::NEG_INFINITY,
             last_fix: F::Fix::default(),
         })
@@ -219,7 +222,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
 
     /// The route map.
     #[must_use]
-    pub fn route(&self) -> &RouteMap<'a, E> {
+    pub fn route(&self) -> &RouteMap<'a, E, S> {
         &self.route
     }
 
@@ -256,6 +259,9 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// The vehicle's position in the frame and the frame's tangent and rates there, once
     /// the time and the pose are checked.
     fn validate(&self, input: &StepInput<N>) -> Result<(CablePoint, TrackPose), TrackerError> {
+        if self.route.is_empty() {
+            return Err(TrackerError::NoRoute);
+        }
         if !input.time_s.is_finite() {
             return Err(TrackerError::NonFinite);
         }
@@ -488,9 +494,9 @@ impl State {
 
     /// The step's facts that need the corridor: the return-to-route hysteresis and whether
     /// the follow holds (not in Done, nor past the end: rules 1 and 2 come first).
-    fn sense<const E: usize>(
+    fn sense<const E: usize, S: RouteStore>(
         &mut self,
-        corridor: &RouteCorridor<'_, '_, E>,
+        corridor: &RouteCorridor<'_, '_, E, S>,
         config: &TrackerConfig,
         facts: &mut Facts,
         position: CablePoint,
@@ -559,9 +565,9 @@ impl State {
     }
 
     /// The command of the phase the step ended in.
-    fn command<const E: usize>(
+    fn command<const E: usize, S: RouteStore>(
         &mut self,
-        context: &Context<'_, '_, '_, E>,
+        context: &Context<'_, '_, '_, E, S>,
         pose: &Pose2,
         position: CablePoint,
         dt_s: f64,
