@@ -1,5 +1,6 @@
 //! Calls every entry point that carries `#[no_panic]` (the solver, and `RouteMap`'s
-//! `add_observation`, `end_run`, `solve`, `solve_full`, `lateral_m`, `sigma_m` and `start_follow_up`), so
+//! `add_observation`, `end_run`, `solve`, `solve_full`, `lateral_m`, `sigma_m`, `start_follow_up` and
+//! `continue_follow_up`), so
 //! that a release build with the `no-panic` feature links them and fails if the compiler cannot
 //! prove one panic-free.
 //!
@@ -40,6 +41,7 @@ fn route_map_entry_points_link_without_panics() {
     let sigma = map.sigma_m(black_box(30.0));
     assert!(lateral.abs() < 3.0 && (3.0..=14.14).contains(&sigma));
     map.start_follow_up().unwrap();
+    map.continue_follow_up().unwrap();
 }
 
 /// The solver's two entry points on their own (the route map reaches only the decoupled one).

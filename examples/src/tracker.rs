@@ -95,10 +95,11 @@ struct Buffers {
 }
 
 impl Buffers {
-    /// Storage for `n` nodes, one observation factor per node, and `observations`
-    /// observations.
+    /// Storage for `n` nodes, two observation factors per node (the initial and the
+    /// follow-up survey, whose factors the route map keeps together with the
+    /// `kept_evidence` improvement), and `observations` observations.
     fn new(n: usize, observations: usize) -> Self {
-        let lengths = RouteStorageLengths::new(n, n, observations);
+        let lengths = RouteStorageLengths::new(n, 2 * n, observations);
         Self {
             nodes: vec![NodeSlot::ZERO; lengths.nodes],
             estimate: vec![Vector2::zeros(); lengths.estimate],

@@ -59,6 +59,9 @@
 // Improvement bit: the line detector's checks.
 #define CT_IMPROVEMENT_LINE_CHECKS (1 << 8)
 
+// Improvement bit: the follow-up survey keeps the first survey's observation factors.
+#define CT_IMPROVEMENT_KEPT_EVIDENCE (1 << 9)
+
 // Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 #define CT_ANCHOR_INDEPENDENT 0
 

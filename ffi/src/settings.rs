@@ -46,6 +46,8 @@ pub const CT_IMPROVEMENT_ROUTE_ANCHOR: u16 = 1 << 6;
 pub const CT_IMPROVEMENT_ROBUST_KERNEL: u16 = 1 << 7;
 /// Improvement bit: the line detector's checks.
 pub const CT_IMPROVEMENT_LINE_CHECKS: u16 = 1 << 8;
+/// Improvement bit: the follow-up survey keeps the first survey's observation factors.
+pub const CT_IMPROVEMENT_KEPT_EVIDENCE: u16 = 1 << 9;
 
 /// Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 pub const CT_ANCHOR_INDEPENDENT: u32 = 0;

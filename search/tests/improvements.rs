@@ -51,6 +51,7 @@ fn the_paper_method_has_no_improvement_end_to_end() {
             Some(RouteMapSettings::WELL_POSED_ANCHOR_SIGMA_M)
         );
         assert!(!config.detector().line_checks());
+        assert!(!config.keeps_evidence());
     }
     let all = TrackerSettings::paper_trial(camera()).build().unwrap();
     assert_eq!(all.improvements(), ImprovementSet::ALL);
@@ -79,6 +80,7 @@ fn each_switch_turns_off_its_change_alone() {
             but.route().anchor_sigma_m() != all.route().anchor_sigma_m(),
             but.route().kernel() != all.route().kernel(),
             but.detector() != all.detector(),
+            but.keeps_evidence() != all.keeps_evidence(),
         ];
         let which: Vec<usize> = (0..differs.len()).filter(|&k| differs[k]).collect();
         let expected = Improvement::ALL.iter().position(|j| *j == i).unwrap();

@@ -1,6 +1,8 @@
 //! The route map: prior nodes, the consecutive-observation filter, association, the robust
 //! solve and the queries the tracker needs.
 
+mod follow_up;
+
 use core::marker::PhantomData;
 
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
@@ -813,11 +815,12 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             .map(|o| (o.point, o.time_s))
     }
 
-    /// Makes the updated route and envelope the prior of a follow-up survey: every prior node
-    /// takes its estimate's `y_c` (keeping its `x_c`, so the nodes stay evenly spaced), the
-    /// accepted observations stay as envelope sources (so the envelope and the shape
-    /// allowances are kept) but their factors are dropped (their information is now in the
-    /// prior; keeping them would count it twice), and the filter starts afresh.
+    /// Makes the updated route and envelope the prior of a follow-up survey (the paper's
+    /// hand-over): every prior node takes its estimate's `y_c` (keeping its `x_c`, so the
+    /// nodes stay evenly spaced), the accepted observations stay as envelope sources (so the
+    /// envelope and the shape allowances are kept) but their factors are dropped (their
+    /// information is now in the prior; keeping them would count it twice), and the filter
+    /// starts afresh. [`Self::continue_follow_up`] keeps the factors and the prior instead.
     ///
     /// # Errors
     /// [`RouteError::Solver`] if the marginals cannot be recomputed (not expected).

@@ -281,6 +281,15 @@ impl TrackerConfig {
             .contains(Improvement::ZigzagAtOnce)
     }
 
+    /// Whether a follow-up survey keeps the first survey's observation factors in the route
+    /// map ([`Improvement::KeptEvidence`]) rather than making the estimate its prior.
+    #[must_use]
+    pub fn keeps_evidence(&self) -> bool {
+        self.improvements
+            .enabled
+            .contains(Improvement::KeptEvidence)
+    }
+
     /// The camera.
     #[must_use]
     pub fn camera(&self) -> Camera {

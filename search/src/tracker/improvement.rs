@@ -34,11 +34,16 @@ pub enum Improvement {
     /// eigenvalue ratio: [`DetectorConfig::with_line_checks`](cable_detect_tiles::DetectorConfig::with_line_checks))
     /// on top of the paper's "at least two tiles".
     LineChecks,
+    /// Change 10: the follow-up survey keeps the first survey's observation factors and
+    /// prior ([`RouteMap::continue_follow_up`](cable_graph::RouteMap::continue_follow_up))
+    /// instead of making the estimate its prior and dropping them
+    /// ([`RouteMap::start_follow_up`](cable_graph::RouteMap::start_follow_up)).
+    KeptEvidence,
 }
 
 impl Improvement {
     /// Every improvement, in the order of the tracker's module docs.
-    pub const ALL: [Self; 9] = [
+    pub const ALL: [Self; 10] = [
         Self::ZigzagAtOnce,
         Self::BearingFusion,
         Self::LocalSearch,
@@ -48,6 +53,7 @@ impl Improvement {
         Self::RouteAnchor,
         Self::RobustKernel,
         Self::LineChecks,
+        Self::KeptEvidence,
     ];
 
     /// The name of a mission file or a scenario (`"bearing_fusion"`, ...).
@@ -70,6 +76,7 @@ impl Improvement {
             Self::RouteAnchor => "route_anchor",
             Self::RobustKernel => "robust_kernel",
             Self::LineChecks => "line_checks",
+            Self::KeptEvidence => "kept_evidence",
         }
     }
 
@@ -92,7 +99,7 @@ impl Improvement {
 /// let set = ImprovementSet::ALL.without(Improvement::LocalSearch);
 /// assert!(!set.contains(Improvement::LocalSearch));
 /// assert!(set.contains(Improvement::BearingFusion));
-/// assert_eq!(set.iter().count(), 8);
+/// assert_eq!(set.iter().count(), 9);
 /// assert_eq!(ImprovementSet::NONE.with(Improvement::LocalSearch).iter().count(), 1);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -180,7 +187,7 @@ mod serde_impl {
 
     struct Name;
 
-    const NAMES: [&str; 9] = [
+    const NAMES: [&str; 10] = [
         "zigzag_at_once",
         "bearing_fusion",
         "local_search",
@@ -190,6 +197,7 @@ mod serde_impl {
         "route_anchor",
         "robust_kernel",
         "line_checks",
+        "kept_evidence",
     ];
 
     impl Visitor<'_> for Name {

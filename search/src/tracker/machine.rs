@@ -190,8 +190,10 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     }
 
     /// Starts a follow-up survey in the opposite direction from the updated route and
-    /// envelope ([`RouteMap::start_follow_up`]), in [`Mode::Search`] from wherever the vehicle
-    /// is. Only from [`Mode::Done`].
+    /// envelope, in [`Mode::Search`] from wherever the vehicle is. Only from [`Mode::Done`].
+    /// With [`Improvement::KeptEvidence`](super::Improvement::KeptEvidence) the route map
+    /// keeps the first survey's observation factors ([`RouteMap::continue_follow_up`]);
+    /// without it, the paper's hand-over ([`RouteMap::start_follow_up`]).
     ///
     /// # Errors
     /// [`TrackerError::NotDone`] in any other mode (nothing changes),
@@ -200,7 +202,11 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         if self.state.phase != Phase::Done {
             return Err(TrackerError::NotDone);
         }
-        self.route.start_follow_up()?;
+        if self.config.keeps_evidence() {
+            self.route.continue_follow_up()?;
+        } else {
+            self.route.start_follow_up()?;
+        }
         self.direction = self.direction.reversed();
         // A new survey: the search from scratch, and none of the last survey's facts.
         self.state.transition(Next::Search, &Facts::default());

@@ -168,6 +168,15 @@
 //!    scatter is isotropic, or the fit fails the residual threshold. Off, the paper's "at
 //!    least two tiles" alone
 //!    ([`DetectorConfig::with_line_checks`](cable_detect_tiles::DetectorConfig::with_line_checks)).
+//! 10. **`kept_evidence`** (cable-graph): a follow-up survey continues the first survey's
+//!     graph ([`RouteMap::continue_follow_up`](cable_graph::RouteMap::continue_follow_up)):
+//!     the same prior, and every accepted observation's factor with the weight and kernel it
+//!     had, so the follow-up refines what was confirmed and cannot drag it away. Off, the
+//!     paper's hand-over: the updated route becomes the follow-up's prior and the factors
+//!     are dropped, leaving a confirmed section held only by the anchors and the shape
+//!     factors. The route map's factor storage then holds both surveys' factors (about
+//!     `2 n`, as [`RouteBuffers`](cable_graph::RouteBuffers) provides); a run that does not
+//!     fit is refused and reported, and nothing already in the graph is dropped.
 //!
 //! What each is worth is measured by the simulator, on the same seeds, for any scenario:
 //!
