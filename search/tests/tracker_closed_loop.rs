@@ -142,7 +142,15 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
         })
         .unwrap();
     assert_eq!(hold.command.mode, Mode::Done);
+    let surveyed: Vec<_> = tracker.route().nodes().collect();
     tracker.start_follow_up().unwrap();
+    // `kept_evidence` (on by default): the follow-up continues the first survey's graph, so
+    // the prior is not moved onto the estimate (the paper's hand-over would put it 7.5 m
+    // over) and the estimate stays where the observations put it.
+    for (a, b) in surveyed.iter().zip(tracker.route().nodes()) {
+        assert_eq!(a.prior, b.prior);
+        assert!((a.estimate.normal_m - b.estimate.normal_m).abs() < 1e-6);
+    }
     assert_eq!(tracker.direction(), SurveyDirection::Decreasing);
     assert_eq!(tracker.mode(), Mode::Search);
     let next = tracker
