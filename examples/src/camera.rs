@@ -161,9 +161,8 @@ impl CameraModel {
     /// What an image taken at the true `pose` shows.
     pub fn truth(&self, world: &World, pose: &Pose2) -> TileTruth {
         let mut truth = TileTruth::default();
-        let (along, _) = world.site.to_site(&pose.position());
         let margin = self.reach_m + 1.0;
-        for i in world.cable.segments_near(along - margin, along + margin) {
+        for i in world.cable.segments_near(&pose.position(), margin) {
             if let Some((seg, true)) = world.cable.segment(i) {
                 self.mark(pose, &seg, |r, c| {
                     if let Some(v) = truth.cable.get_mut(r).and_then(|row| row.get_mut(c)) {

@@ -16,11 +16,7 @@ use cable_survey::{output, report, trial};
 fn load(cli: &Cli) -> anyhow::Result<Scenario> {
     match &cli.scenario {
         None => Scenario::field_trial().context("embedded field trial"),
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read {}", p.display()))?;
-            Scenario::from_toml(&text).with_context(|| p.display().to_string())
-        }
+        Some(p) => Scenario::from_file(p).with_context(|| p.display().to_string()),
     }
 }
 

@@ -21,6 +21,7 @@ use nalgebra::Point2;
 use crate::autopilot::RouteRow;
 use crate::camera::CameraModel;
 use crate::run::{Setup, Trial};
+use crate::spatial::Grid;
 use crate::world::World;
 
 /// The paper's headline figures: of one trial as fractions (`Metrics<f64>`, from
@@ -118,9 +119,10 @@ impl Trial {
 #[derive(Clone, Debug)]
 pub struct Coverage {
     points: Vec<Point2<f64>>,
-    along_m: Vec<f64>,
     visible: Vec<bool>,
     inspected: Vec<bool>,
+    /// The points by grid cell, for the images' lookups.
+    grid: Grid,
 }
 
 impl Coverage {
@@ -152,20 +154,19 @@ impl Coverage {
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
         let idx: Vec<usize> = order.into_iter().map(|(_, i)| i).collect();
         let n = points.len();
+        let points = pick(&idx, &points);
+        let grid = Grid::of_points(&points);
         Self {
-            points: pick(&idx, &points),
-            along_m: pick(&idx, &along),
+            points,
             visible: pick(&idx, &visible),
             inspected: vec![false; n],
+            grid,
         }
     }
 
     /// Marks the points inside the footprint of an image taken at the true `pose`.
-    pub fn mark_image(&mut self, world: &World, cam: &CameraModel, pose: &Pose2) {
-        let (a, _) = world.site.to_site(&pose.position());
-        let lo = self.along_m.partition_point(|&x| x < a - cam.reach_m);
-        let hi = self.along_m.partition_point(|&x| x <= a + cam.reach_m);
-        for i in lo..hi {
+    pub fn mark_image(&mut self, cam: &CameraModel, pose: &Pose2) {
+        for i in self.grid.near(&pose.position(), cam.reach_m) {
             if let (Some(p), Some(flag)) = (self.points.get(i), self.inspected.get_mut(i))
                 && !*flag
                 && cam.sees(pose, p)

@@ -7,12 +7,17 @@
 //! the prior's local direction, and its command is turned back the same way: the tracks
 //! then run at constant offsets from the prior, as a survey planner would lay them. For a
 //! straight prior (the field trial) this changes nothing.
+//!
+//! On a polyline prior the frame is the prior's route frame (KP, DCC), where the prior is
+//! DCC 0: the lanes are at constant DCC, planned along the route's legs and turned into
+//! world headings through the route's local tangent.
 
 use cable_detect_tiles::SurveyDirection;
-use cable_frame::{CableFrame, CablePoint, SurveyInterval};
+use cable_frame::{CablePoint, SurveyInterval};
 use cable_search::{Lawnmower, LawnmowerFollower, Los};
 
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput};
+use crate::frame::SurveyFrame;
 
 /// LOS lookahead of the lawnmower's track following, metres (about one vehicle length
 /// and a half: stiff enough to hold a track to a fraction of the swath).
@@ -21,7 +26,7 @@ pub const LAWNMOWER_LOS_LOOKAHEAD_M: f64 = 3.0;
 /// The lawnmower pilot.
 #[derive(Clone, Debug)]
 pub struct LawnmowerPilot {
-    frame: CableFrame,
+    frame: SurveyFrame,
     follower: LawnmowerFollower,
     prior: Vec<CablePoint>,
 }
@@ -33,7 +38,7 @@ impl LawnmowerPilot {
     /// # Errors
     /// search's error for an impossible plan.
     pub fn new(
-        frame: CableFrame,
+        frame: SurveyFrame,
         interval: SurveyInterval,
         prior: Vec<CablePoint>,
         half_width_m: f64,
@@ -102,7 +107,9 @@ impl Autopilot for LawnmowerPilot {
             .step(pose)
             .map_err(|e| format!("lawnmower: {e}"))?;
         Ok(PilotOutput {
-            heading_rad: self.frame.heading_to_world_rad(cmd.heading_rad_cable + dir),
+            heading_rad: self
+                .frame
+                .heading_to_world_rad(pose.position.along_m, cmd.heading_rad_cable + dir),
             done: cmd.done,
             mode: "lawnmower",
             observation: None,

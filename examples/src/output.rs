@@ -4,8 +4,8 @@
 use std::fs;
 use std::path::Path;
 
+use crate::frame::SurveyFrame;
 use anyhow::Context as _;
-use cable_frame::CableFrame;
 use serde::{Serialize, Serializer};
 
 use crate::autopilot::RouteRow;
@@ -50,7 +50,7 @@ struct TrajectoryRecord<'a> {
 }
 
 impl<'a> TrajectoryRecord<'a> {
-    fn new(f: &CableFrame, survey: &'a str, r: &TrajRow) -> Self {
+    fn new(f: &SurveyFrame, survey: &'a str, r: &TrajRow) -> Self {
         let c = f.world_to_cable(&r.truth);
         Self {
             survey,
@@ -81,7 +81,7 @@ struct ObservationRecord<'a> {
 }
 
 impl<'a> ObservationRecord<'a> {
-    fn new(f: &CableFrame, survey: &'a str, o: &ObsRow) -> Self {
+    fn new(f: &SurveyFrame, survey: &'a str, o: &ObsRow) -> Self {
         let c = f.world_to_cable(&o.position);
         Self {
             survey,

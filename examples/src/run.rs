@@ -13,7 +13,7 @@
 //! A step the pilot refuses with an error does not end the survey: the vehicle keeps its last
 //! command (its current heading before the first one) and the refusal is counted.
 
-use cable_frame::{CableFrame, SurveyInterval};
+use cable_frame::SurveyInterval;
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -22,6 +22,7 @@ use crate::autopilot::{Autopilot, Frame, PilotInput, PilotOutput, RouteRow};
 use crate::camera::CameraModel;
 use crate::detector::{self, DerivedRates};
 use crate::faults::{FaultCounts, Faults};
+use crate::frame::SurveyFrame;
 use crate::metrics::Coverage;
 use crate::scenario::{Direction, Scenario};
 use crate::vehicle::Vehicle;
@@ -38,15 +39,16 @@ pub struct Setup {
     pub camera: CameraModel,
     /// Per-tile rates.
     pub rates: DerivedRates,
-    /// The cable frame fitted to the prior.
-    pub frame: CableFrame,
-    /// The survey interval (the prior's span along `x_c`).
+    /// The frame the survey is flown in: the cable frame fitted to a straight prior, the
+    /// route frame of a polyline prior.
+    pub frame: SurveyFrame,
+    /// The survey interval (the prior's span along `x_c`, or its KP range).
     pub interval: SurveyInterval,
     /// Fresh coverage (nothing inspected).
     pub coverage: Coverage,
-    /// The true cable's vertices in the cable frame, `(x_c, y_c)` sorted by `x_c`.
+    /// The true cable's vertices in the survey frame, `(x_c, y_c)` sorted by `x_c`.
     pub truth_cable: Vec<(f64, f64)>,
-    /// The prior's points in the cable frame, `(x_c, y_c)` sorted by `x_c`.
+    /// The prior's points in the survey frame, `(x_c, y_c)` sorted by `x_c`.
     pub prior_cable: Vec<(f64, f64)>,
 }
 
@@ -62,11 +64,9 @@ impl Setup {
         let rates = detector::derive_rates(&scenario, &camera);
         // A drag the cable cannot make is refused here too, for a scenario built in code.
         crate::world::drag_shapes(&scenario.cable)?;
-        let world = World::new(&scenario, &rates.substrate);
-        let frame = CableFrame::fit(&world.prior).map_err(|e| format!("prior: {e}"))?;
-        let interval = frame
-            .prior_interval(&world.prior)
-            .map_err(|e| format!("prior: {e}"))?;
+        let world = World::new(&scenario, &rates.substrate)?;
+        let frame = SurveyFrame::of_world(&world)?;
+        let interval = frame.prior_interval(&world.prior)?;
         let coverage = Coverage::new(&world, scenario.metrics.inspection_points);
         let in_frame = |pts: &[Point2<f64>]| {
             let mut v: Vec<(f64, f64)> = pts
@@ -253,7 +253,7 @@ pub fn fly(
             }
         };
         if t + 1e-9 >= next_capture {
-            out.coverage.mark_image(&setup.world, &setup.camera, &truth);
+            out.coverage.mark_image(&setup.camera, &truth);
             let tiles_truth = setup.camera.truth(&setup.world, &truth);
             let tiles = detector::draw(&tiles_truth, &setup.world, &mut streams.det);
             let has_cable = tiles_truth.cable.iter().flatten().any(|v| *v);
@@ -365,7 +365,7 @@ pub fn start_vehicle(setup: &Setup, direction: Direction, streams: &mut Streams)
     let p = setup
         .frame
         .cable_to_world(&cable_frame::CablePoint::new(x, prior_y));
-    let heading = setup.frame.heading_to_world_rad(heading_c);
+    let heading = setup.frame.heading_to_world_rad(x, heading_c);
     Vehicle::new(
         setup.scenario.vehicle,
         setup.scenario.navigation,

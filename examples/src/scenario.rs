@@ -4,9 +4,19 @@
 //! that names it rather than a silently ignored default. The field trial is embedded in the
 //! binary (`include_str!` of `scenarios/field-trial.toml`). Geometry is given in *site
 //! coordinates*: `along_m` from the true cable's start along its nominal heading and
-//! `across_m` to the right of it (the world frame is NED; see `world.rs`).
+//! `across_m` to the right of it (the world frame is NED; see `world.rs`). A scenario whose
+//! prior is a polyline (`[prior] rpl` or `geojson`, or a `[cable]` polyline) gives them as
+//! KP and DCC of the prior's route frame instead (see `world.rs`).
+//!
+//! Route files (`[prior] rpl`, `[prior] geojson`, `[cable] rpl`) are read when the scenario
+//! is ([`Scenario::from_file`] resolves them against the scenario file's folder,
+//! [`Scenario::from_toml`] against the working directory); an error names the key.
+
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
+
+use crate::route_file::{self, Route};
 
 use crate::camera::CameraModel;
 use crate::tracker;
@@ -32,6 +42,9 @@ pub struct Scenario {
     pub cable: CableConfig,
     /// The prior route handed to the vehicle.
     pub prior: PriorConfig,
+    /// Where the local frame of a geodetic scenario is.
+    #[serde(default)]
+    pub site: SiteConfig,
     /// Seabed substrates; the first is the background.
     pub substrate: Vec<SubstrateConfig>,
     /// Linear seabed features that cause correlated false positives.
@@ -63,6 +76,30 @@ pub struct Scenario {
     /// Injected faults (none by default).
     #[serde(default)]
     pub faults: FaultsConfig,
+    /// The route files named by `[prior]` and `[cable]`, as read.
+    #[serde(skip)]
+    pub routes: RouteFiles,
+}
+
+/// The route files of a scenario, read when it is loaded.
+#[derive(Clone, Debug, Default)]
+pub struct RouteFiles {
+    /// `[prior] rpl` or `[prior] geojson`.
+    pub prior: Option<Route>,
+    /// `[cable] rpl`.
+    pub cable: Option<Route>,
+}
+
+/// The origin of the local frame (north, east metres) of a scenario with positions in
+/// latitude and longitude. Both keys or neither; default: the prior's first point (the true
+/// cable's without a prior file).
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SiteConfig {
+    /// WGS84 latitude of the local origin, degrees.
+    pub origin_lat_deg: Option<f64>,
+    /// WGS84 longitude of the local origin, degrees.
+    pub origin_lon_deg: Option<f64>,
 }
 
 fn default_seed() -> u64 {
@@ -80,19 +117,28 @@ pub struct SimConfig {
     pub max_time_factor: f64,
 }
 
-/// The true cable.
+/// The true cable: a straight site (`start_ne_m`, `heading_deg`, `length_m`) or a polyline
+/// (`rpl` or `vertices_ne_m`), with a meander, burial and drags along it.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CableConfig {
-    /// World position (north, east) of the cable's start, metres.
-    pub start_ne_m: [f64; 2],
-    /// Nominal heading of the cable from its start, degrees from north towards east.
-    pub heading_deg: f64,
-    /// Along-site length of the cable, metres.
-    pub length_m: f64,
+    /// World position (north, east) of the cable's start, metres (straight site).
+    pub start_ne_m: Option<[f64; 2]>,
+    /// Nominal heading of the cable from its start, degrees from north towards east
+    /// (straight site).
+    pub heading_deg: Option<f64>,
+    /// Along-site length of the cable, metres (straight site).
+    pub length_m: Option<f64>,
+    /// The nominal line as a Route Position List (CSV, latitude and longitude), relative to
+    /// the scenario file: instead of the straight-site keys.
+    pub rpl: Option<PathBuf>,
+    /// The nominal line as local `[north, east]` metres from the site origin: instead of the
+    /// straight-site keys.
+    pub vertices_ne_m: Option<Vec<[f64; 2]>>,
     /// Polyline sampling interval, metres.
     pub sample_spacing_m: f64,
-    /// Lateral meander of the true cable about its nominal line (sum of sines).
+    /// Lateral meander of the true cable about its nominal line (sum of sines), along the
+    /// site (straight) or along the nominal line's arc length (polyline).
     #[serde(default)]
     pub meander: Vec<MeanderConfig>,
     /// Buried (invisible) intervals, as arc length from the cable's start.
@@ -161,12 +207,19 @@ pub struct IntervalConfig {
     pub to_m: f64,
 }
 
-/// The prior route: the true cable displaced and distorted.
+/// The prior route: its own file, or the true cable's nominal line displaced and distorted.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PriorConfig {
+    /// The prior as a Route Position List (CSV), relative to the scenario file; used as
+    /// given, independent of the true cable.
+    pub rpl: Option<PathBuf>,
+    /// The prior as a GeoJSON `LineString` or `MultiLineString`, relative to the scenario
+    /// file; used as given.
+    pub geojson: Option<PathBuf>,
     /// Constant lateral offset of the prior from the true cable, metres, positive to the
-    /// right of the cable's heading.
+    /// right of the cable's heading (default 0; a derived prior only).
+    #[serde(default)]
     pub lateral_offset_m: f64,
     /// Rotation of the prior about the cable's mid-point, degrees (positive clockwise seen
     /// from above, i.e. from north towards east).
@@ -263,6 +316,12 @@ pub struct NavigationConfig {
     /// Constant heading bias of the estimate, degrees.
     #[serde(default)]
     pub heading_bias_deg: f64,
+    /// The dead reckoning integrates the velocity with the biased heading, so the bias
+    /// feeds the position error (a cross-track drift of `speed sin(bias)`, held by the same
+    /// Gauss-Markov pull as the noise). Default false: the bias turns the heading only, as
+    /// the shipped scenarios were measured.
+    #[serde(default)]
+    pub heading_bias_drives_drift: bool,
 }
 
 /// Camera geometry and timing.
@@ -483,6 +542,15 @@ impl FaultsConfig {
 /// A scenario that could not be read.
 #[derive(Debug)]
 pub enum ScenarioError {
+    /// The scenario file, or a route file it names, could not be read.
+    Read {
+        /// The key naming the route file (`prior.rpl`, ...); `None` for the scenario itself.
+        key: Option<&'static str>,
+        /// The file, as opened.
+        path: PathBuf,
+        /// What went wrong (the reader's error, which names the place in the file).
+        message: String,
+    },
     /// TOML syntax or schema error (the message names the field).
     Parse(String),
     /// A value out of range.
@@ -492,6 +560,16 @@ pub enum ScenarioError {
 impl std::fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
+            Self::Read {
+                key: Some(key),
+                path,
+                message,
+            } => write!(f, "{key} = \"{}\": {message}", path.display()),
+            Self::Read {
+                key: None,
+                path,
+                message,
+            } => write!(f, "cannot read {}: {message}", path.display()),
             Self::Parse(m) => write!(f, "scenario does not parse: {m}"),
             Self::Invalid(m) => write!(f, "invalid scenario: {m}"),
         }
@@ -520,9 +598,67 @@ impl Scenario {
     /// line) for syntax, type and unknown-field errors; [`ScenarioError::Invalid`] naming
     /// the field for values out of range.
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        Self::from_toml_in(text, Path::new(""))
+    }
+
+    /// Reads, parses and validates a scenario file; the route files it names are relative
+    /// to its folder.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Read`] when the file cannot be read; otherwise as
+    /// [`Scenario::from_toml_in`].
+    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+            key: None,
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml_in(&text, path.parent().unwrap_or(Path::new("")))
+    }
+
+    /// Parses and validates a scenario whose route files are relative to `dir`.
+    ///
+    /// # Errors
+    /// As [`Scenario::from_toml`], and [`ScenarioError::Read`] naming the key of a route
+    /// file that cannot be read or is malformed.
+    pub fn from_toml_in(text: &str, dir: &Path) -> Result<Self, ScenarioError> {
+        let mut s: Scenario =
+            toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        s.read_routes(dir)?;
         s.validate()?;
         Ok(s)
+    }
+
+    /// Reads the route files the scenario names (relative to `dir`) into [`Scenario::routes`].
+    fn read_routes(&mut self, dir: &Path) -> Result<(), ScenarioError> {
+        let read = |key: &'static str, path: &Path| {
+            let path = dir.join(path);
+            let route = match key {
+                "prior.geojson" => route_file::read_geojson(&path),
+                _ => route_file::read_rpl(&path),
+            };
+            route.map_err(|e| ScenarioError::Read {
+                key: Some(key),
+                path,
+                message: e.to_string(),
+            })
+        };
+        let p = &self.prior;
+        self.routes.prior = match (&p.rpl, &p.geojson) {
+            (Some(_), Some(_)) => {
+                return Err(ScenarioError::Invalid(
+                    "prior.rpl and prior.geojson: give one of them, not both".into(),
+                ));
+            }
+            (Some(f), None) => Some(read("prior.rpl", f)?),
+            (None, Some(f)) => Some(read("prior.geojson", f)?),
+            (None, None) => None,
+        };
+        self.routes.cable = match &self.cable.rpl {
+            Some(f) => Some(read("cable.rpl", f)?),
+            None => None,
+        };
+        Ok(())
     }
 
     /// The embedded field trial.
@@ -541,18 +677,19 @@ impl Scenario {
             "sim.max_time_factor must be > 0",
         )?;
         let c = &self.cable;
+        self.validate_geometry_keys()?;
+        // The nominal line (and with it the prior, the site and its projection) is built by
+        // the world, once: it names the key it refuses.
+        let layout = crate::world::Layout::new(self).map_err(ScenarioError::Invalid)?;
+        let length_m = layout.nominal_length_m();
+        check(pos(length_m), "cable.length_m must be > 0")?;
         check(
-            c.start_ne_m.iter().all(|v| v.is_finite()) && c.heading_deg.is_finite(),
-            "cable.start_ne_m and cable.heading_deg must be finite",
+            pos(c.sample_spacing_m) && c.sample_spacing_m <= length_m,
+            "cable.sample_spacing_m must be > 0 and at most the cable's length",
         )?;
-        check(pos(c.length_m), "cable.length_m must be > 0")?;
         check(
-            pos(c.sample_spacing_m) && c.sample_spacing_m <= c.length_m,
-            "cable.sample_spacing_m must be > 0 and at most cable.length_m",
-        )?;
-        check(
-            c.length_m / c.sample_spacing_m <= 5.0e6,
-            "cable.length_m / cable.sample_spacing_m must be at most 5e6",
+            length_m / c.sample_spacing_m <= 5.0e6,
+            "the cable's length / cable.sample_spacing_m must be at most 5e6",
         )?;
         for m in c.meander.iter().chain(self.prior.meander.iter()) {
             check(
@@ -568,8 +705,8 @@ impl Scenario {
         }
         for (i, d) in c.drag.iter().enumerate() {
             check(
-                d.at_m.is_finite() && (0.0..=c.length_m).contains(&d.at_m),
-                &format!("cable.drag[{i}].at_m must be finite and in [0, cable.length_m]"),
+                d.at_m.is_finite() && (0.0..=length_m).contains(&d.at_m),
+                &format!("cable.drag[{i}].at_m must be finite and in [0, the cable's length]"),
             )?;
             check(
                 d.offset_m.is_finite() && d.offset_m > 0.0,
@@ -679,6 +816,10 @@ impl Scenario {
         )?;
         let cam = &self.camera;
         check(
+            !(n.heading_bias_drives_drift && n.heading_bias_deg.abs() >= 90.0),
+            "navigation.heading_bias_deg must be below 90 degrees when it drives the drift",
+        )?;
+        check(
             cam.hfov_deg > 0.0
                 && cam.hfov_deg < 180.0
                 && cam.vfov_deg > 0.0
@@ -719,6 +860,76 @@ impl Scenario {
             .map_err(ScenarioError::Invalid)?
             .build()
             .map_err(|e| ScenarioError::Invalid(format!("tracker: {e}")))?;
+        Ok(())
+    }
+
+    /// Which of the `[cable]`, `[prior]` and `[site]` keys go together: one nominal line,
+    /// a prior file used as given, a site origin only where positions are geodetic.
+    fn validate_geometry_keys(&self) -> Result<(), ScenarioError> {
+        let c = &self.cable;
+        let straight = [
+            c.start_ne_m.is_some(),
+            c.heading_deg.is_some(),
+            c.length_m.is_some(),
+        ];
+        let lines = [
+            straight.iter().any(|k| *k),
+            c.rpl.is_some(),
+            c.vertices_ne_m.is_some(),
+        ];
+        check(
+            lines.iter().filter(|k| **k).count() == 1,
+            "cable: give one nominal line: start_ne_m, heading_deg and length_m (a straight \
+             site), or rpl, or vertices_ne_m",
+        )?;
+        if lines[0] {
+            check(
+                straight.iter().all(|k| *k),
+                "cable: a straight site needs start_ne_m, heading_deg and length_m",
+            )?;
+            check(
+                c.start_ne_m.iter().flatten().all(|v| v.is_finite())
+                    && c.heading_deg.is_some_and(f64::is_finite),
+                "cable.start_ne_m and cable.heading_deg must be finite",
+            )?;
+        }
+        if let Some(v) = &c.vertices_ne_m {
+            check(
+                v.len() >= 2,
+                &format!(
+                    "cable.vertices_ne_m needs at least 2 points, has {}",
+                    v.len()
+                ),
+            )?;
+            if let Some(i) = v.iter().position(|p| !p.iter().all(|x| x.is_finite())) {
+                return Err(ScenarioError::Invalid(format!(
+                    "cable.vertices_ne_m[{i}] must be finite"
+                )));
+            }
+        }
+        let p = &self.prior;
+        if p.rpl.is_some() || p.geojson.is_some() {
+            check(
+                p.lateral_offset_m == 0.0
+                    && p.rotation_deg == 0.0
+                    && p.meander.is_empty()
+                    && !p.meander_independent,
+                "prior: a prior from rpl or geojson is used as given: lateral_offset_m, \
+                 rotation_deg, meander and meander_independent are for a derived prior",
+            )?;
+        }
+        let site = &self.site;
+        check(
+            site.origin_lat_deg.is_some() == site.origin_lon_deg.is_some(),
+            "site.origin_lat_deg and site.origin_lon_deg go together: give both or neither",
+        )?;
+        check(
+            site.origin_lat_deg.is_none()
+                || self.routes.prior.is_some()
+                || self.routes.cable.is_some(),
+            "site.origin_lat_deg and site.origin_lon_deg need positions in latitude and \
+             longitude ([prior] rpl or geojson, or [cable] rpl)",
+        )?;
         Ok(())
     }
 }

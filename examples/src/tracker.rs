@@ -15,6 +15,7 @@ use nalgebra::{Matrix2, Vector2};
 
 use crate::autopilot::{Autopilot, PilotInput, PilotOutput, RouteRow};
 use crate::camera::N;
+use crate::frame::SurveyFrame;
 use crate::run::{Setup, Streams, SurveyOutcome, fly, start_vehicle};
 use crate::scenario::{Scenario, TrackerMethod};
 use crate::trial::direction;
@@ -176,10 +177,15 @@ pub fn fly_tracker(
 ) -> Result<(SurveyOutcome, Option<SurveyOutcome>), String> {
     let sc = &setup.scenario;
     let cfg = config(setup)?;
+    let frame = match setup.frame {
+        SurveyFrame::Cable(f) => f,
+        SurveyFrame::Route(_) => {
+            return Err("the tracker on a route prior is not available yet".into());
+        }
+    };
     let n = sc.prior.nodes;
     let mut prior_buf = vec![CablePoint::default(); n];
-    let prior = setup
-        .frame
+    let prior = frame
         .resample_into(&setup.world.prior, setup.interval, n, &mut prior_buf)
         .map_err(|e| format!("prior resampling: {e}"))?;
     // Observations: at most one per classifier result; bounded by the time limits of both
@@ -189,12 +195,9 @@ pub fn fly_tracker(
     let mut buffers = Buffers::new(n, max_obs.min(4_000_000));
     let storage = buffers.storage()?;
     let dir = direction(sc.survey.direction);
-    let tracker = Tracker::try_new(cfg, setup.frame, setup.interval, dir, prior, storage)
+    let tracker = Tracker::try_new(cfg, frame, setup.interval, dir, prior, storage)
         .map_err(|e| format!("tracker: {e}"))?;
-    let mut pilot = TrackerPilot {
-        tracker,
-        frame: setup.frame,
-    };
+    let mut pilot = TrackerPilot { tracker, frame };
     let mut streams = Streams::new(seed, 0);
     let mut vehicle = start_vehicle(setup, sc.survey.direction, &mut streams);
     let initial = fly(setup, &mut vehicle, &mut pilot, &mut streams, 0.0, limit_s);

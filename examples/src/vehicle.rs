@@ -11,8 +11,20 @@
 //! with stationary standard deviation `sigma` (the bound USBL fixes keep a DVL-aided INS
 //! within) and correlation time `tau` (how slowly it wanders: over times short against
 //! `tau` it drifts like a random walk of `sigma sqrt(2 / tau)` m per square-root second).
-//! The heading estimate carries a constant bias. Guidance and the projection of
-//! observations use the estimate; the camera sees from the truth.
+//! The heading estimate carries a constant bias `beta`. With
+//! `[navigation] heading_bias_drives_drift = true` the dead reckoning integrates the
+//! velocity over ground turned by the bias, so the bias feeds the position error:
+//!
+//! ```text
+//! e_{k+1} = a (e_k + (R(beta) - I) v_k dt) + sigma sqrt(1 - a^2) w_k
+//! ```
+//!
+//! a drift of `|v| sin(beta)` square to the track, held by the same pull towards the fixes
+//! as the noise: on a straight track it settles at about `|v| beta tau` (0.21 m at 0.2 m/s,
+//! 0.5 degrees and 120 s) and swings across as the vehicle turns. Off by default (the
+//! bias then turns the heading only), so the shipped scenarios keep their figures.
+//! Guidance and the projection of observations use the estimate; the camera sees from the
+//! truth.
 
 use cable_frame::{Pose2, wrap_angle_rad};
 use rand::Rng;
@@ -92,6 +104,11 @@ impl Vehicle {
         self.east_m += ve * dt_s;
         self.distance_m += (vn * vn + ve * ve).sqrt() * dt_s;
         self.heading_rad = wrap_angle_rad(self.heading_rad + rate * dt_s);
+        if self.nav.heading_bias_drives_drift {
+            let (sb, cb) = self.nav.heading_bias_deg.to_radians().sin_cos();
+            self.err[0] += ((cb - 1.0) * vn - sb * ve) * dt_s;
+            self.err[1] += (sb * vn + (cb - 1.0) * ve) * dt_s;
+        }
         let a = (-dt_s / self.nav.correlation_time_s).exp();
         let b = self.nav.position_sigma_m * (1.0 - a * a).sqrt();
         for e in &mut self.err {
@@ -129,6 +146,7 @@ mod tests {
                 position_sigma_m: sigma,
                 correlation_time_s: 100.0,
                 heading_bias_deg: 0.0,
+                heading_bias_drives_drift: false,
             },
         )
     }
@@ -155,6 +173,32 @@ mod tests {
         let h = v.true_pose().map(|p| p.heading_rad()).unwrap_or(f64::NAN);
         assert!((h - 10f64.to_radians()).abs() < 1e-9);
         assert!(v.true_pose().map(|p| p.y_m()).unwrap_or(0.0) > 0.1);
+    }
+
+    #[test]
+    fn a_heading_bias_drives_the_drift_only_when_asked() {
+        let run = |drives: bool| {
+            let mut rng = ChaCha8Rng::seed_from_u64(3);
+            let (c, mut n) = cfgs(0.0);
+            n.heading_bias_deg = 2.0;
+            n.heading_bias_drives_drift = drives;
+            let mut v = Vehicle::new(c, n, 0.0, 0.0, 0.0, &mut rng);
+            // North for 2000 s: twenty correlation times.
+            for _ in 0..10_000 {
+                v.step(0.0, [0.0, 0.0], 0.2, &mut rng);
+            }
+            v.nav_error_m()
+        };
+        assert_eq!(run(false), [0.0, 0.0]);
+        // The INS believes the heading 2 degrees to starboard of the truth, so it places the
+        // vehicle east of where it is, by about |v| sin(beta) tau / (1 - a) dt = v beta tau.
+        let [n, e] = run(true);
+        let expected = 0.2 * 2f64.to_radians().sin() * 100.0;
+        assert!(
+            (e - expected).abs() < 0.02 * expected,
+            "east {e}, expected {expected}"
+        );
+        assert!(n.abs() < 0.05 * e, "north {n}");
     }
 
     #[test]

@@ -2,17 +2,30 @@
 //! the vehicle, seabed substrates, linear features and the current.
 //!
 //! Everything is in the NED world frame (x north, y east). The scenario describes geometry
-//! in *site coordinates* (`along` the cable's nominal heading from its start, `across` to
-//! the right of it); [`SiteFrame`] converts. The true cable is a polyline sampled on an
-//! even grid of `along` values, so its vertices have increasing `along`: that gives a
-//! binary-search lookup of the cable near any point without a spatial index, for a 100 km
-//! cable as for a 120 m one.
+//! in *site coordinates* ([`Site`]): on a straight site, `along` the cable's nominal heading
+//! from its start and `across` to the right of it; when the prior is a polyline (a route
+//! file, or a `[cable]` polyline the prior is derived from), KP and DCC of the prior's route
+//! frame (`cable_frame::RouteFrame`), so that a substrate band follows the route round its
+//! bends. Positions in latitude and longitude go through the transverse Mercator built for
+//! the route (`cable_frame::geodesy::RouteProjection`) into local metres from the site
+//! origin.
+//!
+//! The true cable is a polyline sampled on an even grid of its nominal line's arc length
+//! (the site's `along` on a straight site), with the meander and drags as a lateral offset
+//! in the nominal line's own route frame; burial is along the true cable's arc length. The
+//! camera and the metrics look up the cable near a point through a uniform grid of cells
+//! ([`crate::spatial::Grid`]), which serves a 120 m straight cable and a 100 km route that
+//! doubles back alike.
 
 use nalgebra::Point2;
 
 use cable_catenary::{CableParams, closed_form};
+use cable_frame::geodesy::{Geodetic, RouteProjection};
+use cable_frame::{CablePoint, RouteFrame, RouteVertex};
 
+use crate::route_file::Route;
 use crate::scenario::{CableConfig, DragConfig, DragSide, MeanderConfig, Scenario};
+use crate::spatial::Grid;
 
 /// Site coordinates <-> world (NED) coordinates.
 #[derive(Clone, Copy, Debug)]
@@ -50,6 +63,186 @@ impl SiteFrame {
             -dn * self.sin_h + de * self.cos_h,
         )
     }
+}
+
+/// Site coordinates of a scenario: a straight site, or KP and DCC of the prior's route
+/// frame.
+#[derive(Clone, Copy, Debug)]
+pub enum Site {
+    /// `along` a nominal heading from the cable's start, `across` to the right of it.
+    Straight(SiteFrame),
+    /// KP and DCC of the prior's route frame.
+    Route(RouteFrame<'static>),
+}
+
+impl Site {
+    /// Site `(along, across)` to world. On a route, beyond the frame's one-to-one reach
+    /// the point is the library's inverse, which does not map back (see
+    /// `RouteFrame::to_world`); NaN for non-finite input.
+    pub fn to_world(&self, along_m: f64, across_m: f64) -> Point2<f64> {
+        match self {
+            Self::Straight(f) => f.to_world(along_m, across_m),
+            Self::Route(r) => r
+                .to_world(&CablePoint::new(along_m, across_m))
+                .unwrap_or(Point2::new(f64::NAN, f64::NAN)),
+        }
+    }
+
+    /// World to site `(along, across)` (NaN for a non-finite point).
+    pub fn to_site(&self, p: &Point2<f64>) -> (f64, f64) {
+        match self {
+            Self::Straight(f) => f.to_site(p),
+            Self::Route(r) => r
+                .to_route(p, None)
+                .map_or((f64::NAN, f64::NAN), |c| (c.along_m, c.normal_m)),
+        }
+    }
+}
+
+/// A route frame over `points` with storage that lives as long as the program: a world is
+/// built once per scenario and shared by every seed, and `RouteFrame` borrows its vertices,
+/// so the few kilobytes of a prior's alter-course points are leaked rather than threading a
+/// lifetime through every type that holds the world.
+///
+/// # Errors
+/// The library's error, with `what` naming the polyline.
+pub fn leaked_route_frame(
+    points: &[Point2<f64>],
+    what: &str,
+) -> Result<RouteFrame<'static>, String> {
+    let mut storage = vec![RouteVertex::default(); points.len()];
+    RouteFrame::build(points, &mut storage).map_err(|e| format!("{what}: {e}"))?;
+    let storage: &'static mut [RouteVertex] = Box::leak(storage.into_boxed_slice());
+    RouteFrame::build(points, storage).map_err(|e| format!("{what}: {e}"))
+}
+
+/// The geometry of a scenario before sampling: the local projection (for positions in
+/// latitude and longitude), the true cable's nominal line and the prior file's points, in
+/// world metres. Built when a scenario is validated and again for its world.
+#[derive(Clone, Debug)]
+pub struct Layout {
+    /// The projection of a geodetic scenario, about the prior's route (the true cable's
+    /// without a prior file).
+    pub projection: Option<RouteProjection>,
+    /// The nominal line of the true cable: two points for a straight site.
+    pub nominal: Vec<Point2<f64>>,
+    /// Whether the nominal line is a polyline (`[cable] rpl` or `vertices_ne_m`).
+    pub polyline: bool,
+    /// The prior from its own file (`[prior] rpl` or `geojson`), world.
+    pub prior_file: Option<Vec<Point2<f64>>>,
+}
+
+impl Layout {
+    /// The layout of a scenario whose keys have been checked
+    /// (`Scenario::validate`).
+    ///
+    /// # Errors
+    /// A message naming the key whose positions the libraries refuse.
+    pub fn new(s: &Scenario) -> Result<Self, String> {
+        let c = &s.cable;
+        let routes = &s.routes;
+        // One projection for everything geodetic: about the prior, which the vehicle's
+        // navigation would be put through too.
+        let (projection, projected_key) = match (&routes.prior, &routes.cable) {
+            (Some(r), _) => (Some(projection_of(r, prior_key(s))?), prior_key(s)),
+            (None, Some(r)) => (Some(projection_of(r, "cable.rpl")?), "cable.rpl"),
+            (None, None) => (None, ""),
+        };
+        let origin = match (&projection, s.site.origin_lat_deg, s.site.origin_lon_deg) {
+            (Some(proj), Some(lat), Some(lon)) => {
+                Geodetic::from_degrees(lat, lon, 0.0)
+                    .and_then(|g| proj.to_local(&g))
+                    .map_err(|e| format!("site.origin_lat_deg, site.origin_lon_deg: {e}"))?
+                    .coords
+            }
+            _ => nalgebra::Vector2::zeros(),
+        };
+        let local = |r: &Route, key: &str| -> Result<Vec<Point2<f64>>, String> {
+            let proj = projection
+                .as_ref()
+                .ok_or_else(|| format!("{key}: no projection"))?;
+            r.points
+                .iter()
+                .map(|p| p.geodetic().and_then(|g| proj.to_local(&g)))
+                .map(|p| p.map(|p| p - origin))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| format!("{key}: {e} (projected about {projected_key})"))
+        };
+        let (nominal, polyline) = match (&routes.cable, &c.vertices_ne_m) {
+            (Some(r), _) => (local(r, "cable.rpl")?, true),
+            (None, Some(v)) => (v.iter().map(|p| Point2::new(p[0], p[1])).collect(), true),
+            (None, None) => {
+                let site = straight_site(c);
+                let length = c.length_m.unwrap_or(f64::NAN);
+                (
+                    vec![site.to_world(0.0, 0.0), site.to_world(length, 0.0)],
+                    false,
+                )
+            }
+        };
+        if polyline {
+            let key = if routes.cable.is_some() {
+                "cable.rpl"
+            } else {
+                "cable.vertices_ne_m"
+            };
+            let mut storage = vec![RouteVertex::default(); nominal.len()];
+            RouteFrame::build(&nominal, &mut storage).map_err(|e| format!("{key}: {e}"))?;
+        }
+        let prior_file = match &routes.prior {
+            Some(r) => {
+                let pts = local(r, prior_key(s))?;
+                let mut storage = vec![RouteVertex::default(); pts.len()];
+                RouteFrame::build(&pts, &mut storage)
+                    .map_err(|e| format!("{}: {e}", prior_key(s)))?;
+                Some(pts)
+            }
+            None => None,
+        };
+        Ok(Self {
+            projection,
+            nominal,
+            polyline,
+            prior_file,
+        })
+    }
+
+    /// The nominal line's length, metres.
+    pub fn nominal_length_m(&self) -> f64 {
+        self.nominal
+            .windows(2)
+            .map(|w| match w {
+                [a, b] => (b - a).norm(),
+                _ => 0.0,
+            })
+            .sum()
+    }
+
+    /// Whether the prior is a polyline, tracked in its route frame: from a file, or derived
+    /// from a polyline cable.
+    pub fn prior_is_polyline(&self) -> bool {
+        self.prior_file.is_some() || self.polyline
+    }
+}
+
+fn prior_key(s: &Scenario) -> &'static str {
+    if s.prior.geojson.is_some() {
+        "prior.geojson"
+    } else {
+        "prior.rpl"
+    }
+}
+
+fn projection_of(r: &Route, key: &str) -> Result<RouteProjection, String> {
+    r.projection().map_err(|e| format!("{key}: {e}"))
+}
+
+fn straight_site(c: &CableConfig) -> SiteFrame {
+    let start = c.start_ne_m.unwrap_or([0.0, 0.0]);
+    SiteFrame::new(
+        Point2::new(start[0], start[1]),
+        c.heading_deg.unwrap_or(0.0).to_radians(),
+    )
 }
 
 /// Where a substrate applies.
@@ -138,14 +331,14 @@ pub struct Feature {
 pub struct TrueCable {
     /// Vertices, world.
     pub vertices: Vec<Point2<f64>>,
-    /// Site `along` of each vertex (increasing).
-    pub along_m: Vec<f64>,
     /// Arc length at each vertex from the start.
     pub arc_m: Vec<f64>,
     /// Whether segment `i` (vertex `i` to `i + 1`) is exposed (not buried).
     pub visible: Vec<bool>,
     /// Buried intervals of arc length.
     pub buried: Vec<[f64; 2]>,
+    /// The segments by grid cell.
+    grid: Grid,
 }
 
 impl TrueCable {
@@ -177,16 +370,10 @@ impl TrueCable {
         }
     }
 
-    /// Index range of segments whose start vertex lies within `[lo, hi]` of site `along`,
-    /// widened by one on each side.
-    pub fn segments_near(&self, lo_along: f64, hi_along: f64) -> std::ops::Range<usize> {
-        let start = self
-            .along_m
-            .partition_point(|&a| a < lo_along)
-            .saturating_sub(1);
-        let end = self.along_m.partition_point(|&a| a <= hi_along);
-        let n_seg = self.vertices.len().saturating_sub(1);
-        start.min(n_seg)..end.min(n_seg)
+    /// The segments that come within `radius_m` of `p` (and perhaps a few more), in
+    /// increasing order.
+    pub fn segments_near(&self, p: &Point2<f64>, radius_m: f64) -> Vec<usize> {
+        self.grid.near(p, radius_m)
     }
 
     /// Segment `i`, world, with its visibility.
@@ -199,13 +386,82 @@ impl TrueCable {
             *self.visible.get(i)?,
         ))
     }
+
+    /// The cable through sample points `pts` (in a plane that `to_world` maps affinely to
+    /// the world, or the world itself), with exact vertices inserted at the buried
+    /// boundaries so that each segment is wholly buried or wholly exposed.
+    fn new(
+        pts: &[(f64, f64)],
+        buried: Vec<[f64; 2]>,
+        to_world: impl Fn(f64, f64) -> Point2<f64>,
+    ) -> Self {
+        let mut arc = Vec::with_capacity(pts.len());
+        let mut acc = 0.0;
+        let mut prev: Option<(f64, f64)> = None;
+        for &(a, y) in pts {
+            if let Some((pa, py)) = prev {
+                acc += ((a - pa).powi(2) + (y - py).powi(2)).sqrt();
+            }
+            arc.push(acc);
+            prev = Some((a, y));
+        }
+        let mut cuts: Vec<f64> = buried
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|&s| s > 0.0 && s < acc)
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        let mut verts: Vec<(f64, f64, f64)> = Vec::with_capacity(pts.len() + cuts.len());
+        let mut cut_iter = cuts.iter().peekable();
+        for (i, (&(a, y), &s)) in pts.iter().zip(arc.iter()).enumerate() {
+            if i > 0
+                && let (Some(&(pa, py)), Some(&ps)) = (pts.get(i - 1), arc.get(i - 1))
+            {
+                while let Some(&&cs) = cut_iter.peek() {
+                    if cs >= s {
+                        break;
+                    }
+                    if cs > ps {
+                        let t = (cs - ps) / (s - ps);
+                        verts.push((pa + t * (a - pa), py + t * (y - py), cs));
+                    }
+                    cut_iter.next();
+                }
+            }
+            verts.push((a, y, s));
+        }
+        verts.dedup_by(|b, a| (b.2 - a.2).abs() < 1e-12);
+        let vertices: Vec<Point2<f64>> = verts.iter().map(|v| to_world(v.0, v.1)).collect();
+        let arc_m: Vec<f64> = verts.iter().map(|v| v.2).collect();
+        let visible: Vec<bool> = verts
+            .windows(2)
+            .map(|w| match w {
+                [p, q] => {
+                    let mid = 0.5 * (p.2 + q.2);
+                    !buried.iter().any(|b| mid > b[0] && mid < b[1])
+                }
+                _ => true,
+            })
+            .collect();
+        let grid = Grid::of_segments(&vertices);
+        Self {
+            vertices,
+            arc_m,
+            visible,
+            buried,
+            grid,
+        }
+    }
 }
 
 /// The world of one scenario.
 #[derive(Clone, Debug)]
 pub struct World {
-    /// Site frame.
-    pub site: SiteFrame,
+    /// Site coordinates.
+    pub site: Site,
+    /// The prior's route frame, when the prior is a polyline (the site's frame then too).
+    pub route: Option<RouteFrame<'static>>,
     /// True cable.
     pub cable: TrueCable,
     /// Prior route points, world, in order of increasing node index.
@@ -219,6 +475,14 @@ pub struct World {
     current_variation: f64,
     current_period_s: f64,
     current_dir: [f64; 2],
+}
+
+/// `length / spacing` rounded up intervals of `[0, length]`, both ends included.
+fn even_grid(length_m: f64, spacing_m: f64) -> Vec<f64> {
+    let steps = (length_m / spacing_m).ceil().max(1.0) as usize;
+    (0..=steps)
+        .map(|k| (k as f64 * length_m / steps as f64).min(length_m))
+        .collect()
 }
 
 fn meander(terms: &[MeanderConfig], along: f64) -> f64 {
@@ -327,111 +591,99 @@ pub fn drag_shapes(c: &CableConfig) -> Result<Vec<DragShape>, String> {
 impl World {
     /// Builds the world; `rates` are the per-tile `(fp, fn)` of each substrate (from
     /// `detector::derive_rates`).
-    pub fn new(s: &Scenario, rates: &[(f64, f64)]) -> Self {
+    ///
+    /// # Errors
+    /// A message naming the key whose geometry the libraries refuse (a route file's
+    /// projection, a polyline the route frame cannot be built over).
+    pub fn new(s: &Scenario, rates: &[(f64, f64)]) -> Result<Self, String> {
         let c = &s.cable;
-        let site = SiteFrame::new(
-            Point2::new(c.start_ne_m[0], c.start_ne_m[1]),
-            c.heading_deg.to_radians(),
-        );
-        let steps = (c.length_m / c.sample_spacing_m).ceil().max(1.0) as usize;
-        let grid: Vec<f64> = (0..=steps)
-            .map(|k| (k as f64 * c.length_m / steps as f64).min(c.length_m))
-            .collect();
-        // The as-laid shape (the meander), which the prior follows unless it is independent,
-        // and the true cable: the as-laid shape moved by the drags (summed where they meet).
-        let laid: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
+        let layout = Layout::new(s)?;
         // Drags are checked when the scenario is read and when a setup is built
         // (`Setup::new`); one refused there adds nothing here.
         let drags = drag_shapes(c).unwrap_or_default();
-        let site_pts: Vec<(f64, f64)> = if drags.is_empty() {
-            laid.clone()
-        } else {
-            laid.iter()
-                .map(|&(a, y)| {
-                    (
-                        a,
-                        y + drags.iter().map(|d| d.displacement_m(a)).sum::<f64>(),
-                    )
-                })
-                .collect()
-        };
-        // Arc length on the grid, then insert exact vertices at the buried boundaries so
-        // that each segment is wholly buried or wholly exposed.
-        let mut arc = Vec::with_capacity(site_pts.len());
-        let mut acc = 0.0;
-        let mut prev: Option<(f64, f64)> = None;
-        for &(a, y) in &site_pts {
-            if let Some((pa, py)) = prev {
-                acc += ((a - pa).powi(2) + (y - py).powi(2)).sqrt();
-            }
-            arc.push(acc);
-            prev = Some((a, y));
-        }
+        let drag_at = |a: f64| drags.iter().map(|d| d.displacement_m(a)).sum::<f64>();
         let buried: Vec<[f64; 2]> = c.buried.iter().map(|b| [b.from_m, b.to_m]).collect();
-        let mut cuts: Vec<f64> = buried
-            .iter()
-            .flatten()
-            .copied()
-            .filter(|&s| s > 0.0 && s < acc)
-            .collect();
-        cuts.sort_by(f64::total_cmp);
-        let mut verts: Vec<(f64, f64, f64)> = Vec::with_capacity(site_pts.len() + cuts.len());
-        let mut cut_iter = cuts.iter().peekable();
-        for (i, (&(a, y), &s)) in site_pts.iter().zip(arc.iter()).enumerate() {
-            if i > 0
-                && let (Some(&(pa, py)), Some(&ps)) = (site_pts.get(i - 1), arc.get(i - 1))
-            {
-                while let Some(&&cs) = cut_iter.peek() {
-                    if cs >= s {
-                        break;
-                    }
-                    if cs > ps {
-                        let t = (cs - ps) / (s - ps);
-                        verts.push((pa + t * (a - pa), py + t * (y - py), cs));
-                    }
-                    cut_iter.next();
-                }
-            }
-            verts.push((a, y, s));
-        }
-        verts.dedup_by(|b, a| (b.2 - a.2).abs() < 1e-12);
-        let vertices: Vec<Point2<f64>> = verts.iter().map(|v| site.to_world(v.0, v.1)).collect();
-        let along_m: Vec<f64> = verts.iter().map(|v| v.0).collect();
-        let arc_m: Vec<f64> = verts.iter().map(|v| v.2).collect();
-        let visible: Vec<bool> = verts
-            .windows(2)
-            .map(|w| match w {
-                [p, q] => {
-                    let mid = 0.5 * (p.2 + q.2);
-                    !buried.iter().any(|b| mid > b[0] && mid < b[1])
-                }
-                _ => true,
-            })
-            .collect();
-        let cable = TrueCable {
-            vertices,
-            along_m,
-            arc_m,
-            visible,
-            buried,
-        };
-
-        // The prior: the as-laid line (or the nominal straight line when it is independent)
-        // displaced laterally, distorted, rotated about the middle. Drags are not in it.
         let p = &s.prior;
-        let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
-        let mid = 0.5 * c.length_m;
-        let prior = laid
-            .iter()
-            .map(|&(a, y)| {
-                let base = if p.meander_independent { 0.0 } else { y };
-                let across = base + p.lateral_offset_m + meander(&p.meander, a);
-                // Rotation clockwise seen from above in site coordinates (along, across)
-                // is the NED rotation towards +across.
-                let (da, dc) = (a - mid, across);
-                site.to_world(mid + rc * da - rs * dc, rs * da + rc * dc)
-            })
-            .collect();
+        let (cable, derived_prior, straight) = if layout.polyline {
+            // The nominal line's route frame carries the meander and the drags as DCC along
+            // its arc length; the samples are world points.
+            let mut storage = vec![RouteVertex::default(); layout.nominal.len()];
+            let nominal = RouteFrame::build(&layout.nominal, &mut storage)
+                .map_err(|e| format!("cable: {e}"))?;
+            let length = nominal.length_m();
+            let at = |kp: f64, dcc: f64| {
+                nominal
+                    .to_world(&CablePoint::new(kp, dcc))
+                    .map_err(|e| format!("cable: {e}"))
+            };
+            let grid = even_grid(length, c.sample_spacing_m);
+            let pts = grid
+                .iter()
+                .map(|&a| at(a, meander(&c.meander, a) + drag_at(a)).map(|w| (w.x, w.y)))
+                .collect::<Result<Vec<_>, _>>()?;
+            let cable = TrueCable::new(&pts, buried, |x, y| Point2::new(x, y));
+            // The derived prior: the nominal line offset and distorted in its own frame,
+            // rotated about its middle.
+            let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
+            let mid = at(0.5 * length, 0.0)?;
+            let prior = grid
+                .iter()
+                .map(|&a| {
+                    let base = if p.meander_independent {
+                        0.0
+                    } else {
+                        meander(&c.meander, a)
+                    };
+                    let w = at(a, base + p.lateral_offset_m + meander(&p.meander, a))?;
+                    let (dn, de) = (w.x - mid.x, w.y - mid.y);
+                    Ok(Point2::new(
+                        mid.x + rc * dn - rs * de,
+                        mid.y + rs * dn + rc * de,
+                    ))
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            (cable, prior, None)
+        } else {
+            let site = straight_site(c);
+            let length = c.length_m.unwrap_or(f64::NAN);
+            let grid = even_grid(length, c.sample_spacing_m);
+            // The as-laid shape (the meander), which the prior follows unless it is
+            // independent, and the true cable: the as-laid shape moved by the drags (summed
+            // where they meet).
+            let laid: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
+            let site_pts: Vec<(f64, f64)> = if drags.is_empty() {
+                laid.clone()
+            } else {
+                laid.iter().map(|&(a, y)| (a, y + drag_at(a))).collect()
+            };
+            let cable = TrueCable::new(&site_pts, buried, |a, y| site.to_world(a, y));
+            // The prior: the as-laid line (or the nominal straight line when it is
+            // independent) displaced laterally, distorted, rotated about the middle. Drags
+            // are not in it.
+            let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
+            let mid = 0.5 * length;
+            let prior = laid
+                .iter()
+                .map(|&(a, y)| {
+                    let base = if p.meander_independent { 0.0 } else { y };
+                    let across = base + p.lateral_offset_m + meander(&p.meander, a);
+                    // Rotation clockwise seen from above in site coordinates (along,
+                    // across) is the NED rotation towards +across.
+                    let (da, dc) = (a - mid, across);
+                    site.to_world(mid + rc * da - rs * dc, rs * da + rc * dc)
+                })
+                .collect();
+            (cable, prior, Some(site))
+        };
+        let prior = layout.prior_file.clone().unwrap_or(derived_prior);
+        // A polyline prior is tracked, and the site laid out, in its route frame.
+        let (site, route) = match straight {
+            Some(site) if layout.prior_file.is_none() => (Site::Straight(site), None),
+            _ => {
+                let route = leaked_route_frame(&prior, "prior")?;
+                (Site::Route(route), Some(route))
+            }
+        };
 
         let substrates = s
             .substrate
@@ -485,8 +737,9 @@ impl World {
 
         let cur = &s.current;
         let (ds, dc) = cur.direction_deg.to_radians().sin_cos();
-        World {
+        Ok(World {
             site,
+            route,
             cable,
             prior,
             substrates,
@@ -495,7 +748,7 @@ impl World {
             current_variation: cur.variation_m_s,
             current_period_s: cur.variation_period_s,
             current_dir: [dc, ds],
-        }
+        })
     }
 
     /// The current (north, east) at time `t`, m/s: the mean plus a slow sinusoidal change

@@ -75,10 +75,9 @@ fn the_anchor_drag_world_moves_the_truth_and_not_the_prior() {
     let across = |p| w.site.to_site(p).1;
     let at = |along: f64| {
         w.cable
-            .along_m
+            .vertices
             .iter()
-            .position(|a| (a - along).abs() < 1e-9)
-            .and_then(|i| w.cable.vertices.get(i))
+            .find(|p| (w.site.to_site(p).0 - along).abs() < 1e-9)
             .map(across)
             .unwrap_or(f64::NAN)
     };
@@ -219,6 +218,7 @@ fn the_closed_loop_reports_the_prior_error_of_a_straight_prior_over_a_meander() 
 fn invalid(text: &str) -> String {
     match Scenario::from_toml(text) {
         Err(ScenarioError::Invalid(m) | ScenarioError::Parse(m)) => m,
+        Err(e @ ScenarioError::Read { .. }) => e.to_string(),
         Ok(_) => panic!("accepted"),
     }
 }
