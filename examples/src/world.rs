@@ -621,7 +621,7 @@ impl World {
                 .iter()
                 .map(|&a| at(a, meander(&c.meander, a) + drag_at(a)).map(|w| (w.x, w.y)))
                 .collect::<Result<Vec<_>, _>>()?;
-            let cable = TrueCable::new(&pts, buried, |x, y| Point2::new(x, y));
+            let cable = TrueCable::new(&pts, buried, Point2::new);
             // The derived prior: the nominal line offset and distorted in its own frame,
             // rotated about its middle.
             let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
