@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Generates the sample routes dogleg.csv (an RPL) and dogleg.geojson.
+"""Generates the sample routes dogleg.csv (an RPL) and dogleg.geojson, and the as-laid
+route dogleg-aslaid.csv that the dog-leg scenario's true cable follows.
 
 Run from the repository root: `pip install geographiclib==2.1 && python3 examples/routes/dogleg.py`.
 
@@ -7,9 +8,16 @@ A dog-leg off Plymouth: 2 km east, alter course 45 degrees to starboard (course 
 alter course 90 degrees to starboard (course 225), 2 km. Each leg is a geodesic from
 GeographicLib; the RPL gives positions in degrees and decimal minutes with a hemisphere
 letter (to 0.0001', about 0.2 m), the GeoJSON in decimal degrees.
+
+The as-laid route (scenarios/dogleg.toml's `[cable] rpl`) is the planned one with every
+alter-course point moved by a few metres, as a cable ship leaves it: the start 5 m south,
+the first alter course 7 m south and 2 m east, the second 4 m south and 6 m west, the end
+5 m north and 3 m east; so the prior's error changes along the route, from 5 m to starboard
+to 6 m to port. Positions in decimal degrees to 1e-8 (1 mm).
 """
 
 import json
+import sys
 from pathlib import Path
 
 import geographiclib
@@ -60,3 +68,11 @@ geojson = {
                  "coordinates": [[round(lon, 9), round(lat, 9)] for lat, lon in points]},
 }
 (HERE / "dogleg.geojson").write_text(json.dumps(geojson, indent=2) + "\n")
+
+sys.path.insert(0, str(HERE))
+import routekit  # noqa: E402
+
+ASLAID = [(-5.0, 0.0), (-7.0, 2.0), (-4.0, -6.0), (5.0, 3.0)]
+aslaid = [routekit.moved(p, dn, de) for p, (dn, de) in zip(points, ASLAID)]
+(HERE / "dogleg-aslaid.csv").write_text(
+    routekit.rpl_rows(aslaid, "examples/routes/dogleg.py", decimal=True))

@@ -100,6 +100,13 @@ pub struct SiteConfig {
     pub origin_lat_deg: Option<f64>,
     /// WGS84 longitude of the local origin, degrees.
     pub origin_lon_deg: Option<f64>,
+    /// Lay the world out straight: every true-cable vertex at its KP and DCC in the prior's
+    /// route frame becomes `along` and `across` of a straight site, the prior the straight
+    /// line from KP 0 to its length, and the site coordinates (substrates, features) are
+    /// read on that straight site. The same world without its bends, to compare a curved
+    /// scenario against (needs a polyline prior; default false).
+    #[serde(default)]
+    pub straightened: bool,
 }
 
 fn default_seed() -> u64 {
@@ -919,6 +926,15 @@ impl Scenario {
             )?;
         }
         let site = &self.site;
+        check(
+            !site.straightened
+                || p.rpl.is_some()
+                || p.geojson.is_some()
+                || c.rpl.is_some()
+                || c.vertices_ne_m.is_some(),
+            "site.straightened needs a polyline prior ([prior] rpl or geojson, or a [cable] \
+             polyline): a straight site is straight already",
+        )?;
         check(
             site.origin_lat_deg.is_some() == site.origin_lon_deg.is_some(),
             "site.origin_lat_deg and site.origin_lon_deg go together: give both or neither",

@@ -21,7 +21,7 @@ use nalgebra::Point2;
 
 use cable_catenary::{CableParams, closed_form};
 use cable_frame::geodesy::{Geodetic, RouteProjection};
-use cable_frame::{CablePoint, RouteFrame, RouteVertex};
+use cable_frame::{CablePoint, KpHint, RouteFrame, RouteVertex};
 
 use crate::route_file::Route;
 use crate::scenario::{CableConfig, DragConfig, DragSide, MeanderConfig, Scenario};
@@ -387,6 +387,72 @@ impl TrueCable {
         ))
     }
 
+    /// This cable laid out straight: each vertex at its KP and DCC in `route` becomes
+    /// `along` and `across` of `site`, and each buried interval runs between the vertices
+    /// it ran between (the arc length changes a little at the bends: a cable `d` inside a
+    /// bend of `phi` is `2 |d| tan(|phi| / 2)` shorter than the same offset straight).
+    ///
+    /// Each vertex is looked up near the previous one's KP (a [`KpHint`]), so that a cable
+    /// that doubles back is not taken for its other leg.
+    ///
+    /// # Errors
+    /// The library's error for a non-finite vertex.
+    fn straightened(&self, route: &RouteFrame<'_>, site: &SiteFrame) -> Result<Self, String> {
+        let mut last_kp: Option<f64> = None;
+        let mut vertices = Vec::with_capacity(self.vertices.len());
+        for (i, v) in self.vertices.iter().enumerate() {
+            let step = match (
+                i.checked_sub(1).and_then(|j| self.arc_m.get(j)),
+                self.arc_m.get(i),
+            ) {
+                (Some(a), Some(b)) => b - a,
+                _ => 0.0,
+            };
+            // A KP can run at up to twice the arc length's rate inside a bend.
+            let hint = last_kp
+                .map(|kp| KpHint::try_new(kp, 4.0 * step + 10.0))
+                .transpose()
+                .map_err(|e| format!("straightening the cable: {e}"))?;
+            let c = route
+                .to_route(v, hint)
+                .map_err(|e| format!("straightening the cable: {e}"))?;
+            last_kp = Some(c.along_m);
+            vertices.push(site.to_world(c.along_m, c.normal_m));
+        }
+        let mut arc_m = Vec::with_capacity(vertices.len());
+        let mut acc = 0.0;
+        for (i, v) in vertices.iter().enumerate() {
+            if let Some(p) = i.checked_sub(1).and_then(|j| vertices.get(j)) {
+                acc += (v - p).norm();
+            }
+            arc_m.push(acc);
+        }
+        // The buried boundaries are vertices (`TrueCable::new` inserts them): carry each over
+        // by its vertex.
+        let remap = |s: f64| {
+            let i = self.arc_m.partition_point(|&a| a < s);
+            match (self.arc_m.get(i), arc_m.get(i)) {
+                (Some(&old), Some(&new)) if (old - s).abs() < 1e-9 => new,
+                // Before the start (or beyond the end): outside the cable either way.
+                _ if s <= 0.0 => s,
+                _ => s + arc_m.last().copied().unwrap_or(0.0) - self.length_m(),
+            }
+        };
+        let buried = self
+            .buried
+            .iter()
+            .map(|b| [remap(b[0]), remap(b[1])])
+            .collect();
+        let grid = Grid::of_segments(&vertices);
+        Ok(Self {
+            vertices,
+            arc_m,
+            visible: self.visible.clone(),
+            buried,
+            grid,
+        })
+    }
+
     /// The cable through sample points `pts` (in a plane that `to_world` maps affinely to
     /// the world, or the world itself), with exact vertices inserted at the buried
     /// boundaries so that each segment is wholly buried or wholly exposed.
@@ -675,13 +741,25 @@ impl World {
                 .collect();
             (cable, prior, Some(site))
         };
-        let prior = layout.prior_file.clone().unwrap_or(derived_prior);
+        let mut cable = cable;
+        let mut prior = layout.prior_file.clone().unwrap_or(derived_prior);
         // A polyline prior is tracked, and the site laid out, in its route frame.
         let (site, route) = match straight {
             Some(site) if layout.prior_file.is_none() => (Site::Straight(site), None),
             _ => {
                 let route = leaked_route_frame(&prior, "prior")?;
-                (Site::Route(route), Some(route))
+                if s.site.straightened {
+                    let site =
+                        SiteFrame::new(route.origin(), route.heading_at_rad(0.0).unwrap_or(0.0));
+                    cable = cable.straightened(&route, &site)?;
+                    prior = vec![
+                        site.to_world(0.0, 0.0),
+                        site.to_world(route.length_m(), 0.0),
+                    ];
+                    (Site::Straight(site), None)
+                } else {
+                    (Site::Route(route), Some(route))
+                }
             }
         };
 
