@@ -5,7 +5,7 @@
 
 use cable_catenary::{CableParams, SigmaLimits};
 use cable_detect_tiles::Camera;
-use cable_frame::CablePoint;
+use cable_frame::{CablePoint, TrackFrame};
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
 use cable_search::{
@@ -114,13 +114,14 @@ impl Buffers {
     }
 }
 
-/// The tracker pilot.
-pub struct TrackerPilot<'a> {
-    tracker: Tracker<'a, N, ENVELOPE>,
-    frame: cable_frame::CableFrame,
+/// The tracker pilot, in the frame `F` of the survey: the cable frame of a straight prior or
+/// the route frame of a polyline prior.
+pub struct TrackerPilot<'a, F: TrackFrame> {
+    tracker: Tracker<'a, N, ENVELOPE, F>,
+    frame: F,
 }
 
-impl Autopilot for TrackerPilot<'_> {
+impl<F: TrackFrame> Autopilot for TrackerPilot<'_, F> {
     fn step(&mut self, input: &PilotInput<'_>) -> Result<PilotOutput, String> {
         let step = StepInput {
             time_s: input.time_s,
@@ -140,7 +141,7 @@ impl Autopilot for TrackerPilot<'_> {
             mode: report.command.mode.as_str(),
             observation: report
                 .observation
-                .map(|o| self.frame.cable_to_world(&o.position())),
+                .and_then(|o| self.frame.track_to_world(&o.position()).ok()),
             route_updated: report.route_updated,
         })
     }
@@ -167,7 +168,8 @@ impl Autopilot for TrackerPilot<'_> {
     }
 }
 
-/// Flies the initial survey and, if the scenario asks, the follow-up.
+/// Flies the initial survey and, if the scenario asks, the follow-up, in the survey's frame
+/// (one generic loop for both frames).
 ///
 /// # Errors
 /// A message when the tracker cannot be built.
@@ -175,19 +177,31 @@ pub fn fly_tracker(
     setup: &Setup,
     seed: u64,
 ) -> Result<(SurveyOutcome, Option<SurveyOutcome>), String> {
+    let n = setup.scenario.prior.nodes;
+    let mut prior_buf = vec![CablePoint::default(); n];
+    let resampled = match setup.frame {
+        SurveyFrame::Cable(f) => {
+            f.resample_into(&setup.world.prior, setup.interval, n, &mut prior_buf)
+        }
+        SurveyFrame::Route(r) => r.resample_into(setup.interval, n, &mut prior_buf),
+    };
+    let prior = resampled.map_err(|e| format!("prior resampling: {e}"))?;
+    match setup.frame {
+        SurveyFrame::Cable(f) => fly_in_frame(setup, seed, f, prior),
+        SurveyFrame::Route(r) => fly_in_frame(setup, seed, r, prior),
+    }
+}
+
+/// [`fly_tracker`] in `frame`, from the route nodes `prior` (in that frame).
+fn fly_in_frame<F: TrackFrame + Copy>(
+    setup: &Setup,
+    seed: u64,
+    frame: F,
+    prior: &[CablePoint],
+) -> Result<(SurveyOutcome, Option<SurveyOutcome>), String> {
     let sc = &setup.scenario;
     let cfg = config(setup)?;
-    let frame = match setup.frame {
-        SurveyFrame::Cable(f) => f,
-        SurveyFrame::Route(_) => {
-            return Err("the tracker on a route prior is not available yet".into());
-        }
-    };
-    let n = sc.prior.nodes;
-    let mut prior_buf = vec![CablePoint::default(); n];
-    let prior = frame
-        .resample_into(&setup.world.prior, setup.interval, n, &mut prior_buf)
-        .map_err(|e| format!("prior resampling: {e}"))?;
+    let n = prior.len();
     // Observations: at most one per classifier result; bounded by the time limits of both
     // surveys.
     let limit_s = setup.time_limit_s();

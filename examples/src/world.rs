@@ -689,10 +689,24 @@ impl World {
                 .collect::<Result<Vec<_>, _>>()?;
             let cable = TrueCable::new(&pts, buried, Point2::new);
             // The derived prior: the nominal line offset and distorted in its own frame,
-            // rotated about its middle.
+            // rotated about its middle. It is sampled at the nominal line's alter-course
+            // points and as finely as its sines need (32 points a wavelength, at most one
+            // per cable sample), not at every cable sample: its route frame is searched on
+            // every site lookup, in time proportional to its points.
             let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
             let mid = at(0.5 * length, 0.0)?;
-            let prior = grid
+            let shortest = c
+                .meander
+                .iter()
+                .filter(|_| !p.meander_independent)
+                .chain(p.meander.iter())
+                .map(|m| m.wavelength_m)
+                .fold(f64::INFINITY, f64::min);
+            let mut prior_kp = even_grid(length, c.sample_spacing_m.max(shortest / 32.0));
+            prior_kp.extend((0..nominal.vertex_count()).filter_map(|i| nominal.vertex_kp_m(i)));
+            prior_kp.sort_by(f64::total_cmp);
+            prior_kp.dedup_by(|b, a| (*b - *a).abs() < 1e-9);
+            let prior = prior_kp
                 .iter()
                 .map(|&a| {
                     let base = if p.meander_independent {
