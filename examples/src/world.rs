@@ -543,6 +543,59 @@ pub struct World {
     current_dir: [f64; 2],
 }
 
+/// How far a derived polyline prior may move when it is simplified, metres.
+pub const PRIOR_SIMPLIFY_M: f64 = 1e-3;
+
+/// `points` with every point dropped that lies within `tolerance_m` of the segment between
+/// the points kept either side (Ramer-Douglas-Peucker, iterative): the same line to within
+/// the tolerance, with a point only where it bends. The ends are kept.
+pub fn simplified(points: &[Point2<f64>], tolerance_m: f64) -> Vec<Point2<f64>> {
+    let n = points.len();
+    if n < 3 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; n];
+    if let Some(k) = keep.first_mut() {
+        *k = true;
+    }
+    if let Some(k) = keep.last_mut() {
+        *k = true;
+    }
+    let mut stack = vec![(0_usize, n - 1)];
+    while let Some((i, j)) = stack.pop() {
+        let (Some(a), Some(b)) = (points.get(i), points.get(j)) else {
+            continue;
+        };
+        let ab = b - a;
+        let len = ab.norm();
+        let distance = |p: &Point2<f64>| {
+            if len > 0.0 {
+                (ab.x * (p.y - a.y) - ab.y * (p.x - a.x)).abs() / len
+            } else {
+                (p - a).norm()
+            }
+        };
+        let far = (i + 1..j)
+            .filter_map(|k| points.get(k).map(|p| (k, distance(p))))
+            .max_by(|x, y| x.1.total_cmp(&y.1));
+        if let Some((k, d)) = far
+            && d > tolerance_m
+        {
+            if let Some(f) = keep.get_mut(k) {
+                *f = true;
+            }
+            stack.push((i, k));
+            stack.push((k, j));
+        }
+    }
+    points
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect()
+}
+
 /// `length / spacing` rounded up intervals of `[0, length]`, both ends included.
 fn even_grid(length_m: f64, spacing_m: f64) -> Vec<f64> {
     let steps = (length_m / spacing_m).ceil().max(1.0) as usize;
@@ -689,24 +742,11 @@ impl World {
                 .collect::<Result<Vec<_>, _>>()?;
             let cable = TrueCable::new(&pts, buried, Point2::new);
             // The derived prior: the nominal line offset and distorted in its own frame,
-            // rotated about its middle. It is sampled at the nominal line's alter-course
-            // points and as finely as its sines need (32 points a wavelength, at most one
-            // per cable sample), not at every cable sample: its route frame is searched on
-            // every site lookup, in time proportional to its points.
+            // rotated about its middle; sampled as the cable is, then simplified (its route
+            // frame is searched on every site lookup, in time proportional to its points).
             let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
             let mid = at(0.5 * length, 0.0)?;
-            let shortest = c
-                .meander
-                .iter()
-                .filter(|_| !p.meander_independent)
-                .chain(p.meander.iter())
-                .map(|m| m.wavelength_m)
-                .fold(f64::INFINITY, f64::min);
-            let mut prior_kp = even_grid(length, c.sample_spacing_m.max(shortest / 32.0));
-            prior_kp.extend((0..nominal.vertex_count()).filter_map(|i| nominal.vertex_kp_m(i)));
-            prior_kp.sort_by(f64::total_cmp);
-            prior_kp.dedup_by(|b, a| (*b - *a).abs() < 1e-9);
-            let prior = prior_kp
+            let prior = grid
                 .iter()
                 .map(|&a| {
                     let base = if p.meander_independent {
@@ -722,7 +762,7 @@ impl World {
                     ))
                 })
                 .collect::<Result<Vec<_>, String>>()?;
-            (cable, prior, None)
+            (cable, simplified(&prior, PRIOR_SIMPLIFY_M), None)
         } else {
             let site = straight_site(c);
             let length = c.length_m.unwrap_or(f64::NAN);
@@ -876,6 +916,23 @@ mod tests {
         let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         assert!(point_in_polygon(&sq, 0.5, 0.5));
         assert!(!point_in_polygon(&sq, 1.5, 0.5));
+    }
+
+    #[test]
+    fn simplifying_keeps_the_bends_and_the_ends_only() {
+        // An L sampled every metre, with a 0.1 mm wiggle: three points remain.
+        let pts: Vec<Point2<f64>> = (0..=20)
+            .map(|k| Point2::new(0.0, f64::from(k)))
+            .chain((1..=20).map(|k| Point2::new(f64::from(k), 20.0 + 1e-4 * f64::from(k % 2))))
+            .collect();
+        let s = simplified(&pts, 1e-3);
+        assert_eq!(s, vec![pts[0], pts[20], pts[40]]);
+        // A bow of 5 mm is kept.
+        let bow: Vec<Point2<f64>> = (0..=10)
+            .map(|k| Point2::new(f64::from(k), 5e-3 * (f64::from(k) * 0.314).sin()))
+            .collect();
+        assert!(simplified(&bow, 1e-3).len() > 3);
+        assert_eq!(simplified(&pts[..2], 1.0).len(), 2);
     }
 
     #[test]
