@@ -30,6 +30,37 @@ const SHIPPED: [(&str, &str); 9] = [
     ("anchor-drag", include_str!("../scenarios/anchor-drag.toml")),
 ];
 
+/// The scenarios that name route files (relative to their folder): read with
+/// `Scenario::from_file`.
+const ROUTES: [&str; 8] = [
+    "l-route",
+    "l-route-straight",
+    "dogleg",
+    "dogleg-straight",
+    "hairpin",
+    "hairpin-straight",
+    "route-100km",
+    "route-100km-straight",
+];
+
+#[test]
+fn every_route_scenario_loads_from_its_folder_and_builds() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    for name in ROUTES {
+        let s = Scenario::from_file(&dir.join(format!("{name}.toml")))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(s.name, name);
+        let setup = cable_survey::run::Setup::new(s).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // The curved worlds fly in the prior's route frame, their twins in a cable frame.
+        let curved = !name.ends_with("-straight");
+        assert_eq!(
+            matches!(setup.frame, cable_survey::frame::SurveyFrame::Route(_)),
+            curved,
+            "{name}"
+        );
+    }
+}
+
 #[test]
 fn every_shipped_scenario_parses_and_builds() {
     for (name, text) in SHIPPED {
@@ -48,7 +79,7 @@ fn every_shipped_scenario_parses_and_builds() {
         .unwrap_or(0);
     assert_eq!(
         count,
-        SHIPPED.len(),
+        SHIPPED.len() + ROUTES.len(),
         "a scenario file is not covered by this test"
     );
 }
