@@ -688,7 +688,7 @@ impl Scenario {
         // The nominal line (and with it the prior, the site and its projection) is built by
         // the world, once: it names the key it refuses.
         let layout = crate::world::Layout::new(self).map_err(ScenarioError::Invalid)?;
-        let length_m = layout.nominal_length_m();
+        let length_m = layout.nominal_length_m(c);
         check(pos(length_m), "cable.length_m must be > 0")?;
         check(
             pos(c.sample_spacing_m) && c.sample_spacing_m <= length_m,

@@ -207,8 +207,14 @@ impl Layout {
         })
     }
 
-    /// The nominal line's length, metres.
-    pub fn nominal_length_m(&self) -> f64 {
+    /// The nominal line's length, metres: `[cable] length_m` on a straight site (exactly),
+    /// the polyline's length otherwise.
+    pub fn nominal_length_m(&self, c: &CableConfig) -> f64 {
+        if !self.polyline
+            && let Some(length) = c.length_m
+        {
+            return length;
+        }
         self.nominal
             .windows(2)
             .map(|w| match w {
