@@ -332,3 +332,25 @@ fn a_geodetic_prior_and_cable_share_one_projection() {
     // The route is 6 km: three legs of 2 km.
     assert!((setup.interval.length_m() - 6000.0).abs() < 1.0);
 }
+
+/// The tracker on a route prior, in the closed loop: with a perfect detector the L-route's
+/// first pass inspects nearly all of the cable (95 % over 20 seeds is the target; these
+/// seeds are each at or above it), as its straightened twin does.
+#[test]
+fn the_l_route_is_inspected_on_the_first_pass() {
+    for name in ["l-route", "l-route-straight"] {
+        let mut s = Scenario::from_file(&scenarios_dir().join(format!("{name}.toml"))).unwrap();
+        s.lawnmower.enabled = false;
+        s.survey.follow_up = false;
+        let setup = Setup::new(s).unwrap();
+        for seed in [1, 2] {
+            let trial = cable_survey::trial::run_trial(&setup, seed).unwrap();
+            let m = trial.metrics(&setup);
+            assert!(
+                m.inspection_initial >= 0.95,
+                "{name}, seed {seed}: {}",
+                m.inspection_initial
+            );
+        }
+    }
+}
