@@ -14,6 +14,7 @@ pub mod report;
 pub mod route_file;
 pub mod run;
 pub mod scenario;
+pub mod site;
 pub mod spatial;
 pub mod svg;
 pub mod tracker;

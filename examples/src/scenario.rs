@@ -722,7 +722,7 @@ impl Scenario {
         self.validate_geometry_keys()?;
         // The nominal line (and with it the prior, the site and its projection) is built by
         // the world, once: it names the key it refuses.
-        let layout = crate::world::Layout::new(self).map_err(ScenarioError::Invalid)?;
+        let layout = crate::site::Layout::new(self).map_err(ScenarioError::Invalid)?;
         let length_m = layout.nominal_length_m(c);
         check(pos(length_m), "cable.length_m must be > 0")?;
         check(

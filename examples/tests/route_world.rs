@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use cable_survey::frame::SurveyFrame;
 use cable_survey::run::Setup;
 use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
-use cable_survey::world::Site;
+use cable_survey::site::Site;
 use nalgebra::Point2;
 use proptest::prelude::*;
 
