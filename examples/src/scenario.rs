@@ -673,13 +673,10 @@ impl Scenario {
 
     /// Reads the route files the scenario names (relative to `dir`) into [`Scenario::routes`].
     fn read_routes(&mut self, dir: &Path) -> Result<(), ScenarioError> {
-        let read = |key: &'static str, path: &Path| {
+        type Reader = fn(&Path) -> Result<Route, route_file::RouteFileError>;
+        let read = |key: &'static str, path: &Path, reader: Reader| {
             let path = dir.join(path);
-            let route = match key {
-                "prior.geojson" => route_file::read_geojson(&path),
-                _ => route_file::read_rpl(&path),
-            };
-            route.map_err(|e| ScenarioError::Read {
+            reader(&path).map_err(|e| ScenarioError::Read {
                 key: Some(key),
                 path,
                 message: e.to_string(),
@@ -692,12 +689,12 @@ impl Scenario {
                     "prior.rpl and prior.geojson: give one of them, not both".into(),
                 ));
             }
-            (Some(f), None) => Some(read("prior.rpl", f)?),
-            (None, Some(f)) => Some(read("prior.geojson", f)?),
+            (Some(f), None) => Some(read("prior.rpl", f, route_file::read_rpl)?),
+            (None, Some(f)) => Some(read("prior.geojson", f, route_file::read_geojson)?),
             (None, None) => None,
         };
         self.routes.cable = match &self.cable.rpl {
-            Some(f) => Some(read("cable.rpl", f)?),
+            Some(f) => Some(read("cable.rpl", f, route_file::read_rpl)?),
             None => None,
         };
         Ok(())
