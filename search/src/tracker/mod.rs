@@ -196,6 +196,7 @@ mod error;
 mod improvement;
 mod local;
 mod machine;
+mod owned;
 mod phase;
 mod route_corridor;
 mod search;
@@ -207,6 +208,7 @@ pub use config::TrackerConfig;
 pub use error::{Field, TrackerError};
 pub use improvement::{Improvement, ImprovementSet};
 pub use machine::{MAX_RANGE_M, Tracker};
+pub use owned::OwnedTracker;
 pub use route_corridor::RouteCorridor;
 pub use settings::{
     Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,
