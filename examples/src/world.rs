@@ -2,55 +2,30 @@
 //! the vehicle, seabed substrates, linear features and the current.
 //!
 //! Everything is in the NED world frame (x north, y east). The scenario describes geometry
-//! in *site coordinates* (`along` the cable's nominal heading from its start, `across` to
-//! the right of it); [`SiteFrame`] converts. The true cable is a polyline sampled on an
-//! even grid of `along` values, so its vertices have increasing `along`: that gives a
-//! binary-search lookup of the cable near any point without a spatial index, for a 100 km
-//! cable as for a 120 m one.
+//! in *site coordinates* ([`Site`]): on a straight site, `along` the cable's nominal heading
+//! from its start and `across` to the right of it; when the prior is a polyline (a route
+//! file, or a `[cable]` polyline the prior is derived from), KP and DCC of the prior's route
+//! frame (`cable_frame::RouteFrame`), so that a substrate band follows the route round its
+//! bends. Positions in latitude and longitude go through the transverse Mercator built for
+//! the route (`cable_frame::geodesy::RouteProjection`) into local metres from the site
+//! origin.
+//!
+//! The true cable is a polyline sampled on an even grid of its nominal line's arc length
+//! (the site's `along` on a straight site), with the meander and drags as a lateral offset
+//! in the nominal line's own route frame; burial is along the true cable's arc length. The
+//! camera and the metrics look up the cable near a point through a uniform grid of cells
+//! ([`crate::spatial::Grid`]), which serves a 120 m straight cable and a 100 km route that
+//! doubles back alike.
 
 use nalgebra::Point2;
 
 use cable_catenary::{CableParams, closed_form};
+use cable_frame::{CablePoint, KpHint, RouteFrame, RouteVertex};
 
 use crate::scenario::{CableConfig, DragConfig, DragSide, MeanderConfig, Scenario};
-
-/// Site coordinates <-> world (NED) coordinates.
-#[derive(Clone, Copy, Debug)]
-pub struct SiteFrame {
-    origin: Point2<f64>,
-    cos_h: f64,
-    sin_h: f64,
-}
-
-impl SiteFrame {
-    /// A site frame at `origin` with its `along` axis at `heading_rad` from north.
-    pub fn new(origin: Point2<f64>, heading_rad: f64) -> Self {
-        Self {
-            origin,
-            cos_h: heading_rad.cos(),
-            sin_h: heading_rad.sin(),
-        }
-    }
-
-    /// Site `(along, across)` to world.
-    pub fn to_world(&self, along_m: f64, across_m: f64) -> Point2<f64> {
-        // `across` is the along axis turned +90 degrees (towards east for a northbound line).
-        Point2::new(
-            self.origin.x + along_m * self.cos_h - across_m * self.sin_h,
-            self.origin.y + along_m * self.sin_h + across_m * self.cos_h,
-        )
-    }
-
-    /// World to site `(along, across)`.
-    pub fn to_site(&self, p: &Point2<f64>) -> (f64, f64) {
-        let dn = p.x - self.origin.x;
-        let de = p.y - self.origin.y;
-        (
-            dn * self.cos_h + de * self.sin_h,
-            -dn * self.sin_h + de * self.cos_h,
-        )
-    }
-}
+use crate::site::{Layout, Site, SiteFrame};
+use crate::site::{PRIOR_SIMPLIFY_M, leaked_route_frame, simplified, straight_site};
+use crate::spatial::Grid;
 
 /// Where a substrate applies.
 #[derive(Clone, Debug)]
@@ -138,14 +113,14 @@ pub struct Feature {
 pub struct TrueCable {
     /// Vertices, world.
     pub vertices: Vec<Point2<f64>>,
-    /// Site `along` of each vertex (increasing).
-    pub along_m: Vec<f64>,
     /// Arc length at each vertex from the start.
     pub arc_m: Vec<f64>,
     /// Whether segment `i` (vertex `i` to `i + 1`) is exposed (not buried).
     pub visible: Vec<bool>,
     /// Buried intervals of arc length.
     pub buried: Vec<[f64; 2]>,
+    /// The segments by grid cell.
+    grid: Grid,
 }
 
 impl TrueCable {
@@ -177,16 +152,10 @@ impl TrueCable {
         }
     }
 
-    /// Index range of segments whose start vertex lies within `[lo, hi]` of site `along`,
-    /// widened by one on each side.
-    pub fn segments_near(&self, lo_along: f64, hi_along: f64) -> std::ops::Range<usize> {
-        let start = self
-            .along_m
-            .partition_point(|&a| a < lo_along)
-            .saturating_sub(1);
-        let end = self.along_m.partition_point(|&a| a <= hi_along);
-        let n_seg = self.vertices.len().saturating_sub(1);
-        start.min(n_seg)..end.min(n_seg)
+    /// The segments that come within `radius_m` of `p` (and perhaps a few more), in
+    /// increasing order.
+    pub fn segments_near(&self, p: &Point2<f64>, radius_m: f64) -> Vec<usize> {
+        self.grid.near(p, radius_m)
     }
 
     /// Segment `i`, world, with its visibility.
@@ -199,13 +168,148 @@ impl TrueCable {
             *self.visible.get(i)?,
         ))
     }
+
+    /// This cable laid out straight: each vertex at its KP and DCC in `route` becomes
+    /// `along` and `across` of `site`, and each buried interval runs between the vertices
+    /// it ran between (the arc length changes a little at the bends: a cable `d` inside a
+    /// bend of `phi` is `2 |d| tan(|phi| / 2)` shorter than the same offset straight).
+    ///
+    /// Each vertex is looked up near the previous one's KP (a [`KpHint`]), so that a cable
+    /// that doubles back is not taken for its other leg.
+    ///
+    /// # Errors
+    /// The library's error for a non-finite vertex.
+    fn straightened(&self, route: &RouteFrame<'_>, site: &SiteFrame) -> Result<Self, String> {
+        let mut last_kp: Option<f64> = None;
+        let mut vertices = Vec::with_capacity(self.vertices.len());
+        for (i, v) in self.vertices.iter().enumerate() {
+            let step = match (
+                i.checked_sub(1).and_then(|j| self.arc_m.get(j)),
+                self.arc_m.get(i),
+            ) {
+                (Some(a), Some(b)) => b - a,
+                _ => 0.0,
+            };
+            // A KP can run at up to twice the arc length's rate inside a bend.
+            let hint = last_kp
+                .map(|kp| KpHint::try_new(kp, 4.0 * step + 10.0))
+                .transpose()
+                .map_err(|e| format!("straightening the cable: {e}"))?;
+            let c = route
+                .to_route(v, hint)
+                .map_err(|e| format!("straightening the cable: {e}"))?;
+            last_kp = Some(c.along_m);
+            vertices.push(site.to_world(c.along_m, c.normal_m));
+        }
+        let mut arc_m = Vec::with_capacity(vertices.len());
+        let mut acc = 0.0;
+        for (i, v) in vertices.iter().enumerate() {
+            if let Some(p) = i.checked_sub(1).and_then(|j| vertices.get(j)) {
+                acc += (v - p).norm();
+            }
+            arc_m.push(acc);
+        }
+        // The buried boundaries are vertices (`TrueCable::new` inserts them): carry each over
+        // by its vertex.
+        let remap = |s: f64| {
+            let i = self.arc_m.partition_point(|&a| a < s);
+            match (self.arc_m.get(i), arc_m.get(i)) {
+                (Some(&old), Some(&new)) if (old - s).abs() < 1e-9 => new,
+                // Before the start (or beyond the end): outside the cable either way.
+                _ if s <= 0.0 => s,
+                _ => s + arc_m.last().copied().unwrap_or(0.0) - self.length_m(),
+            }
+        };
+        let buried = self
+            .buried
+            .iter()
+            .map(|b| [remap(b[0]), remap(b[1])])
+            .collect();
+        let grid = Grid::of_segments(&vertices);
+        Ok(Self {
+            vertices,
+            arc_m,
+            visible: self.visible.clone(),
+            buried,
+            grid,
+        })
+    }
+
+    /// The cable through sample points `pts` (in a plane that `to_world` maps affinely to
+    /// the world, or the world itself), with exact vertices inserted at the buried
+    /// boundaries so that each segment is wholly buried or wholly exposed.
+    fn new(
+        pts: &[(f64, f64)],
+        buried: Vec<[f64; 2]>,
+        to_world: impl Fn(f64, f64) -> Point2<f64>,
+    ) -> Self {
+        let mut arc = Vec::with_capacity(pts.len());
+        let mut acc = 0.0;
+        let mut prev: Option<(f64, f64)> = None;
+        for &(a, y) in pts {
+            if let Some((pa, py)) = prev {
+                acc += ((a - pa).powi(2) + (y - py).powi(2)).sqrt();
+            }
+            arc.push(acc);
+            prev = Some((a, y));
+        }
+        let mut cuts: Vec<f64> = buried
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|&s| s > 0.0 && s < acc)
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        let mut verts: Vec<(f64, f64, f64)> = Vec::with_capacity(pts.len() + cuts.len());
+        let mut cut_iter = cuts.iter().peekable();
+        for (i, (&(a, y), &s)) in pts.iter().zip(arc.iter()).enumerate() {
+            if i > 0
+                && let (Some(&(pa, py)), Some(&ps)) = (pts.get(i - 1), arc.get(i - 1))
+            {
+                while let Some(&&cs) = cut_iter.peek() {
+                    if cs >= s {
+                        break;
+                    }
+                    if cs > ps {
+                        let t = (cs - ps) / (s - ps);
+                        verts.push((pa + t * (a - pa), py + t * (y - py), cs));
+                    }
+                    cut_iter.next();
+                }
+            }
+            verts.push((a, y, s));
+        }
+        verts.dedup_by(|b, a| (b.2 - a.2).abs() < 1e-12);
+        let vertices: Vec<Point2<f64>> = verts.iter().map(|v| to_world(v.0, v.1)).collect();
+        let arc_m: Vec<f64> = verts.iter().map(|v| v.2).collect();
+        let visible: Vec<bool> = verts
+            .windows(2)
+            .map(|w| match w {
+                [p, q] => {
+                    let mid = 0.5 * (p.2 + q.2);
+                    !buried.iter().any(|b| mid > b[0] && mid < b[1])
+                }
+                _ => true,
+            })
+            .collect();
+        let grid = Grid::of_segments(&vertices);
+        Self {
+            vertices,
+            arc_m,
+            visible,
+            buried,
+            grid,
+        }
+    }
 }
 
 /// The world of one scenario.
 #[derive(Clone, Debug)]
 pub struct World {
-    /// Site frame.
-    pub site: SiteFrame,
+    /// Site coordinates.
+    pub site: Site,
+    /// The prior's route frame, when the prior is a polyline (the site's frame then too).
+    pub route: Option<RouteFrame<'static>>,
     /// True cable.
     pub cable: TrueCable,
     /// Prior route points, world, in order of increasing node index.
@@ -219,6 +323,14 @@ pub struct World {
     current_variation: f64,
     current_period_s: f64,
     current_dir: [f64; 2],
+}
+
+/// `length / spacing` rounded up intervals of `[0, length]`, both ends included.
+fn even_grid(length_m: f64, spacing_m: f64) -> Vec<f64> {
+    let steps = (length_m / spacing_m).ceil().max(1.0) as usize;
+    (0..=steps)
+        .map(|k| (k as f64 * length_m / steps as f64).min(length_m))
+        .collect()
 }
 
 fn meander(terms: &[MeanderConfig], along: f64) -> f64 {
@@ -327,111 +439,112 @@ pub fn drag_shapes(c: &CableConfig) -> Result<Vec<DragShape>, String> {
 impl World {
     /// Builds the world; `rates` are the per-tile `(fp, fn)` of each substrate (from
     /// `detector::derive_rates`).
-    pub fn new(s: &Scenario, rates: &[(f64, f64)]) -> Self {
+    ///
+    /// # Errors
+    /// A message naming the key whose geometry the libraries refuse (a route file's
+    /// projection, a polyline the route frame cannot be built over).
+    pub fn new(s: &Scenario, rates: &[(f64, f64)]) -> Result<Self, String> {
         let c = &s.cable;
-        let site = SiteFrame::new(
-            Point2::new(c.start_ne_m[0], c.start_ne_m[1]),
-            c.heading_deg.to_radians(),
-        );
-        let steps = (c.length_m / c.sample_spacing_m).ceil().max(1.0) as usize;
-        let grid: Vec<f64> = (0..=steps)
-            .map(|k| (k as f64 * c.length_m / steps as f64).min(c.length_m))
-            .collect();
-        // The as-laid shape (the meander), which the prior follows unless it is independent,
-        // and the true cable: the as-laid shape moved by the drags (summed where they meet).
-        let laid: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
+        let layout = Layout::new(s)?;
         // Drags are checked when the scenario is read and when a setup is built
         // (`Setup::new`); one refused there adds nothing here.
         let drags = drag_shapes(c).unwrap_or_default();
-        let site_pts: Vec<(f64, f64)> = if drags.is_empty() {
-            laid.clone()
-        } else {
-            laid.iter()
-                .map(|&(a, y)| {
-                    (
-                        a,
-                        y + drags.iter().map(|d| d.displacement_m(a)).sum::<f64>(),
-                    )
-                })
-                .collect()
-        };
-        // Arc length on the grid, then insert exact vertices at the buried boundaries so
-        // that each segment is wholly buried or wholly exposed.
-        let mut arc = Vec::with_capacity(site_pts.len());
-        let mut acc = 0.0;
-        let mut prev: Option<(f64, f64)> = None;
-        for &(a, y) in &site_pts {
-            if let Some((pa, py)) = prev {
-                acc += ((a - pa).powi(2) + (y - py).powi(2)).sqrt();
-            }
-            arc.push(acc);
-            prev = Some((a, y));
-        }
+        let drag_at = |a: f64| drags.iter().map(|d| d.displacement_m(a)).sum::<f64>();
         let buried: Vec<[f64; 2]> = c.buried.iter().map(|b| [b.from_m, b.to_m]).collect();
-        let mut cuts: Vec<f64> = buried
-            .iter()
-            .flatten()
-            .copied()
-            .filter(|&s| s > 0.0 && s < acc)
-            .collect();
-        cuts.sort_by(f64::total_cmp);
-        let mut verts: Vec<(f64, f64, f64)> = Vec::with_capacity(site_pts.len() + cuts.len());
-        let mut cut_iter = cuts.iter().peekable();
-        for (i, (&(a, y), &s)) in site_pts.iter().zip(arc.iter()).enumerate() {
-            if i > 0
-                && let (Some(&(pa, py)), Some(&ps)) = (site_pts.get(i - 1), arc.get(i - 1))
-            {
-                while let Some(&&cs) = cut_iter.peek() {
-                    if cs >= s {
-                        break;
-                    }
-                    if cs > ps {
-                        let t = (cs - ps) / (s - ps);
-                        verts.push((pa + t * (a - pa), py + t * (y - py), cs));
-                    }
-                    cut_iter.next();
+        let p = &s.prior;
+        let (cable, derived_prior, straight) = if layout.polyline {
+            // The nominal line's route frame carries the meander and the drags as DCC along
+            // its arc length; the samples are world points.
+            let mut storage = vec![RouteVertex::default(); layout.nominal.len()];
+            let nominal = RouteFrame::build(&layout.nominal, &mut storage)
+                .map_err(|e| format!("cable: {e}"))?;
+            let length = nominal.length_m();
+            let at = |kp: f64, dcc: f64| {
+                nominal
+                    .to_world(&CablePoint::new(kp, dcc))
+                    .map_err(|e| format!("cable: {e}"))
+            };
+            let grid = even_grid(length, c.sample_spacing_m);
+            let pts = grid
+                .iter()
+                .map(|&a| at(a, meander(&c.meander, a) + drag_at(a)).map(|w| (w.x, w.y)))
+                .collect::<Result<Vec<_>, _>>()?;
+            let cable = TrueCable::new(&pts, buried, Point2::new);
+            // The derived prior: the nominal line offset and distorted in its own frame,
+            // rotated about its middle; sampled as the cable is, then simplified (its route
+            // frame is searched on every site lookup, in time proportional to its points).
+            let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
+            let mid = at(0.5 * length, 0.0)?;
+            let prior = grid
+                .iter()
+                .map(|&a| {
+                    let base = if p.meander_independent {
+                        0.0
+                    } else {
+                        meander(&c.meander, a)
+                    };
+                    let w = at(a, base + p.lateral_offset_m + meander(&p.meander, a))?;
+                    let (dn, de) = (w.x - mid.x, w.y - mid.y);
+                    Ok(Point2::new(
+                        mid.x + rc * dn - rs * de,
+                        mid.y + rs * dn + rc * de,
+                    ))
+                })
+                .collect::<Result<Vec<_>, String>>()?;
+            (cable, simplified(&prior, PRIOR_SIMPLIFY_M), None)
+        } else {
+            let site = straight_site(c);
+            let length = c.length_m.unwrap_or(f64::NAN);
+            let grid = even_grid(length, c.sample_spacing_m);
+            // The as-laid shape (the meander), which the prior follows unless it is
+            // independent, and the true cable: the as-laid shape moved by the drags (summed
+            // where they meet).
+            let laid: Vec<(f64, f64)> = grid.iter().map(|&a| (a, meander(&c.meander, a))).collect();
+            let site_pts: Vec<(f64, f64)> = if drags.is_empty() {
+                laid.clone()
+            } else {
+                laid.iter().map(|&(a, y)| (a, y + drag_at(a))).collect()
+            };
+            let cable = TrueCable::new(&site_pts, buried, |a, y| site.to_world(a, y));
+            // The prior: the as-laid line (or the nominal straight line when it is
+            // independent) displaced laterally, distorted, rotated about the middle. Drags
+            // are not in it.
+            let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
+            let mid = 0.5 * length;
+            let prior = laid
+                .iter()
+                .map(|&(a, y)| {
+                    let base = if p.meander_independent { 0.0 } else { y };
+                    let across = base + p.lateral_offset_m + meander(&p.meander, a);
+                    // Rotation clockwise seen from above in site coordinates (along,
+                    // across) is the NED rotation towards +across.
+                    let (da, dc) = (a - mid, across);
+                    site.to_world(mid + rc * da - rs * dc, rs * da + rc * dc)
+                })
+                .collect();
+            (cable, prior, Some(site))
+        };
+        let mut cable = cable;
+        let mut prior = layout.prior_file.clone().unwrap_or(derived_prior);
+        // A polyline prior is tracked, and the site laid out, in its route frame.
+        let (site, route) = match straight {
+            Some(site) if layout.prior_file.is_none() => (Site::Straight(site), None),
+            _ => {
+                let route = leaked_route_frame(&prior, "prior")?;
+                if s.site.straightened {
+                    let site =
+                        SiteFrame::new(route.origin(), route.heading_at_rad(0.0).unwrap_or(0.0));
+                    cable = cable.straightened(&route, &site)?;
+                    prior = vec![
+                        site.to_world(0.0, 0.0),
+                        site.to_world(route.length_m(), 0.0),
+                    ];
+                    (Site::Straight(site), None)
+                } else {
+                    (Site::Route(route), Some(route))
                 }
             }
-            verts.push((a, y, s));
-        }
-        verts.dedup_by(|b, a| (b.2 - a.2).abs() < 1e-12);
-        let vertices: Vec<Point2<f64>> = verts.iter().map(|v| site.to_world(v.0, v.1)).collect();
-        let along_m: Vec<f64> = verts.iter().map(|v| v.0).collect();
-        let arc_m: Vec<f64> = verts.iter().map(|v| v.2).collect();
-        let visible: Vec<bool> = verts
-            .windows(2)
-            .map(|w| match w {
-                [p, q] => {
-                    let mid = 0.5 * (p.2 + q.2);
-                    !buried.iter().any(|b| mid > b[0] && mid < b[1])
-                }
-                _ => true,
-            })
-            .collect();
-        let cable = TrueCable {
-            vertices,
-            along_m,
-            arc_m,
-            visible,
-            buried,
         };
-
-        // The prior: the as-laid line (or the nominal straight line when it is independent)
-        // displaced laterally, distorted, rotated about the middle. Drags are not in it.
-        let p = &s.prior;
-        let (rs, rc) = p.rotation_deg.to_radians().sin_cos();
-        let mid = 0.5 * c.length_m;
-        let prior = laid
-            .iter()
-            .map(|&(a, y)| {
-                let base = if p.meander_independent { 0.0 } else { y };
-                let across = base + p.lateral_offset_m + meander(&p.meander, a);
-                // Rotation clockwise seen from above in site coordinates (along, across)
-                // is the NED rotation towards +across.
-                let (da, dc) = (a - mid, across);
-                site.to_world(mid + rc * da - rs * dc, rs * da + rc * dc)
-            })
-            .collect();
 
         let substrates = s
             .substrate
@@ -485,8 +598,9 @@ impl World {
 
         let cur = &s.current;
         let (ds, dc) = cur.direction_deg.to_radians().sin_cos();
-        World {
+        Ok(World {
             site,
+            route,
             cable,
             prior,
             substrates,
@@ -495,7 +609,7 @@ impl World {
             current_variation: cur.variation_m_s,
             current_period_s: cur.variation_period_s,
             current_dir: [dc, ds],
-        }
+        })
     }
 
     /// The current (north, east) at time `t`, m/s: the mean plus a slow sinusoidal change
@@ -531,16 +645,5 @@ mod tests {
         let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         assert!(point_in_polygon(&sq, 0.5, 0.5));
         assert!(!point_in_polygon(&sq, 1.5, 0.5));
-    }
-
-    #[test]
-    fn site_round_trip() {
-        let f = SiteFrame::new(Point2::new(10.0, -5.0), 1.0);
-        let w = f.to_world(3.0, -2.0);
-        let (a, c) = f.to_site(&w);
-        assert!((a - 3.0).abs() < 1e-12 && (c + 2.0).abs() < 1e-12);
-        // Across is to the right of the heading: heading north, right is east.
-        let g = SiteFrame::new(Point2::origin(), 0.0);
-        assert!((g.to_world(0.0, 1.0).y - 1.0).abs() < 1e-12);
     }
 }
