@@ -195,6 +195,7 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) ->
             None
         };
         let Ok(report) = tracker.step(&StepInput {
+            nav_reset: false,
             time_s,
             pose,
             frame,

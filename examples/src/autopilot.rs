@@ -28,7 +28,7 @@ pub struct PilotInput<'a> {
     /// A classifier result that arrived at this step.
     pub frame: Option<&'a Frame>,
     /// The navigation estimate was reset at this step (a known step change of the
-    /// navigation error). No pilot uses it yet: the tracker's step input has no such field.
+    /// navigation error): the tracker trusts the step's pose however far it jumped.
     pub nav_reset: bool,
 }
 

@@ -9,7 +9,7 @@ use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
 use cable_search::{
-    FrameResult, Mode, RouteStorageLengths, Side, StepInput, Tracker, TrackerConfig,
+    FrameResult, Mode, PoseCheck, RouteStorageLengths, Side, StepInput, Tracker, TrackerConfig,
     TrackerSettings,
 };
 use nalgebra::{Matrix2, Vector2};
@@ -135,6 +135,7 @@ pub struct TrackerPilot<'a> {
 impl Autopilot for TrackerPilot<'_> {
     fn step(&mut self, input: &PilotInput<'_>) -> Result<PilotOutput, String> {
         let step = StepInput {
+            nav_reset: input.nav_reset,
             time_s: input.time_s,
             pose: input.pose,
             frame: input.frame.map(|f| FrameResult {
@@ -146,6 +147,13 @@ impl Autopilot for TrackerPilot<'_> {
             .tracker
             .step(&step)
             .map_err(|e| format!("tracker: {e}"))?;
+        // A pose the tracker does not trust is a refusal: it holds its last command, as the
+        // loop does for an error.
+        if let PoseCheck::Held { poses } = report.pose {
+            return Err(format!(
+                "tracker: pose not trusted (beyond the speed bound; {poses} consistent at the new place)"
+            ));
+        }
         Ok(PilotOutput {
             heading_rad: report.command.heading_rad,
             done: matches!(report.command.mode, Mode::Done),

@@ -8,8 +8,8 @@ use cable_detect_tiles::{Camera, DetectorConfig};
 use cable_graph::Kernel;
 use cable_graph::route::{AnchorCorrelation, RouteMapSettings};
 use cable_search::{
-    Acquisition, GuidanceSettings, ImprovementSet, Improvements, LosSettings, ReturnSettings, Side,
-    TrackerSettings, ZigZagSettings,
+    Acquisition, GuidanceSettings, ImprovementSet, Improvements, LosSettings, NavigationSettings,
+    ReturnSettings, Side, TrackerSettings, ZigZagSettings,
 };
 
 use crate::status::{
@@ -374,6 +374,8 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
         envelope_step_m: c.envelope_step_m,
         camera,
         detector,
+        // The C settings have no navigation fields: the library's defaults.
+        navigation: NavigationSettings::DEFAULT,
     })
 }
 

@@ -299,6 +299,7 @@ unsafe fn step(
     check_out(out)?;
     outside(handle, out as usize, size_of::<ct_command>())?;
     let input = StepInput {
+        nav_reset: false,
         time_s,
         pose: pose2(&pose)?,
         frame: match frame {

@@ -75,7 +75,7 @@ fn every_entry_point_links_without_panics() {
                 ptr::null()
             };
             assert_eq!(
-                ct_tracker_step(tracker, i as f64, &pose, frame_ptr, &mut command),
+                ct_tracker_step(tracker, 10.0 * i as f64, &pose, frame_ptr, &mut command),
                 CT_OK
             );
         }

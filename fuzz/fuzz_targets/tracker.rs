@@ -187,6 +187,7 @@ fuzz_target!(|input: Input| {
                     }
                 };
                 let step = StepInput {
+                    nav_reset: false,
                     time_s: t,
                     pose,
                     frame: frame_result,

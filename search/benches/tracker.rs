@@ -85,6 +85,7 @@ fn line() -> TileGrid<N> {
 
 fn input(t: f64, pose: Pose2, seen: bool) -> StepInput<N> {
     StepInput {
+        nav_reset: false,
         time_s: t,
         pose,
         frame: seen.then_some(FrameResult {

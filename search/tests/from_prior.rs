@@ -56,6 +56,7 @@ fn from_prior_steps_as_the_hand_assembled_tracker() {
     assert_eq!(short.route().nodes().count(), 60);
     for k in 0..50 {
         let input = StepInput::<3> {
+            nav_reset: false,
             time_s: 0.1 * f64::from(k),
             pose: Pose2::try_new(10.0 + 0.1 * f64::from(k), 3.0, 0.2).unwrap(),
             frame: None,

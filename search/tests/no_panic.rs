@@ -28,13 +28,15 @@ fn tracker_step_links_without_panics() {
         (20.0, true),
         (20.9, true),
         (21.8, true),
-        (119.0, false),
+        (120.0, false),
     ]
     .into_iter()
     .enumerate()
     {
         let pose = Pose2::try_new(black_box(x), black_box(0.0), black_box(0.0)).unwrap();
+        // The script moves the vehicle by hand: each step says so.
         let input = StepInput {
+            nav_reset: black_box(true),
             time_s: black_box(i as f64),
             pose,
             frame: black_box(seen).then_some(FrameResult {

@@ -55,6 +55,7 @@ fn route_tracker_step_links_without_panics() {
     {
         let pose = Pose2::try_new(black_box(x), black_box(y), black_box(heading)).unwrap();
         let input = StepInput {
+            nav_reset: false,
             time_s: black_box(10.0 * i as f64),
             pose,
             frame: black_box(seen).then_some(FrameResult {

@@ -29,6 +29,7 @@ fn search_legs(
         });
         let report = tracker
             .step(&StepInput {
+                nav_reset: false,
                 time_s: t,
                 pose,
                 frame,

@@ -88,6 +88,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
         };
         let report = tracker
             .step(&StepInput {
+                nav_reset: false,
                 time_s: t,
                 pose,
                 frame,
@@ -136,6 +137,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
     // Done holds until a follow-up is requested; the follow-up runs back.
     let hold = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: t + 1.0,
             pose,
             frame: None,
@@ -147,6 +149,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
     assert_eq!(tracker.mode(), Mode::Search);
     let next = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: t + 2.0,
             pose,
             frame: None,

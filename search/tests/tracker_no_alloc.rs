@@ -39,14 +39,16 @@ fn steps_never_allocate() {
         (45.0, 0.0, false),
         (50.0, 40.0, false),
         (50.0, 1.0, false),
-        (119.0, 0.0, false),
-        (119.0, 0.0, true),
+        (120.0, 0.0, false),
+        (120.0, 0.0, true),
     ];
     let mut modes = Vec::with_capacity(script.len() + 1);
     let count = allocations_during(|| {
         for (i, (x, y, seen)) in script.iter().enumerate() {
             let pose = Pose2::try_new(*x, *y, 0.0).unwrap();
+            // The script moves the vehicle by hand: each step says so.
             let input = StepInput {
+                nav_reset: true,
                 time_s: i as f64,
                 pose,
                 frame: seen.then_some(FrameResult {
@@ -57,8 +59,9 @@ fn steps_never_allocate() {
             modes.push(tracker.step(&input).unwrap().command.mode);
         }
         tracker.start_follow_up().unwrap();
-        let pose = Pose2::try_new(119.0, 0.0, 0.0).unwrap();
+        let pose = Pose2::try_new(120.0, 0.0, 0.0).unwrap();
         let input = StepInput {
+            nav_reset: false,
             time_s: 100.0,
             pose,
             frame: None,

@@ -97,8 +97,11 @@ fn run(tracker: &mut Tracker<'_, N, E>, t: &mut f64, s: &Step) -> StepReport {
         pose_at_image: world(tracker, s.along + da, s.normal + dn, s.heading),
         tiles: TileGrid::from_bools(tiles),
     });
+    // Each step puts the vehicle anywhere: it says the navigation was reset, so that the
+    // mode machine sees every pose.
     tracker
         .step(&StepInput {
+            nav_reset: true,
             time_s: *t,
             pose,
             frame,
@@ -154,7 +157,7 @@ proptest! {
             }
         }
         // Past the end of the interval.
-        let end = Step { dt: 1.0, along: 119.0, normal: 7.5, heading: 0.0, frame: None };
+        let end = Step { dt: 1.0, along: 120.0, normal: 7.5, heading: 0.0, frame: None };
         let report = run(&mut tracker, &mut t, &end);
         prop_assert_eq!(report.command.mode, Mode::Done);
         let accepted = tracker.route().accepted_count();
@@ -189,7 +192,7 @@ proptest! {
             if i == bad_at % steps.len() && i > 0 {
                 let pose = world(&b, s.along, s.normal, s.heading);
                 for time_s in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, tb - 0.5] {
-                    let r = b.step(&StepInput { time_s, pose, frame: None });
+                    let r = b.step(&StepInput { time_s, pose, frame: None , nav_reset: false });
                     let expected = if time_s.is_finite() { TrackerError::TimeReversed } else { TrackerError::NonFinite };
                     prop_assert_eq!(r, Err(expected));
                 }
@@ -263,6 +266,7 @@ fn a_line_detection_switches_to_follow_along_the_observed_cable() {
     let tiles = TileGrid::from_tiles(&[(0, 1), (1, 1), (2, 1)]).unwrap();
     let report = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: 0.0,
             pose,
             frame: Some(FrameResult {
@@ -307,6 +311,7 @@ fn far_outside_the_envelope_it_returns_normal_to_the_route() {
     let pose = world(&tracker, 60.0, 40.0, 0.0);
     let r = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: 0.0,
             pose,
             frame: None,
@@ -323,7 +328,8 @@ fn far_outside_the_envelope_it_returns_normal_to_the_route() {
     let pose = world(&tracker, 60.0, 8.0, 0.0);
     let r = tracker
         .step(&StepInput {
-            time_s: 1.0,
+            nav_reset: false,
+            time_s: 10.0,
             pose,
             frame: None,
         })
@@ -340,6 +346,7 @@ fn a_two_tile_diagonal_bearing_is_mostly_replaced_by_the_route_direction() {
     let tiles = TileGrid::from_tiles(&[(1, 1), (0, 2)]).unwrap();
     let report = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: 0.0,
             pose,
             frame: Some(FrameResult {
@@ -385,6 +392,7 @@ fn a_follow_ends_after_the_configured_frames_without_a_line() {
     let mut t = 0.0;
     let r = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: t,
             pose,
             frame: frame(tiles),
@@ -397,6 +405,7 @@ fn a_follow_ends_after_the_configured_frames_without_a_line() {
         t += 0.1;
         let r = tracker
             .step(&StepInput {
+                nav_reset: false,
                 time_s: t,
                 pose,
                 frame: frame(TileGrid::default()),
@@ -407,6 +416,7 @@ fn a_follow_ends_after_the_configured_frames_without_a_line() {
     t += 0.1;
     let r = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: t,
             pose,
             frame: frame(TileGrid::default()),

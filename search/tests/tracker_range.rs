@@ -13,6 +13,7 @@ fn poses_beyond_the_range_are_refused_and_change_nothing() {
     let mut buffers = Box::new(PaperBuffers::new());
     let mut tracker = paper_tracker(&mut buffers);
     let near = StepInput::<3> {
+        nav_reset: false,
         time_s: 1.0,
         pose: Pose2::try_new(0.0, 7.5, 0.0).unwrap(),
         frame: None,
@@ -21,6 +22,7 @@ fn poses_beyond_the_range_are_refused_and_change_nothing() {
     let before = format!("{tracker:?}");
     for far_m in [1e130, -1e20, 2.0 * MAX_RANGE_M] {
         let far = StepInput::<3> {
+            nav_reset: false,
             time_s: 2.0,
             pose: Pose2::try_new(far_m, 0.0, 0.0).unwrap(),
             frame: None,
@@ -29,6 +31,7 @@ fn poses_beyond_the_range_are_refused_and_change_nothing() {
         assert_eq!(format!("{tracker:?}"), before);
     }
     let edge = StepInput::<3> {
+        nav_reset: false,
         time_s: 3.0,
         pose: Pose2::try_new(0.5 * MAX_RANGE_M, 0.0, 0.0).unwrap(),
         frame: None,

@@ -151,6 +151,7 @@ fn bad_steps_are_refused_and_leave_the_tracker_intact() {
         let p = prior[0] + (prior[1] - prior[0]) * (along / 60.0);
         let pose = Pose2::try_new(p.x, p.y, 30f64.to_radians()).unwrap();
         StepInput {
+            nav_reset: false,
             time_s: t,
             pose,
             frame: Some(FrameResult {
@@ -160,11 +161,13 @@ fn bad_steps_are_refused_and_leave_the_tracker_intact() {
         }
     };
     let far = |t: f64| StepInput::<N> {
+        nav_reset: false,
         time_s: t,
         pose: Pose2::try_new(1.0e9, -3.0e9, 0.0).unwrap(),
         frame: None,
     };
     let far_image = |t: f64| StepInput {
+        nav_reset: false,
         frame: Some(FrameResult {
             pose_at_image: Pose2::try_new(f64::MAX, f64::MAX, 0.0).unwrap(),
             tiles: line,

@@ -154,7 +154,7 @@ proptest! {
                 pose_at_image: prior.pose(along + da, s.normal + dn, s.heading),
                 tiles: TileGrid::from_bools(tiles),
             });
-            let input = StepInput { time_s: t, pose, frame };
+            let input = StepInput { time_s: t, pose, frame , nav_reset: false };
             let r = route.step(&input).unwrap();
             let c = cable.step(&input).unwrap();
             prop_assert!(

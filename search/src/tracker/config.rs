@@ -7,6 +7,7 @@ use core::f64::consts::FRAC_PI_2;
 
 use super::error::{Field, TrackerError};
 use super::improvement::{Improvement, ImprovementSet};
+use super::nav_guard::NavigationSettings;
 use super::settings::{Acquisition, Improvements, TrackerSettings, check};
 use crate::{IlosConfig, ReturnConfig, ZigZagConfig};
 
@@ -132,6 +133,7 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
                 )
             })?;
         check(positive(settings.envelope_step_m), Field::EnvelopeStep)?;
+        settings.navigation.validate()?;
         Ok(Self {
             settings,
             improvements,
@@ -255,6 +257,12 @@ impl TrackerConfig {
     #[must_use]
     pub fn follow_miss_frames(&self) -> u32 {
         self.improvements.follow_miss_frames
+    }
+
+    /// The navigation-fault settings (the speed bound and the distance past the end).
+    #[must_use]
+    pub fn navigation(&self) -> NavigationSettings {
+        self.settings.navigation
     }
 
     /// The acquisition sweep, if any.

@@ -37,6 +37,14 @@ pub enum Field {
     AcquisitionAngle,
     /// `envelope_step_m`: finite and positive.
     EnvelopeStep,
+    /// `navigation.max_speed_mps`: finite and positive.
+    MaxSpeed,
+    /// `navigation.jump_margin_m`: finite and non-negative.
+    JumpMargin,
+    /// `navigation.confirm_poses`: at least 1.
+    ConfirmPoses,
+    /// `navigation.done_distance_m`: finite and non-negative.
+    DoneDistance,
 }
 
 impl fmt::Display for Field {
@@ -62,6 +70,10 @@ impl fmt::Display for Field {
             Self::FollowMissFrames => "`improvements.follow_miss_frames` must be at least 1",
             Self::AcquisitionAngle => "`improvements.acquisition.beta_rad` must lie in (0, pi/2)",
             Self::EnvelopeStep => "`envelope_step_m` must be finite and positive",
+            Self::MaxSpeed => "`navigation.max_speed_mps` must be finite and positive",
+            Self::JumpMargin => "`navigation.jump_margin_m` must be finite and non-negative",
+            Self::ConfirmPoses => "`navigation.confirm_poses` must be at least 1",
+            Self::DoneDistance => "`navigation.done_distance_m` must be finite and non-negative",
         })
     }
 }
@@ -75,7 +87,7 @@ pub enum TrackerError {
     NonFinite,
     /// The step's time is earlier than the previous step's.
     TimeReversed,
-    /// `start_follow_up` outside [`Mode::Done`](super::Mode::Done).
+    /// `start_follow_up` or `resume` outside [`Mode::Done`](super::Mode::Done).
     NotDone,
     /// The planned survey interval reaches beyond the route's first or last node.
     IntervalOutsideRoute,
@@ -99,7 +111,7 @@ impl fmt::Display for TrackerError {
             Self::NonFinite => f.write_str("a time, pose or observation is NaN or infinite"),
             Self::TimeReversed => f.write_str("the step's time is earlier than the previous one"),
             Self::NotDone => {
-                f.write_str("a follow-up survey can only start once the survey is done")
+                f.write_str("a survey can only be followed up or resumed once it is done")
             }
             Self::IntervalOutsideRoute => {
                 f.write_str("the survey interval reaches beyond the route's nodes")

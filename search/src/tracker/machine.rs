@@ -13,6 +13,7 @@ use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
 use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
 use super::config::TrackerConfig;
 use super::error::TrackerError;
+use super::nav_guard::{NavGuard, PoseCheck};
 use super::phase::{Facts, Next, Phase, decide};
 use super::route_corridor::RouteCorridor;
 use super::search::Context;
@@ -41,6 +42,11 @@ pub struct Tracker<'a, const N: usize, const E: usize, F: TrackFrame = CableFram
     /// The last step's vehicle position, in the frame and in the world: the centre of the
     /// next step's [`KpHint`] (nothing for a straight frame, which needs no hint).
     last_fix: F::Fix,
+    /// The pose check against the speed bound and the distance past the end (module
+    /// `nav_guard`).
+    nav: NavGuard,
+    /// The last command made, which a held step repeats.
+    last_command: Option<Command>,
 }
 
 /// The guidance state: the phase, the controllers it drives, and the survey-level facts.
@@ -97,7 +103,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     ///     &prior,
     ///     buffers.storage(),
     /// )?;
-    /// let report = tracker.step(&StepInput { time_s: 0.0, pose: Pose2::try_new(0.0, 7.5, 0.0)?, frame: None })?;
+    /// let report = tracker.step(&StepInput::new(0.0, Pose2::try_new(0.0, 7.5, 0.0)?, None))?;
     /// assert_eq!(report.command.mode, Mode::Search);
     /// assert!(report.command.heading_rad.is_finite());
     /// # Ok::<(), Box<dyn core::error::Error>>(())
@@ -145,6 +151,8 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             },
             last_time_s: f64::NEG_INFINITY,
             last_fix: F::Fix::default(),
+            nav: NavGuard::NEW,
+            last_command: None,
         })
     }
 
@@ -158,15 +166,29 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// [`MAX_RANGE_M`] along or across the frame (where squared distances in the guidance
     /// would overflow; found by fuzzing at 1e130 m), or an observation that overflows in the
     /// cable frame; [`TrackerError::TimeReversed`] for a time before the previous step's. The
-    /// tracker is unchanged on error; finite input within range never errors.
+    /// tracker is unchanged on error; finite input within range never errors. A pose beyond
+    /// the speed bound is not an error: the step holds the last command and says so in
+    /// [`StepReport::pose`] (module docs, "Navigation faults").
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn step(&mut self, input: &StepInput<N>) -> Result<StepReport, TrackerError> {
         let (position, at) = self.validate(input)?;
         let seen = self.observe(input, position)?;
         // Validated: nothing below fails.
+        let verdict = self.nav.assess(
+            &self.config.navigation(),
+            input.pose.position(),
+            input.time_s,
+            input.nav_reset,
+        );
+        self.nav.commit(&verdict);
+        if !verdict.check.is_trusted() {
+            // The time stays that of the last trusted step: the next one integrates over
+            // all the time the held command was flown.
+            return Ok(self.held(verdict.check, &input.pose, position));
+        }
         let dt_s = self.advance_time(input.time_s);
         self.last_fix = F::fix(position.along_m, input.pose.position());
-        let (mut facts, recorded) = self.record(seen, input, position);
+        let (mut facts, recorded) = self.record(seen, input, position, verdict.moved_m);
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m())
                 .with_half_width_cap_m(self.half_width_cap_m(position));
@@ -183,7 +205,46 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             direction: self.direction,
         };
         let command = self.state.command(&context, &input.pose, position, dt_s);
-        Ok(self.report(command, seen, recorded, action))
+        self.last_command = Some(command);
+        Ok(self.report(command, seen, recorded, action, verdict.check))
+    }
+
+    /// The report of a step whose pose is not trusted: the last command again (in the mode
+    /// the tracker is in), no observation, nothing recorded.
+    fn held(&self, check: PoseCheck, pose: &Pose2, position: CablePoint) -> StepReport {
+        // Not reached without a last command: the first step is always trusted.
+        let last = self.last_command.unwrap_or_else(|| hold(pose, position));
+        StepReport {
+            command: Command {
+                mode: self.mode(),
+                ..last
+            },
+            observation: None,
+            route_updated: false,
+            filter: None,
+            route_error: None,
+            pose: check,
+        }
+    }
+
+    /// Leaves [`Mode::Done`] and carries the same survey on, in [`Mode::Search`] from wherever
+    /// the vehicle is, in the same direction and over the same interval (for a survey that
+    /// ended on a bad fix, or that the operator extends after moving the vehicle back). The
+    /// route map keeps everything; the distance past the end counts again from zero, so a
+    /// vehicle still past the end is done again once it has flown
+    /// [`NavigationSettings::done_distance_m`](super::NavigationSettings::done_distance_m)
+    /// more.
+    ///
+    /// # Errors
+    /// [`TrackerError::NotDone`] in any other mode (nothing changes).
+    pub fn resume(&mut self) -> Result<(), TrackerError> {
+        if self.state.phase != Phase::Done {
+            return Err(TrackerError::NotDone);
+        }
+        self.state.transition(Next::Search, &Facts::default());
+        self.state.ret.reset();
+        self.nav.restart_end();
+        Ok(())
     }
 
     /// Starts a follow-up survey in the opposite direction from the updated route and
@@ -199,6 +260,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         }
         self.route.start_follow_up()?;
         self.direction = self.direction.reversed();
+        self.nav.restart_end();
         // A new survey: the search from scratch, and none of the last survey's facts.
         self.state.transition(Next::Search, &Facts::default());
         self.state.ret.reset();
@@ -259,7 +321,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         if !input.time_s.is_finite() {
             return Err(TrackerError::NonFinite);
         }
-        if input.time_s < self.last_time_s {
+        if input.time_s < self.last_time_s || input.time_s < self.nav.held_time_s() {
             return Err(TrackerError::TimeReversed);
         }
         let located = self
@@ -398,13 +460,15 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
 
     /// The step's facts that come before the corridor: the frame counted for the miss
     /// budget, the observation handed to the route map's consecutive filter (an accepted
-    /// run re-solves the map) with its follow segment, and the end of the interval. Done
+    /// run re-solves the map) with its follow segment, and the end of the interval (once
+    /// the vehicle has flown the done distance past it, `moved_m` this step). Done
     /// holds (rule 1): the map is final until a follow-up starts, so nothing is recorded.
     fn record(
         &mut self,
         seen: Option<(CableObservation, CablePoint)>,
         input: &StepInput<N>,
         position: CablePoint,
+        moved_m: f64,
     ) -> (Facts, Option<Result<FilterOutcome, RouteError>>) {
         let mut facts = Facts::default();
         if self.state.phase == Phase::Done {
@@ -412,7 +476,11 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         }
         self.state
             .count_frame(seen.is_some(), input.frame.is_some());
-        facts.passed_end = self.passed_end(position);
+        facts.passed_end = self.nav.stayed_past_end(
+            self.beyond_end_m(position),
+            moved_m,
+            self.config.navigation().done_distance_m,
+        );
         let Some((observation, waypoint)) = seen else {
             return (facts, None);
         };
@@ -437,6 +505,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         seen: Option<(CableObservation, CablePoint)>,
         recorded: Option<Result<FilterOutcome, RouteError>>,
         action: RouteAction,
+        pose: PoseCheck,
     ) -> StepReport {
         let (filter, mut route_error) = match recorded {
             Some(Ok(outcome)) => (Some(outcome), None),
@@ -463,14 +532,18 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             route_updated,
             filter,
             route_error,
+            pose,
         }
     }
 
-    fn passed_end(&self, position: CablePoint) -> bool {
-        match self.direction {
-            SurveyDirection::Increasing => position.along_m >= self.interval.end_m(),
-            SurveyDirection::Decreasing => position.along_m <= self.interval.start_m(),
-        }
+    /// How far past the end of the interval in the survey direction the vehicle is, m
+    /// (`None` before it).
+    fn beyond_end_m(&self, position: CablePoint) -> Option<f64> {
+        let beyond_m = match self.direction {
+            SurveyDirection::Increasing => position.along_m - self.interval.end_m(),
+            SurveyDirection::Decreasing => self.interval.start_m() - position.along_m,
+        };
+        (beyond_m >= 0.0).then_some(beyond_m)
     }
 }
 

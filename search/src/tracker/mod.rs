@@ -95,7 +95,7 @@
 //! | # | phase | fact | next | rule |
 //! |---|---|---|---|---|
 //! | 1 | Done | any | stay (hold) | item 6 |
-//! | 2 | any | past the interval's end | Done, after a final solve | item 6 |
+//! | 2 | any | past the interval's end, by the done distance | Done, after a final solve | item 6 |
 //! | 3 | any | beyond the envelope by the return threshold | Return | paper's return to route; item 5 |
 //! | 4 | any | a detection whose follow holds | Follow its segment | paper's cable following; item 2 |
 //! | 5 | any | a detection whose follow does not hold | Search, restarted | item 4 |
@@ -179,6 +179,17 @@
 //! of objects); the workspace README shows its tables for the field trial, its GPU variant
 //! and the earlier simulation's rates.
 //!
+//! # Navigation faults
+//!
+//! Before the rules, each step's pose is checked against a speed bound from the last
+//! trusted pose ([`NavigationSettings`]): a pose that jumped further than the vehicle can
+//! have moved is not trusted until the navigation confirms it with
+//! [`NavigationSettings::confirm_poses`] consistent poses at the new place, or the caller
+//! sets [`StepInput::nav_reset`]. An untrusted step repeats the last command
+//! ([`StepReport::pose`] is [`PoseCheck::Held`]) and changes nothing but the check and the
+//! time. Rule 2 needs the vehicle to have flown [`NavigationSettings::done_distance_m`] past
+//! the end, and [`Tracker::resume`] leaves Done to carry the same survey on.
+//!
 //! # Failure behaviour
 //!
 //! Settings are validated once ([`TrackerSettings::build`] into a [`TrackerConfig`], naming
@@ -196,6 +207,7 @@ mod error;
 mod improvement;
 mod local;
 mod machine;
+mod nav_guard;
 mod phase;
 mod route_corridor;
 mod search;
@@ -207,6 +219,7 @@ pub use config::TrackerConfig;
 pub use error::{Field, TrackerError};
 pub use improvement::{Improvement, ImprovementSet};
 pub use machine::{MAX_RANGE_M, Tracker};
+pub use nav_guard::{NavigationSettings, PoseCheck};
 pub use route_corridor::RouteCorridor;
 pub use settings::{
     Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,

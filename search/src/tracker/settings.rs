@@ -13,6 +13,7 @@ use cable_graph::route::RouteMapSettings;
 use super::config::TrackerConfig;
 use super::error::{Field, TrackerError};
 use super::improvement::ImprovementSet;
+use super::nav_guard::NavigationSettings;
 use crate::{ReturnConfig, Side};
 
 /// Everything the tracker needs, as plain settings (module docs).
@@ -52,6 +53,10 @@ pub struct TrackerSettings {
     /// The line detector's thresholds (e.g. [`DetectorConfig::for_camera`] for the grid size
     /// in use).
     pub detector: DetectorConfig,
+    /// Navigation faults: the speed bound on pose jumps and the distance past the end before
+    /// Done (absent from a file: [`NavigationSettings::DEFAULT`]).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub navigation: NavigationSettings,
 }
 
 /// The paper's guidance settings.
@@ -167,7 +172,7 @@ impl TrackerSettings {
     /// 10 m (tangent baseline 2 m), LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`], the
     /// route map's [`RouteMapSettings::paper_trial`], the envelope limits
     /// [`SigmaLimits::PAPER_TRIAL`] (3 to 14.14 m), the trial cable, a 0.1 m envelope step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
-    /// 3 x 3 tiles; with this crate's [`Improvements::DEFAULT`] and ILOS gain
+    /// 3 x 3 tiles, the navigation checks of [`NavigationSettings::DEFAULT`]; with this crate's [`Improvements::DEFAULT`] and ILOS gain
     /// [`Improvements::DEFAULT_ILOS_GAIN_MPS`], which [`Self::paper_method`] turns off.
     ///
     /// ```
@@ -206,6 +211,7 @@ impl TrackerSettings {
             envelope_step_m: 0.1,
             camera,
             detector: DetectorConfig::for_camera::<3>(&camera),
+            navigation: NavigationSettings::DEFAULT,
         }
     }
 

@@ -36,7 +36,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E, CableFrame> {
     /// )?;
     /// assert_eq!(tracker.route().len(), 100);
     /// let pose = Pose2::try_new(0.0, 0.0, 0.0)?;
-    /// let report = tracker.step(&StepInput { time_s: 0.0, pose, frame: None })?;
+    /// let report = tracker.step(&StepInput::new(0.0, pose, None))?;
     /// assert_eq!(report.command.mode, Mode::Search);
     /// # Ok::<(), Box<dyn core::error::Error>>(())
     /// ```
@@ -96,7 +96,7 @@ impl<'a, const N: usize, const E: usize> Tracker<'a, N, E, RouteFrame<'a>> {
     /// assert_eq!(tracker.interval().end_m(), 120.0);
     /// // On the second leg, 30 m past the alter course: KP 90, on the route.
     /// let pose = Pose2::try_new(60.0, 30.0, core::f64::consts::FRAC_PI_2)?;
-    /// let report = tracker.step(&StepInput { time_s: 0.0, pose, frame: None })?;
+    /// let report = tracker.step(&StepInput::new(0.0, pose, None))?;
     /// assert_eq!(report.command.mode, Mode::Search);
     /// let start = report.command.segment_start;
     /// assert!((start.along_m - 90.0).abs() < 1e-9 && start.normal_m.abs() < 1e-9);

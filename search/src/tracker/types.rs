@@ -6,6 +6,8 @@ use cable_detect_tiles::{CableObservation, TileGrid};
 use cable_frame::{CablePoint, Pose2};
 use cable_graph::{FilterOutcome, RouteError};
 
+use super::nav_guard::PoseCheck;
+
 /// The tracker's mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -67,6 +69,9 @@ pub struct StepInput<const N: usize> {
     pub pose: Pose2,
     /// A classifier result that arrived since the last step, if any.
     pub frame: Option<FrameResult<N>>,
+    /// The navigation filter was reset at this step (a known jump of its estimate): the pose
+    /// is trusted however far it moved ([`PoseCheck::Reset`]). `false` from [`Self::new`].
+    pub nav_reset: bool,
 }
 
 impl<const N: usize> FrameResult<N> {
@@ -82,13 +87,23 @@ impl<const N: usize> FrameResult<N> {
 
 impl<const N: usize> StepInput<N> {
     /// The input at `time_s` with the vehicle at `pose` and, if one arrived, a classifier
-    /// result `frame`.
+    /// result `frame`; no navigation reset.
     #[must_use]
     pub const fn new(time_s: f64, pose: Pose2, frame: Option<FrameResult<N>>) -> Self {
         Self {
             time_s,
             pose,
             frame,
+            nav_reset: false,
+        }
+    }
+
+    /// The same input with the navigation filter's reset flag set to `reset`.
+    #[must_use]
+    pub const fn with_nav_reset(self, reset: bool) -> Self {
+        Self {
+            nav_reset: reset,
+            ..self
         }
     }
 }
@@ -129,6 +144,9 @@ pub struct StepReport {
     /// A route map refusal that the tracker absorbed (an observation beyond the route ends,
     /// full storage): guidance went on without it.
     pub route_error: Option<RouteError>,
+    /// What the check of the step's pose against the speed bound found; when
+    /// [`PoseCheck::Held`], the command is the last one, repeated, and nothing else changed.
+    pub pose: PoseCheck,
 }
 
 /// By hand: the observation is logged as its position and bearing.
@@ -138,12 +156,13 @@ impl defmt::Format for StepReport {
         let observation = self.observation.map(|o| (o.position(), o.bearing_rad()));
         defmt::write!(
             f,
-            "StepReport {{ command: {}, observation: {}, route_updated: {}, filter: {}, route_error: {} }}",
+            "StepReport {{ command: {}, observation: {}, route_updated: {}, filter: {}, route_error: {}, pose: {} }}",
             self.command,
             observation,
             self.route_updated,
             self.filter,
-            self.route_error
+            self.route_error,
+            self.pose
         );
     }
 }

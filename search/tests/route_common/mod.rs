@@ -262,6 +262,7 @@ pub fn fly_from<F: TrackFrame>(
         };
         let report = tracker
             .step(&StepInput {
+                nav_reset: false,
                 time_s: t,
                 pose,
                 frame,

@@ -1,0 +1,166 @@
+//! Navigation faults through the public API: a single bad fix is held and never ends a
+//! survey, a reported reset is trusted at once, an unreported jump once the navigation
+//! confirms it, the end needs the done distance, and a survey can be resumed.
+
+mod common;
+
+use cable_detect_tiles::{Camera, SurveyDirection};
+use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
+use cable_graph::RouteBuffers;
+use cable_search::{
+    Mode, NavigationSettings, PoseCheck, StepInput, StepReport, Tracker, TrackerError,
+    TrackerSettings,
+};
+use common::paper_tracker::{PaperBuffers, paper_tracker};
+use nalgebra::Point2;
+
+const DT_S: f64 = 0.2;
+
+fn at(t: f64, x: f64) -> StepInput<3> {
+    StepInput::new(t, Pose2::try_new(x, 7.5, 0.0).unwrap(), None)
+}
+
+/// Flies along the prior at 1 m/s from `x0` to `x1`, from time `t`; returns the time after.
+fn fly(tracker: &mut Tracker<'_, 3, 2048>, t: &mut f64, x0: f64, x1: f64) -> StepReport {
+    let mut x = x0;
+    let mut last = None;
+    while x <= x1 {
+        let report = tracker.step(&at(*t, x)).unwrap();
+        assert_eq!(report.pose, PoseCheck::Trusted, "{x}");
+        last = Some(report);
+        *t += DT_S;
+        x += DT_S;
+    }
+    last.unwrap()
+}
+
+#[test]
+fn an_outlier_past_the_end_is_held_and_the_survey_goes_on() {
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
+    let mut t = 0.0;
+    let before = fly(&mut tracker, &mut t, 0.0, 30.0);
+    for far in [150.0, 1e7] {
+        let held = tracker.step(&at(t, far)).unwrap();
+        assert_eq!(held.pose, PoseCheck::Held { poses: 1 });
+        assert_eq!(held.command.mode, tracker.mode());
+        assert_ne!(tracker.mode(), Mode::Done);
+        assert_eq!(held.command.heading_rad, before.command.heading_rad);
+        assert!(held.command.heading_rad.is_finite());
+        t += DT_S;
+    }
+    let after = tracker.step(&at(t, 30.4)).unwrap();
+    assert_eq!(after.pose, PoseCheck::Trusted);
+    assert_ne!(tracker.mode(), Mode::Done);
+}
+
+#[test]
+fn a_held_step_changes_nothing_but_the_check() {
+    let mut a_buf = Box::new(PaperBuffers::new());
+    let mut b_buf = Box::new(PaperBuffers::new());
+    let mut a = paper_tracker(&mut a_buf);
+    let mut b = paper_tracker(&mut b_buf);
+    let (mut ta, mut tb) = (0.0, 0.0);
+    fly(&mut a, &mut ta, 0.0, 20.0);
+    fly(&mut b, &mut tb, 0.0, 20.0);
+    // b sees an outlier at the time a sees nothing; both then go on alike.
+    assert!(!b.step(&at(tb, 200.0)).unwrap().pose.is_trusted());
+    // No later step may come before the held one (after the last trusted step, though).
+    assert_eq!(
+        b.step(&at(tb - 0.5 * DT_S, 20.2)),
+        Err(TrackerError::TimeReversed)
+    );
+    let ra = a.step(&at(ta + DT_S, 20.4)).unwrap();
+    let rb = b.step(&at(tb + DT_S, 20.4)).unwrap();
+    assert_eq!(ra, rb);
+    assert_eq!(a.mode(), b.mode());
+    assert_eq!(a.segment(), b.segment());
+}
+
+#[test]
+fn a_reported_reset_is_trusted_at_once_and_an_unreported_jump_once_confirmed() {
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
+    let mut t = 0.0;
+    fly(&mut tracker, &mut t, 0.0, 10.0);
+    let reset = tracker.step(&at(t, 60.0).with_nav_reset(true)).unwrap();
+    assert_eq!(reset.pose, PoseCheck::Reset);
+    t += DT_S;
+    let confirm = NavigationSettings::DEFAULT_CONFIRM_POSES;
+    for k in 1..confirm {
+        let r = tracker.step(&at(t, 30.0)).unwrap();
+        assert_eq!(r.pose, PoseCheck::Held { poses: k });
+        t += DT_S;
+    }
+    assert_eq!(
+        tracker.step(&at(t, 30.0)).unwrap().pose,
+        PoseCheck::Confirmed
+    );
+    t += DT_S;
+    assert_eq!(tracker.step(&at(t, 30.2)).unwrap().pose, PoseCheck::Trusted);
+}
+
+fn tracker_with(settings: TrackerSettings, buffers: &mut PaperBuffers) -> Tracker<'_, 3, 2048> {
+    let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();
+    let prior: Vec<CablePoint> = (0..100)
+        .map(|i| CablePoint::new(1.2 * i as f64, 7.5))
+        .collect();
+    Tracker::try_new(
+        settings.build().unwrap(),
+        frame,
+        SurveyInterval::try_new(0.0, 118.8).unwrap(),
+        SurveyDirection::Increasing,
+        &prior,
+        buffers.storage(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn done_needs_the_done_distance_past_the_end_and_a_survey_can_be_resumed() {
+    let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
+    let mut settings = TrackerSettings::paper_trial(camera);
+    settings.navigation.done_distance_m = 1.0;
+    let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
+    let mut tracker = tracker_with(settings, &mut buffers);
+    assert_eq!(tracker.resume(), Err(TrackerError::NotDone));
+    let mut t = 0.0;
+    // A reset puts the vehicle 0.2 m past the end: not yet done.
+    tracker.step(&at(t, 100.0)).unwrap();
+    t += DT_S;
+    let r = tracker.step(&at(t, 119.0).with_nav_reset(true)).unwrap();
+    assert_ne!(r.command.mode, Mode::Done);
+    t += DT_S;
+    let r = fly(&mut tracker, &mut t, 119.2, 119.6);
+    assert_ne!(r.command.mode, Mode::Done);
+    let r = fly(&mut tracker, &mut t, 119.8, 121.0);
+    assert_eq!(r.command.mode, Mode::Done);
+    // Resumed: the same survey, in the same direction, from wherever the vehicle is.
+    tracker.resume().unwrap();
+    assert_eq!(tracker.mode(), Mode::Search);
+    assert_eq!(tracker.direction(), SurveyDirection::Increasing);
+    let r = tracker.step(&at(t, 100.0).with_nav_reset(true)).unwrap();
+    assert_ne!(r.command.mode, Mode::Done);
+    assert!(r.command.heading_rad.is_finite());
+    t += DT_S;
+    let r = fly(&mut tracker, &mut t, 100.2, 110.0);
+    assert_ne!(r.command.mode, Mode::Done);
+}
+
+#[test]
+fn navigation_settings_out_of_range_are_named() {
+    use cable_search::Field;
+    let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
+    type Spoil = fn(&mut NavigationSettings);
+    let cases: [(Spoil, Field); 4] = [
+        (|n| n.max_speed_mps = f64::INFINITY, Field::MaxSpeed),
+        (|n| n.jump_margin_m = -1.0, Field::JumpMargin),
+        (|n| n.confirm_poses = 0, Field::ConfirmPoses),
+        (|n| n.done_distance_m = f64::NAN, Field::DoneDistance),
+    ];
+    for (spoil, field) in cases {
+        let mut settings = TrackerSettings::paper_trial(camera);
+        spoil(&mut settings.navigation);
+        assert_eq!(settings.build(), Err(TrackerError::InvalidConfig(field)));
+    }
+}
