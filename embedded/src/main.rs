@@ -187,6 +187,7 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) ->
         let frame = if step % STEPS_PER_IMAGE == 0 {
             let arrived = pending.take();
             pending = Some(FrameResult {
+                image_time_s: None,
                 pose_at_image: pose,
                 tiles: classify(&camera, &pose),
             });

@@ -14,6 +14,8 @@ use crate::camera::N;
 pub struct Frame {
     /// Estimated pose when the image was taken.
     pub pose_at_image: Pose2,
+    /// Simulation time when the image was taken, s.
+    pub time_s: f64,
     /// Tiles marked as cable.
     pub tiles: TileGrid<N>,
 }

@@ -260,6 +260,7 @@ pub fn fly(
             latest = Some((
                 Frame {
                     pose_at_image: est,
+                    time_s: t,
                     tiles,
                 },
                 has_cable,

@@ -139,6 +139,7 @@ impl Autopilot for TrackerPilot<'_> {
             time_s: input.time_s,
             pose: input.pose,
             frame: input.frame.map(|f| FrameResult {
+                image_time_s: Some(f.time_s),
                 pose_at_image: f.pose_at_image,
                 tiles: f.tiles,
             }),

@@ -24,6 +24,7 @@ fn frame(id: usize) -> (Frame, bool) {
     (
         Frame {
             pose_at_image: pose(id as f64),
+            time_s: id as f64,
             tiles: TileGrid::empty(),
         },
         false,

@@ -179,6 +179,7 @@ fuzz_target!(|input: Input| {
                         let tiles = TileGrid::from_bools(detected);
                         (
                             Some(FrameResult {
+                                image_time_s: None,
                                 pose_at_image,
                                 tiles,
                             }),

@@ -89,6 +89,7 @@ fn input(t: f64, pose: Pose2, seen: bool) -> StepInput<N> {
         time_s: t,
         pose,
         frame: seen.then_some(FrameResult {
+            image_time_s: None,
             pose_at_image: pose,
             tiles: line(),
         }),

@@ -24,9 +24,9 @@ pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};
 pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
-    Acquisition, Command, Field, FrameResult, GuidanceSettings, Improvement, ImprovementSet,
-    Improvements, LosSettings, MAX_RANGE_M, Mode, NavigationSettings, PoseCheck, ReturnSettings,
-    RouteCorridor, RouteStorageLengths, StepInput, StepReport, Tracker, TrackerConfig,
-    TrackerError, TrackerSettings, ZigZagSettings,
+    Acquisition, Command, Field, FrameCounts, FrameRefusal, FrameResult, GuidanceSettings,
+    Improvement, ImprovementSet, Improvements, LosSettings, MAX_RANGE_M, Mode, NavigationSettings,
+    POSE_HISTORY, PoseCheck, ReturnSettings, RouteCorridor, RouteStorageLengths, StepInput,
+    StepReport, Tracker, TrackerConfig, TrackerError, TrackerSettings, ZigZagSettings,
 };
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

@@ -164,3 +164,99 @@ fn navigation_settings_out_of_range_are_named() {
         assert_eq!(settings.build(), Err(TrackerError::InvalidConfig(field)));
     }
 }
+
+fn line() -> cable_detect_tiles::TileGrid<3> {
+    cable_detect_tiles::TileGrid::<3>::from_tiles(&[(0, 1), (1, 1), (2, 1)]).unwrap()
+}
+
+fn seen(t: f64, x: f64, y: f64, image: (f64, f64, Option<f64>)) -> StepInput<3> {
+    let frame =
+        cable_search::FrameResult::new(Pose2::try_new(image.0, image.1, 0.0).unwrap(), line());
+    let frame = match image.2 {
+        Some(time_s) => frame.with_image_time_s(time_s),
+        None => frame,
+    };
+    StepInput::new(t, Pose2::try_new(x, y, 0.0).unwrap(), Some(frame))
+}
+
+#[test]
+fn a_redelivered_frame_is_ignored_and_counted() {
+    use cable_search::FrameRefusal;
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
+    let mut t = 0.0;
+    fly(&mut tracker, &mut t, 0.0, 20.0);
+    let first = tracker
+        .step(&seen(t, 20.2, 7.5, (20.0, 7.5, Some(t - DT_S))))
+        .unwrap();
+    assert!(first.observation.is_some());
+    assert_eq!(first.frame_refused, None);
+    let again = tracker
+        .step(&seen(t + DT_S, 20.4, 7.5, (20.0, 7.5, Some(t - DT_S))))
+        .unwrap();
+    assert_eq!(again.frame_refused, Some(FrameRefusal::Duplicate));
+    assert_eq!((again.observation, again.filter), (None, None));
+    assert_eq!(tracker.frame_counts().duplicates, 1);
+}
+
+#[test]
+fn a_frame_taken_where_the_vehicle_was_not_is_refused_with_a_reason() {
+    use cable_search::FrameRefusal;
+    for image_time in [Some(19.8), None] {
+        let mut buffers = Box::new(PaperBuffers::new());
+        let mut tracker = paper_tracker(&mut buffers);
+        let mut t = 0.0;
+        fly(&mut tracker, &mut t, 0.0, 20.0);
+        let mode = tracker.mode();
+        // 40 m to the side of where the vehicle was (the latency fault), and 1e6 m.
+        for (k, aside) in [40.0, 1e6].into_iter().enumerate() {
+            let time = image_time.map(|i| i + DT_S * k as f64);
+            let r = tracker
+                .step(&seen(t, 20.2, 7.5, (20.0, 7.5 + aside, time)))
+                .unwrap();
+            assert_eq!(r.frame_refused, Some(FrameRefusal::ImagePoseFar), "{aside}");
+            assert_eq!((r.observation, r.filter), (None, None));
+            assert_eq!(tracker.mode(), mode);
+            t += DT_S;
+        }
+        assert_eq!(tracker.frame_counts().far_image_poses, 2);
+        assert_eq!(tracker.route().accepted_count(), 0);
+    }
+}
+
+#[test]
+fn a_line_beyond_the_envelope_never_steers_in_search() {
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
+    // Far out (37 m east: the prior is at 7.5 m, sigma_max 14.14 m, the threshold 10 m):
+    // Return; then back inside the envelope at 2.5 m/s: Search.
+    let mut t = 0.0;
+    let mut y = 37.0;
+    assert_eq!(
+        tracker.step(&at_y(t, 50.0, y)).unwrap().command.mode,
+        Mode::Return
+    );
+    while y > 20.0 {
+        t += DT_S;
+        y -= 0.5;
+        tracker.step(&at_y(t, 50.0, y)).unwrap();
+    }
+    assert_eq!(tracker.mode(), Mode::Search);
+    // The image taken at the start, out there, arrives now: the line is seen 37 m east,
+    // beyond the envelope by more than the threshold, where the cable cannot be.
+    let r = tracker
+        .step(&seen(t + DT_S, 50.0, y, (50.0, 37.0, Some(0.0))))
+        .unwrap();
+    assert_eq!(r.frame_refused, None);
+    assert!(r.observation.is_some() && r.filter.is_some());
+    assert_eq!(r.command.mode, Mode::Search);
+    // The control: a line seen where the vehicle is now steers.
+    let r = tracker
+        .step(&seen(t + 2.0 * DT_S, 50.0, y, (50.0, y, Some(t + DT_S))))
+        .unwrap();
+    assert_eq!(r.command.mode, Mode::Follow);
+}
+
+fn at_y(t: f64, x: f64, y: f64) -> StepInput<3> {
+    StepInput::new(t, Pose2::try_new(x, y, 0.0).unwrap(), None)
+}

@@ -13,12 +13,13 @@ use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage};
 use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
 use super::config::TrackerConfig;
 use super::error::TrackerError;
-use super::nav_guard::{NavGuard, PoseCheck};
+use super::frame_guard::{FrameCounts, FrameGuard};
+use super::nav_guard::{Fix, NavGuard, PoseCheck};
 use super::phase::{Facts, Next, Phase, decide};
 use super::route_corridor::RouteCorridor;
 use super::search::Context;
 use super::types::{Command, Mode, StepInput, StepReport};
-use crate::{Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
+use crate::{Corridor, Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
 
 /// Relative tolerance when checking that the survey interval lies within the route.
 const INTERVAL_TOLERANCE: f64 = 1e-9;
@@ -47,6 +48,9 @@ pub struct Tracker<'a, const N: usize, const E: usize, F: TrackFrame = CableFram
     nav: NavGuard,
     /// The last command made, which a held step repeats.
     last_command: Option<Command>,
+    /// The pose history that frames are checked against, and the frames ignored (module
+    /// `frame_guard`).
+    frames: FrameGuard,
 }
 
 /// The guidance state: the phase, the controllers it drives, and the survey-level facts.
@@ -153,6 +157,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             last_fix: F::Fix::default(),
             nav: NavGuard::NEW,
             last_command: None,
+            frames: FrameGuard::NEW,
         })
     }
 
@@ -186,6 +191,33 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             // all the time the held command was flown.
             return Ok(self.held(verdict.check, &input.pose, position));
         }
+        let now = Fix {
+            position: input.pose.position(),
+            time_s: input.time_s,
+        };
+        let frame_refused = input.frame.and_then(|frame| {
+            let image = Fix {
+                position: frame.pose_at_image.position(),
+                time_s: frame.image_time_s.unwrap_or(f64::NAN),
+            };
+            let settings = self.config.navigation();
+            self.frames
+                .check(&settings, image, frame.image_time_s.is_some(), &now)
+        });
+        self.frames
+            .commit(now, input.frame.and_then(|f| f.image_time_s), frame_refused);
+        // An ignored frame is as if none had arrived.
+        let (seen, input) = if frame_refused.is_some() {
+            (
+                None,
+                &StepInput {
+                    frame: None,
+                    ..*input
+                },
+            )
+        } else {
+            (seen, input)
+        };
         let dt_s = self.advance_time(input.time_s);
         self.last_fix = F::fix(position.along_m, input.pose.position());
         let (mut facts, recorded) = self.record(seen, input, position, verdict.moved_m);
@@ -206,7 +238,9 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         };
         let command = self.state.command(&context, &input.pose, position, dt_s);
         self.last_command = Some(command);
-        Ok(self.report(command, seen, recorded, action, verdict.check))
+        let mut report = self.report(command, seen, recorded, action, verdict.check);
+        report.frame_refused = frame_refused;
+        Ok(report)
     }
 
     /// The report of a step whose pose is not trusted: the last command again (in the mode
@@ -224,6 +258,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             filter: None,
             route_error: None,
             pose: check,
+            frame_refused: None,
         }
     }
 
@@ -273,6 +308,12 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         Ok(())
     }
 
+    /// The frame results ignored so far, by reason (module docs, "Navigation faults").
+    #[must_use]
+    pub fn frame_counts(&self) -> FrameCounts {
+        self.frames.counts
+    }
+
     /// The current mode.
     #[must_use]
     pub fn mode(&self) -> Mode {
@@ -318,7 +359,10 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// The vehicle's position in the frame and the frame's tangent and rates there, once
     /// the time and the pose are checked.
     fn validate(&self, input: &StepInput<N>) -> Result<(CablePoint, TrackPose), TrackerError> {
-        if !input.time_s.is_finite() {
+        let image_time_finite = input
+            .frame
+            .is_none_or(|f| f.image_time_s.is_none_or(f64::is_finite));
+        if !(input.time_s.is_finite() && image_time_finite) {
             return Err(TrackerError::NonFinite);
         }
         if input.time_s < self.last_time_s || input.time_s < self.nav.held_time_s() {
@@ -380,13 +424,14 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         KpHint::try_new(kp_m, 2.0 * moved_m + margin_m).ok()
     }
 
-    /// The frame result as an observation in the frame and its waypoint, if it is a line.
-    /// Changes nothing.
+    /// The frame result as an observation in the frame and its waypoint, if it is a line;
+    /// no waypoint for a line beyond the envelope by more than the return threshold, where
+    /// the cable cannot physically be (it never steers). Changes nothing.
     fn observe(
         &self,
         input: &StepInput<N>,
         position: CablePoint,
-    ) -> Result<Option<(CableObservation, CablePoint)>, TrackerError> {
+    ) -> Result<Option<(CableObservation, Option<CablePoint>)>, TrackerError> {
         let Some(result) = input.frame else {
             return Ok(None);
         };
@@ -414,7 +459,13 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             self.config.waypoint_distance_m(),
         )
         .map_err(|_| TrackerError::NonFinite)?;
-        Ok(Some((observation, waypoint)))
+        // Outside the corridor's along range there is no envelope to judge by: it steers.
+        let outside = corridor.centre_m(at).is_some_and(|centre| {
+            let beyond_m =
+                libm::fabs(observation.position().normal_m - centre) - corridor.half_width_m(at);
+            beyond_m > self.config.ret().threshold_m()
+        });
+        Ok(Some((observation, (!outside).then_some(waypoint))))
     }
 
     /// The paper's `t_CB' = H_CI H_IB t_BB'` and the line's bearing, in the frame (for a
@@ -465,7 +516,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// holds (rule 1): the map is final until a follow-up starts, so nothing is recorded.
     fn record(
         &mut self,
-        seen: Option<(CableObservation, CablePoint)>,
+        seen: Option<(CableObservation, Option<CablePoint>)>,
         input: &StepInput<N>,
         position: CablePoint,
         moved_m: f64,
@@ -474,8 +525,9 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         if self.state.phase == Phase::Done {
             return (facts, None);
         }
-        self.state
-            .count_frame(seen.is_some(), input.frame.is_some());
+        // A line that does not steer is not the cable: a miss.
+        let steers = seen.is_some_and(|(_, waypoint)| waypoint.is_some());
+        self.state.count_frame(steers, input.frame.is_some());
         facts.passed_end = self.nav.stayed_past_end(
             self.beyond_end_m(position),
             moved_m,
@@ -487,11 +539,12 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         let outcome = self
             .route
             .add_observation(observation.position(), input.time_s);
-        facts.detection = PathSegment::try_new(observation.position(), waypoint).ok();
+        facts.detection =
+            waypoint.and_then(|w| PathSegment::try_new(observation.position(), w).ok());
         // Only an observation that continues a run (a second one within d_obs) anchors the
         // local search: isolated false positives, frequent at a fast classifier rate, would
         // otherwise pin the search to where no cable is.
-        if self.route.current_run().0 >= 2 {
+        if facts.detection.is_some() && self.route.current_run().0 >= 2 {
             facts.confirmed = Some(observation.position());
         }
         (facts, Some(outcome))
@@ -502,7 +555,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     fn report(
         &mut self,
         command: Command,
-        seen: Option<(CableObservation, CablePoint)>,
+        seen: Option<(CableObservation, Option<CablePoint>)>,
         recorded: Option<Result<FilterOutcome, RouteError>>,
         action: RouteAction,
         pose: PoseCheck,
@@ -533,6 +586,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             filter,
             route_error,
             pose,
+            frame_refused: None,
         }
     }
 

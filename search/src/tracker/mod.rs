@@ -190,6 +190,13 @@
 //! time. Rule 2 needs the vehicle to have flown [`NavigationSettings::done_distance_m`] past
 //! the end, and [`Tracker::resume`] leaves Done to carry the same survey on.
 //!
+//! A frame result is then checked against the last [`POSE_HISTORY`] trusted poses: one
+//! re-delivered (the same [`FrameResult::image_time_s`] as the last) or taken at a pose the
+//! vehicle was not near at that time is ignored, reported in [`StepReport::frame_refused`]
+//! and counted ([`Tracker::frame_counts`]). A line observed beyond the envelope by more than
+//! the return threshold never steers, in any mode (item 5): it reaches the route map's
+//! filter only.
+//!
 //! # Failure behaviour
 //!
 //! Settings are validated once ([`TrackerSettings::build`] into a [`TrackerConfig`], naming
@@ -204,6 +211,7 @@
 mod bearing;
 mod config;
 mod error;
+mod frame_guard;
 mod improvement;
 mod local;
 mod machine;
@@ -217,6 +225,7 @@ mod types;
 
 pub use config::TrackerConfig;
 pub use error::{Field, TrackerError};
+pub use frame_guard::{FrameCounts, FrameRefusal, POSE_HISTORY};
 pub use improvement::{Improvement, ImprovementSet};
 pub use machine::{MAX_RANGE_M, Tracker};
 pub use nav_guard::{NavigationSettings, PoseCheck};

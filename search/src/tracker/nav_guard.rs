@@ -134,9 +134,9 @@ impl PoseCheck {
 
 /// A pose and its time.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Fix {
-    position: Point2<f64>,
-    time_s: f64,
+pub(super) struct Fix {
+    pub(super) position: Point2<f64>,
+    pub(super) time_s: f64,
 }
 
 /// The check's state: the last trusted pose, the candidate run, the distance past the end.
@@ -257,6 +257,13 @@ fn consistent(settings: &NavigationSettings, earlier: &Fix, later: &Fix) -> bool
     let dt_s = later.time_s - earlier.time_s;
     let reach_m = settings.max_speed_mps * libm::fmax(dt_s, 0.0) + settings.jump_margin_m;
     (later.position - earlier.position).norm() <= reach_m
+}
+
+/// Whether `a` and `b` lie within the speed bound of each other, whichever came first.
+pub(super) fn within_reach(settings: &NavigationSettings, a: &Fix, b: &Fix) -> bool {
+    let dt_s = libm::fabs(a.time_s - b.time_s);
+    let reach_m = settings.max_speed_mps * dt_s + settings.jump_margin_m;
+    (a.position - b.position).norm() <= reach_m
 }
 
 #[cfg(test)]

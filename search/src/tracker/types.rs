@@ -6,6 +6,7 @@ use cable_detect_tiles::{CableObservation, TileGrid};
 use cable_frame::{CablePoint, Pose2};
 use cable_graph::{FilterOutcome, RouteError};
 
+use super::frame_guard::FrameRefusal;
 use super::nav_guard::PoseCheck;
 
 /// The tracker's mode.
@@ -58,6 +59,10 @@ pub struct FrameResult<const N: usize> {
     pub pose_at_image: Pose2,
     /// The tiles the classifier marked as cable.
     pub tiles: TileGrid<N>,
+    /// The time the image was taken, s, on the clock of [`StepInput::time_s`] (`None`:
+    /// unknown, and then a re-delivery cannot be told apart and the image pose is checked
+    /// against the pose history without it; module `frame_guard` of the tracker).
+    pub image_time_s: Option<f64>,
 }
 
 /// One control step's input.
@@ -75,12 +80,22 @@ pub struct StepInput<const N: usize> {
 }
 
 impl<const N: usize> FrameResult<N> {
-    /// The result `tiles` of the image taken at `pose_at_image`.
+    /// The result `tiles` of the image taken at `pose_at_image`, at an unknown time.
     #[must_use]
     pub const fn new(pose_at_image: Pose2, tiles: TileGrid<N>) -> Self {
         Self {
             pose_at_image,
             tiles,
+            image_time_s: None,
+        }
+    }
+
+    /// The same result, of the image taken at `time_s`.
+    #[must_use]
+    pub const fn with_image_time_s(self, time_s: f64) -> Self {
+        Self {
+            image_time_s: Some(time_s),
+            ..self
         }
     }
 }
@@ -147,6 +162,9 @@ pub struct StepReport {
     /// What the check of the step's pose against the speed bound found; when
     /// [`PoseCheck::Held`], the command is the last one, repeated, and nothing else changed.
     pub pose: PoseCheck,
+    /// Why the step's frame result was ignored, if it was (module `frame_guard` of the
+    /// tracker): then it reached neither guidance nor the route map.
+    pub frame_refused: Option<FrameRefusal>,
 }
 
 /// By hand: the observation is logged as its position and bearing.
@@ -156,13 +174,14 @@ impl defmt::Format for StepReport {
         let observation = self.observation.map(|o| (o.position(), o.bearing_rad()));
         defmt::write!(
             f,
-            "StepReport {{ command: {}, observation: {}, route_updated: {}, filter: {}, route_error: {}, pose: {} }}",
+            "StepReport {{ command: {}, observation: {}, route_updated: {}, filter: {}, route_error: {}, pose: {}, frame_refused: {} }}",
             self.command,
             observation,
             self.route_updated,
             self.filter,
             self.route_error,
-            self.pose
+            self.pose,
+            self.frame_refused
         );
     }
 }
