@@ -74,12 +74,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19776
+#define CT_TRACKER_HEADER_SIZE 19792
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19592
+#define CT_TRACKER_HEADER_SIZE 19608
 #endif
 
 // Bytes of storage per route node.

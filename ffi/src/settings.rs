@@ -9,7 +9,7 @@ use cable_graph::Kernel;
 use cable_graph::route::{AnchorCorrelation, RouteMapSettings};
 use cable_search::{
     Acquisition, GuidanceSettings, ImprovementSet, Improvements, LosSettings, NavigationSettings,
-    ReturnSettings, Side, TrackerSettings, ZigZagSettings,
+    ReturnSettings, Side, SpeedSettings, TrackerSettings, ZigZagSettings,
 };
 
 use crate::status::{
@@ -376,6 +376,7 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
         detector,
         // The C settings have no navigation fields: the library's defaults.
         navigation: NavigationSettings::DEFAULT,
+        speed: SpeedSettings::DEFAULT,
     })
 }
 

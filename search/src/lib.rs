@@ -26,7 +26,8 @@ pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
     Acquisition, Command, Field, FrameCounts, FrameRefusal, FrameResult, GuidanceSettings,
     Improvement, ImprovementSet, Improvements, LosSettings, MAX_RANGE_M, Mode, NavigationSettings,
-    POSE_HISTORY, PoseCheck, ReturnSettings, RouteCorridor, RouteStorageLengths, StepInput,
-    StepReport, Tracker, TrackerConfig, TrackerError, TrackerSettings, ZigZagSettings,
+    POSE_HISTORY, PoseCheck, ReturnSettings, RouteCorridor, RouteStorageLengths, SpeedRequest,
+    SpeedSettings, StepInput, StepReport, Tracker, TrackerConfig, TrackerError, TrackerSettings,
+    ZigZagSettings,
 };
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

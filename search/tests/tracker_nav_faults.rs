@@ -260,3 +260,46 @@ fn a_line_beyond_the_envelope_never_steers_in_search() {
 fn at_y(t: f64, x: f64, y: f64) -> StepInput<3> {
     StepInput::new(t, Pose2::try_new(x, y, 0.0).unwrap(), None)
 }
+
+#[test]
+fn the_command_asks_to_slow_in_a_follow_without_results_and_to_hold_at_done() {
+    use cable_search::{SpeedRequest, SpeedSettings};
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
+    let mut t = 0.0;
+    assert_eq!(
+        fly(&mut tracker, &mut t, 0.0, 20.0).command.speed,
+        SpeedRequest::Cruise
+    );
+    let r = tracker
+        .step(&seen(t, 20.2, 7.5, (20.2, 7.5, Some(t))))
+        .unwrap();
+    assert_eq!(
+        (r.command.mode, r.command.speed),
+        (Mode::Follow, SpeedRequest::Cruise)
+    );
+    let since = t;
+    let mut x = 20.2;
+    let mut last = r;
+    while t - since < SpeedSettings::DEFAULT_SLOW_AFTER_S {
+        t += DT_S;
+        x += 0.05;
+        last = tracker.step(&at(t, x)).unwrap();
+        assert_eq!(last.command.mode, Mode::Follow);
+        let slow = t - since >= SpeedSettings::DEFAULT_SLOW_AFTER_S;
+        assert_eq!(last.command.speed == SpeedRequest::Slow, slow, "{t}");
+    }
+    assert_eq!(last.command.speed, SpeedRequest::Slow);
+    // A result again: cruise.
+    t += DT_S;
+    let r = tracker
+        .step(&seen(t, x, 7.5, (20.0, 7.5, Some(t - 1.0))))
+        .unwrap();
+    assert_eq!(r.command.speed, SpeedRequest::Cruise);
+    t += DT_S;
+    let done = tracker.step(&at(t, 120.0).with_nav_reset(true)).unwrap();
+    assert_eq!(
+        (done.command.mode, done.command.speed),
+        (Mode::Done, SpeedRequest::Hold)
+    );
+}

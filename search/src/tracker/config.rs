@@ -9,6 +9,7 @@ use super::error::{Field, TrackerError};
 use super::improvement::{Improvement, ImprovementSet};
 use super::nav_guard::NavigationSettings;
 use super::settings::{Acquisition, Improvements, TrackerSettings, check};
+use super::speed::SpeedSettings;
 use crate::{IlosConfig, ReturnConfig, ZigZagConfig};
 
 /// Everything the tracker needs, validated once: built from [`TrackerSettings`] by
@@ -134,6 +135,7 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
             })?;
         check(positive(settings.envelope_step_m), Field::EnvelopeStep)?;
         settings.navigation.validate()?;
+        settings.speed.validate()?;
         Ok(Self {
             settings,
             improvements,
@@ -263,6 +265,12 @@ impl TrackerConfig {
     #[must_use]
     pub fn navigation(&self) -> NavigationSettings {
         self.settings.navigation
+    }
+
+    /// When the command asks to slow down.
+    #[must_use]
+    pub fn speed(&self) -> SpeedSettings {
+        self.settings.speed
     }
 
     /// The acquisition sweep, if any.

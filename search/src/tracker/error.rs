@@ -45,6 +45,8 @@ pub enum Field {
     ConfirmPoses,
     /// `navigation.done_distance_m`: finite and non-negative.
     DoneDistance,
+    /// `speed.slow_after_s`: finite and positive.
+    SlowAfter,
 }
 
 impl fmt::Display for Field {
@@ -74,6 +76,7 @@ impl fmt::Display for Field {
             Self::JumpMargin => "`navigation.jump_margin_m` must be finite and non-negative",
             Self::ConfirmPoses => "`navigation.confirm_poses` must be at least 1",
             Self::DoneDistance => "`navigation.done_distance_m` must be finite and non-negative",
+            Self::SlowAfter => "`speed.slow_after_s` must be finite and positive",
         })
     }
 }

@@ -18,6 +18,7 @@ use super::nav_guard::{Fix, NavGuard, PoseCheck};
 use super::phase::{Facts, Next, Phase, decide};
 use super::route_corridor::RouteCorridor;
 use super::search::Context;
+use super::speed::SpeedRequest;
 use super::types::{Command, Mode, StepInput, StepReport};
 use crate::{Corridor, Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
 
@@ -51,6 +52,8 @@ pub struct Tracker<'a, const N: usize, const E: usize, F: TrackFrame = CableFram
     /// The pose history that frames are checked against, and the frames ignored (module
     /// `frame_guard`).
     frames: FrameGuard,
+    /// When the last classifier result that was used arrived, s (for the speed request).
+    last_frame_time_s: f64,
 }
 
 /// The guidance state: the phase, the controllers it drives, and the survey-level facts.
@@ -158,6 +161,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             nav: NavGuard::NEW,
             last_command: None,
             frames: FrameGuard::NEW,
+            last_frame_time_s: f64::NEG_INFINITY,
         })
     }
 
@@ -236,7 +240,14 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             at,
             direction: self.direction,
         };
-        let command = self.state.command(&context, &input.pose, position, dt_s);
+        let mut command = self.state.command(&context, &input.pose, position, dt_s);
+        if input.frame.is_some() {
+            self.last_frame_time_s = input.time_s;
+        }
+        command.speed = self
+            .config
+            .speed()
+            .request(command.mode, input.time_s - self.last_frame_time_s);
         self.last_command = Some(command);
         let mut report = self.report(command, seen, recorded, action, verdict.check);
         report.frame_refused = frame_refused;
@@ -701,6 +712,7 @@ impl State {
                 segment_start: position,
                 target: command.target,
                 cross_track_m: command.offset_m,
+                speed: SpeedRequest::Cruise,
             },
             Phase::Follow { segment, .. } => match self.ilos.steer(&segment, position, dt_s) {
                 Ok(out) => steer_command(&context.at, Mode::Follow, &segment, &out),
@@ -753,6 +765,7 @@ pub(super) fn steer_command(
         segment_start: segment.start(),
         target: segment.end(),
         cross_track_m: out.cross_track_m,
+        speed: SpeedRequest::Cruise,
     }
 }
 
@@ -773,6 +786,7 @@ pub(super) fn direct(
         segment_start: position,
         target,
         cross_track_m: 0.0,
+        speed: SpeedRequest::Cruise,
     }
 }
 
@@ -784,5 +798,6 @@ fn hold(pose: &Pose2, position: CablePoint) -> Command {
         segment_start: position,
         target: position,
         cross_track_m: 0.0,
+        speed: SpeedRequest::Hold,
     }
 }

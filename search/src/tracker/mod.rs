@@ -197,6 +197,12 @@
 //! the return threshold never steers, in any mode (item 5): it reaches the route map's
 //! filter only.
 //!
+//! # The speed request
+//!
+//! Every [`Command`] carries a [`SpeedRequest`] besides its heading: hold station in Done,
+//! slow while following once no classifier result has arrived for
+//! [`SpeedSettings::slow_after_s`], cruise otherwise (module `speed`).
+//!
 //! # Failure behaviour
 //!
 //! Settings are validated once ([`TrackerSettings::build`] into a [`TrackerConfig`], naming
@@ -220,6 +226,7 @@ mod phase;
 mod route_corridor;
 mod search;
 mod settings;
+mod speed;
 mod start;
 mod types;
 
@@ -234,5 +241,6 @@ pub use settings::{
     Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,
     ZigZagSettings,
 };
+pub use speed::{SpeedRequest, SpeedSettings};
 pub use start::RouteStorageLengths;
 pub use types::{Command, FrameResult, Mode, StepInput, StepReport};

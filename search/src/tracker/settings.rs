@@ -14,6 +14,7 @@ use super::config::TrackerConfig;
 use super::error::{Field, TrackerError};
 use super::improvement::ImprovementSet;
 use super::nav_guard::NavigationSettings;
+use super::speed::SpeedSettings;
 use crate::{ReturnConfig, Side};
 
 /// Everything the tracker needs, as plain settings (module docs).
@@ -57,6 +58,9 @@ pub struct TrackerSettings {
     /// Done (absent from a file: [`NavigationSettings::DEFAULT`]).
     #[cfg_attr(feature = "serde", serde(default))]
     pub navigation: NavigationSettings,
+    /// When the command asks to slow down (absent from a file: [`SpeedSettings::DEFAULT`]).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub speed: SpeedSettings,
 }
 
 /// The paper's guidance settings.
@@ -212,6 +216,7 @@ impl TrackerSettings {
             camera,
             detector: DetectorConfig::for_camera::<3>(&camera),
             navigation: NavigationSettings::DEFAULT,
+            speed: SpeedSettings::DEFAULT,
         }
     }
 

@@ -8,6 +8,7 @@ use cable_graph::{FilterOutcome, RouteError};
 
 use super::frame_guard::FrameRefusal;
 use super::nav_guard::PoseCheck;
+use super::speed::SpeedRequest;
 
 /// The tracker's mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -142,6 +143,9 @@ pub struct Command {
     /// Search); the lateral offset `y_v - centre(x_v)` from the estimated route (Return);
     /// 0 (Done).
     pub cross_track_m: f64,
+    /// The speed asked for: cruise, slow (following while the classifier is slow), hold
+    /// (Done); module docs of the tracker, "The speed request".
+    pub speed: SpeedRequest,
 }
 
 /// What one step did.
