@@ -74,7 +74,7 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19792
+#define CT_TRACKER_HEADER_SIZE 19800
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)

@@ -375,6 +375,7 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
         camera,
         detector,
         // The C settings have no navigation fields: the library's defaults.
+        detector_grid: CT_TILE_GRID_SIZE,
         navigation: NavigationSettings::DEFAULT,
         speed: SpeedSettings::DEFAULT,
     })

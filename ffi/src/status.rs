@@ -233,7 +233,12 @@ pub extern "C" fn ct_status_name(status: ct_status) -> *const c_char {
 /// The status of a tracker error.
 pub(crate) fn tracker_status(error: TrackerError) -> ct_status {
     match error {
-        TrackerError::NonFinite => CT_NON_FINITE,
+        // The C ABI keeps one status for a value beyond its documented range and a
+        // non-finite one.
+        TrackerError::NonFinite | TrackerError::OutOfRange => CT_NON_FINITE,
+        // The C tracker's grid is fixed and its detector thresholds are set for it.
+        TrackerError::DetectorGridMismatch { .. } => CT_INVALID_SETTINGS,
+        TrackerError::EnvelopeTableTooSmall => CT_INVALID_ENVELOPE_STEP,
         TrackerError::TimeReversed => CT_TIME_REVERSED,
         TrackerError::NotDone => CT_NOT_DONE,
         TrackerError::IntervalOutsideRoute => CT_BAD_ROUTE,

@@ -48,7 +48,7 @@ pub const CT_TRACKER_ALIGN: usize = 8;
 
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "64")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 19792;
+pub const CT_TRACKER_HEADER_SIZE: usize = 19800;
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "32")]
 pub const CT_TRACKER_HEADER_SIZE: usize = 19608;

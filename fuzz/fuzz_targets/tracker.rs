@@ -25,8 +25,9 @@ use nalgebra::Point2;
 const NODES: usize = 48;
 /// Observation storage.
 const OBS: usize = 64;
-/// Envelope table capacity: at the paper's 0.1 m step it covers 51 m of the profile.
-const E: usize = 512;
+/// Envelope table capacity: at the paper's 0.1 m step it covers 102 m of the profile,
+/// beyond where the trial cable's envelope reaches sigma_max (a shorter table is refused).
+const E: usize = 1024;
 /// Steps per input.
 const MAX_STEPS: usize = 96;
 
@@ -231,7 +232,9 @@ fuzz_target!(|input: Input| {
                             "a step with finite, physical input was refused: {e}"
                         );
                         match e {
-                            TrackerError::NonFinite | TrackerError::TimeReversed => {}
+                            TrackerError::NonFinite
+                            | TrackerError::OutOfRange
+                            | TrackerError::TimeReversed => {}
                             other => panic!("step: unexpected {other:?}"),
                         }
                     }

@@ -303,3 +303,73 @@ fn the_command_asks_to_slow_in_a_follow_without_results_and_to_hold_at_done() {
         (Mode::Done, SpeedRequest::Hold)
     );
 }
+
+#[test]
+fn const_parameter_mismatches_are_refused_at_construction_by_name() {
+    let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
+    let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();
+    let prior: Vec<CablePoint> = (0..100)
+        .map(|i| CablePoint::new(1.2 * i as f64, 7.5))
+        .collect();
+    let interval = SurveyInterval::try_new(0.0, 118.8).unwrap();
+    let inc = SurveyDirection::Increasing;
+    let trial = TrackerSettings::paper_trial(camera);
+    // Thresholds for a 3 x 3 detector in a 5 x 5 tracker.
+    let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
+    let five = Tracker::<5, 2048>::try_new(
+        trial.build().unwrap(),
+        frame,
+        interval,
+        inc,
+        &prior,
+        buffers.storage(),
+    );
+    assert_eq!(
+        five.err(),
+        Some(TrackerError::DetectorGridMismatch {
+            configured: 3,
+            grid: 5
+        })
+    );
+    let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
+    let five = Tracker::<5, 2048>::try_new(
+        trial.for_grid::<5>().build().unwrap(),
+        frame,
+        interval,
+        inc,
+        &prior,
+        buffers.storage(),
+    );
+    assert!(five.is_ok());
+    // Four envelope entries at 0.1 m cannot reach sigma_max = 14.14 m.
+    let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
+    let small = Tracker::<3, 4>::try_new(
+        trial.build().unwrap(),
+        frame,
+        interval,
+        inc,
+        &prior,
+        buffers.storage(),
+    );
+    assert_eq!(small.err(), Some(TrackerError::EnvelopeTableTooSmall));
+    let shown = format!(
+        "{}",
+        TrackerError::DetectorGridMismatch {
+            configured: 3,
+            grid: 5
+        }
+    );
+    assert!(
+        shown.contains("3 x 3") && shown.contains("5 x 5"),
+        "{shown}"
+    );
+}
+
+#[test]
+fn a_finite_pose_beyond_the_range_is_out_of_range_not_non_finite() {
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
+    tracker.step(&at(0.0, 0.0)).unwrap();
+    let far = StepInput::new(0.2, Pose2::try_new(1e9, 7.5, 0.0).unwrap(), None);
+    assert_eq!(tracker.step(&far), Err(TrackerError::OutOfRange));
+}

@@ -1,5 +1,5 @@
-//! A pose beyond `MAX_RANGE_M` is refused (found by fuzzing: at 1e130 m the return command
-//! was NaN), and the tracker is unchanged.
+//! A pose beyond `MAX_RANGE_M` is refused as out of range (found by fuzzing: at 1e130 m the
+//! return command was NaN), and the tracker is unchanged.
 
 mod common;
 
@@ -27,7 +27,8 @@ fn poses_beyond_the_range_are_refused_and_change_nothing() {
             pose: Pose2::try_new(far_m, 0.0, 0.0).unwrap(),
             frame: None,
         };
-        assert_eq!(tracker.step(&far).err(), Some(TrackerError::NonFinite));
+        // Finite, but beyond the documented range: named as such.
+        assert_eq!(tracker.step(&far).err(), Some(TrackerError::OutOfRange));
         assert_eq!(format!("{tracker:?}"), before);
     }
     let edge = StepInput::<3> {

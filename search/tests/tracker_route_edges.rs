@@ -182,7 +182,7 @@ fn bad_steps_are_refused_and_leave_the_tracker_intact() {
         // Before each good step the hit tracker gets refused input: a pose far off the
         // route, an image taken at a pose that overflows, a time from before.
         match k % 3 {
-            0 => assert_eq!(hit.step(&far(t)).unwrap_err(), TrackerError::NonFinite),
+            0 => assert_eq!(hit.step(&far(t)).unwrap_err(), TrackerError::OutOfRange),
             1 => assert_eq!(
                 hit.step(&far_image(t)).unwrap_err(),
                 TrackerError::NonFinite

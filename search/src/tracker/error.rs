@@ -88,6 +88,20 @@ impl fmt::Display for Field {
 pub enum TrackerError {
     /// A time, pose or observation is NaN or infinite (or overflows in the cable frame).
     NonFinite,
+    /// A finite pose beyond the documented range: farther than
+    /// [`MAX_RANGE_M`](super::MAX_RANGE_M) from the frame's origin, along or across.
+    OutOfRange,
+    /// The detector's thresholds were made for another tile grid than the tracker's `N`
+    /// ([`TrackerSettings::detector_grid`](super::TrackerSettings::detector_grid)).
+    DetectorGridMismatch {
+        /// The grid size the settings' detector was made for.
+        configured: usize,
+        /// The tracker's grid size `N`.
+        grid: usize,
+    },
+    /// The envelope table (`E` entries at `envelope_step_m`) ends before the catenary
+    /// envelope reaches `sigma_max`: beyond it the envelope would jump to `sigma_max`.
+    EnvelopeTableTooSmall,
     /// The step's time is earlier than the previous step's.
     TimeReversed,
     /// `start_follow_up` or `resume` outside [`Mode::Done`](super::Mode::Done).
@@ -112,6 +126,16 @@ impl fmt::Display for TrackerError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NonFinite => f.write_str("a time, pose or observation is NaN or infinite"),
+            Self::OutOfRange => {
+                f.write_str("a pose is beyond the tracker's range (MAX_RANGE_M from the origin)")
+            }
+            Self::DetectorGridMismatch { configured, grid } => write!(
+                f,
+                "the detector's thresholds are for a {configured} x {configured} tile grid, the tracker's is {grid} x {grid}"
+            ),
+            Self::EnvelopeTableTooSmall => f.write_str(
+                "the envelope table ends before the envelope reaches sigma_max (raise E or the step)",
+            ),
             Self::TimeReversed => f.write_str("the step's time is earlier than the previous one"),
             Self::NotDone => {
                 f.write_str("a survey can only be followed up or resumed once it is done")

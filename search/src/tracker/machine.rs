@@ -1,7 +1,7 @@
 //! The tracker's mode machine (see the [module docs](super) and the rule table in
 //! [`phase`](super::phase)).
 
-use cable_catenary::Envelope;
+use cable_catenary::{Envelope, ProfileEnd};
 use cable_detect_tiles::{CableObservation, Detection, SurveyDirection};
 use cable_frame::nalgebra::Point2;
 use cable_frame::{
@@ -119,8 +119,12 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// # Errors
     /// [`TrackerError::Catenary`] for the envelope, [`TrackerError::Route`] for the route
     /// map (prior, storage, an envelope `sigma_max` that cannot be the default anchor),
-    /// [`TrackerError::IntervalOutsideRoute`]. The settings were checked when the
-    /// configuration was built ([`TrackerSettings::build`](super::TrackerSettings::build)).
+    /// [`TrackerError::IntervalOutsideRoute`]; for the const parameters,
+    /// [`TrackerError::DetectorGridMismatch`] when the settings' detector was made for
+    /// another grid than `N` and [`TrackerError::EnvelopeTableTooSmall`] when `E` entries at
+    /// the envelope step end before the envelope reaches `sigma_max`. The settings were
+    /// checked when the configuration was built
+    /// ([`TrackerSettings::build`](super::TrackerSettings::build)).
     pub fn try_new(
         config: TrackerConfig,
         frame: F,
@@ -129,9 +133,25 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
         prior: &[CablePoint],
         storage: RouteStorage<'a>,
     ) -> Result<Self, TrackerError> {
+        let configured = config.settings().detector_grid;
+        if configured != N {
+            return Err(TrackerError::DetectorGridMismatch {
+                configured,
+                grid: N,
+            });
+        }
         let ilos = Ilos::new(config.ilos());
         let envelope =
             Envelope::<E>::try_new(config.cable(), config.limits(), config.envelope_step_m())?;
+        // A table cut short by `E` before it reaches sigma_max would jump to sigma_max at its
+        // end; a profile that ends (breaking load, right angle) is complete as it is.
+        if envelope.end() == ProfileEnd::Truncated
+            && envelope
+                .distance_to_reach_m(config.limits().max_m())
+                .is_none()
+        {
+            return Err(TrackerError::EnvelopeTableTooSmall);
+        }
         let route = RouteMap::try_new(config.route(), envelope, prior, storage)?;
         let span = route.interval();
         let scale = INTERVAL_TOLERANCE
@@ -171,10 +191,11 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
     /// panics.
     ///
     /// # Errors
-    /// [`TrackerError::NonFinite`] for a non-finite time, a pose farther than
-    /// [`MAX_RANGE_M`] along or across the frame (where squared distances in the guidance
-    /// would overflow; found by fuzzing at 1e130 m), or an observation that overflows in the
-    /// cable frame; [`TrackerError::TimeReversed`] for a time before the previous step's. The
+    /// [`TrackerError::NonFinite`] for a non-finite time or image time, or a pose or
+    /// observation that overflows in the cable frame; [`TrackerError::OutOfRange`] for a
+    /// finite pose farther than [`MAX_RANGE_M`] along or across the frame (where squared
+    /// distances in the guidance would overflow; found by fuzzing at 1e130 m);
+    /// [`TrackerError::TimeReversed`] for a time before the previous step's. The
     /// tracker is unchanged on error; finite input within range never errors. A pose beyond
     /// the speed bound is not an error: the step holds the last command and says so in
     /// [`StepReport::pose`] (module docs, "Navigation faults").
@@ -390,8 +411,11 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame> Tracker<'a, N, E, F> {
             && located.kp_rate.is_finite()
             && located.kp_rate > 0.0
             && located.kp_per_dcc.is_finite();
-        if !(in_range && vehicle.heading_rad.is_finite() && rates) {
+        if !(vehicle.heading_rad.is_finite() && rates) {
             return Err(TrackerError::NonFinite);
+        }
+        if !in_range {
+            return Err(TrackerError::OutOfRange);
         }
         Ok((vehicle.position, located))
     }

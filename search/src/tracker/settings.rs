@@ -54,6 +54,11 @@ pub struct TrackerSettings {
     /// The line detector's thresholds (e.g. [`DetectorConfig::for_camera`] for the grid size
     /// in use).
     pub detector: DetectorConfig,
+    /// The tile grid size the detector's thresholds were made for: a tracker of another grid
+    /// `N` refuses the settings ([`TrackerError::DetectorGridMismatch`]);
+    /// [`Self::for_grid`] sets both (absent from a file: 3, the paper's).
+    #[cfg_attr(feature = "serde", serde(default = "paper_grid"))]
+    pub detector_grid: usize,
     /// Navigation faults: the speed bound on pose jumps and the distance past the end before
     /// Done (absent from a file: [`NavigationSettings::DEFAULT`]).
     #[cfg_attr(feature = "serde", serde(default))]
@@ -105,6 +110,11 @@ pub struct ZigZagSettings {
     /// is more likely ([`ZigZag`](crate::ZigZag), "Sides"); absent from a file: `Positive`.
     #[cfg_attr(feature = "serde", serde(default = "positive_side"))]
     pub tie_side: Side,
+}
+
+#[cfg(feature = "serde")]
+fn paper_grid() -> usize {
+    3
 }
 
 #[cfg(feature = "serde")]
@@ -215,6 +225,7 @@ impl TrackerSettings {
             envelope_step_m: 0.1,
             camera,
             detector: DetectorConfig::for_camera::<3>(&camera),
+            detector_grid: 3,
             navigation: NavigationSettings::DEFAULT,
             speed: SpeedSettings::DEFAULT,
         }
@@ -270,6 +281,28 @@ impl TrackerSettings {
         improvements.enabled = enabled;
         Self {
             improvements: Some(improvements),
+            ..self
+        }
+    }
+
+    /// The same settings with the detector's thresholds for an `N` x `N` tile grid
+    /// ([`DetectorConfig::for_camera`], the line checks kept as they were), for a
+    /// `Tracker<N, _>`.
+    ///
+    /// ```
+    /// use cable_detect_tiles::Camera;
+    /// use cable_search::TrackerSettings;
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let settings = TrackerSettings::paper_trial(camera).for_grid::<5>();
+    /// assert_eq!(settings.detector_grid, 5);
+    /// # Ok::<(), cable_detect_tiles::Error>(())
+    /// ```
+    #[must_use]
+    pub fn for_grid<const N: usize>(self) -> Self {
+        let checks = self.detector.line_checks();
+        Self {
+            detector: DetectorConfig::for_camera::<N>(&self.camera).with_line_checks(checks),
+            detector_grid: N,
             ..self
         }
     }
