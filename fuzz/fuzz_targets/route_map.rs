@@ -3,7 +3,9 @@
 //! re-solves, follow-up surveys and queries.
 //!
 //! Asserts: no panic; a refused operation leaves the map bit for bit as it was (nodes,
-//! estimates, envelope, marginals, accepted observations, the current run, query answers);
+//! estimates, envelope, marginals, accepted observations, the current run, query answers,
+//! at once; and its whole internal state, at the end of the input, against a twin map that
+//! saw only the accepted operations);
 //! after every operation the estimates are finite, every envelope value is within
 //! `[sigma_min, sigma_max]`, the marginal standard deviations are positive (infinite only
 //! when the solve reports no marginals), `lateral_m` answers exactly inside the route.
@@ -17,7 +19,7 @@ use cable_graph::{
     AnchorCorrelation, FilterOutcome, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig,
 };
 use fuzz_inputs::Real;
-use fuzz_inputs::route::{check, fingerprint};
+use fuzz_inputs::route::{check, fingerprint, state};
 use libfuzzer_sys::fuzz_target;
 
 /// Largest route fed in.
@@ -110,7 +112,8 @@ fuzz_target!(|input: Input| {
     };
     let prior = prior(&input.prior);
     let mut buffers = Box::new(RouteBuffers::<NODES, OBS>::new());
-    let mut map = match RouteMap::try_new(config, envelope, &prior, buffers.storage()) {
+    let mut twin_buffers = Box::new(RouteBuffers::<NODES, OBS>::new());
+    let mut map = match RouteMap::try_new(config, envelope.clone(), &prior, buffers.storage()) {
         Ok(map) => map,
         Err(e) => {
             // The envelope's sigma_max is the default anchor: one that is not finite and
@@ -132,8 +135,14 @@ fuzz_target!(|input: Input| {
     assert!(prior.len() >= 2 && prior.len() <= NODES);
     assert_eq!(map.len(), prior.len());
     check(&map, None);
+    // The twin sees only the operations the map accepts: at the end both must be the same
+    // to the last bit of their internal state, so a refused operation changed nothing.
+    let Ok(mut twin) = RouteMap::try_new(config, envelope, &prior, twin_buffers.storage()) else {
+        panic!("the same construction was refused the second time");
+    };
 
     let mut time_s = 0.0_f64;
+    let mut refused = false;
     for op in input.ops.iter().take(MAX_OPS) {
         let before = fingerprint(&map);
         let result: Result<Option<bool>, RouteError> = match op {
@@ -149,9 +158,11 @@ fuzz_target!(|input: Input| {
                 };
                 let t = time_s + dt.get();
                 let accepted_before = map.accepted_count();
-                let result = map.add_observation(CablePoint::new(x, normal.get()), t);
+                let observation = CablePoint::new(x, normal.get());
+                let result = map.add_observation(observation, t);
                 if result.is_ok() {
                     time_s = t;
+                    assert_eq!(state(&twin.add_observation(observation, t)), state(&result));
                 }
                 if let Ok(outcome) = result {
                     match outcome {
@@ -177,11 +188,24 @@ fuzz_target!(|input: Input| {
             }
             Op::EndRun => {
                 map.end_run();
+                twin.end_run();
                 assert_eq!(map.current_run(), (0, false));
                 Ok(None)
             }
-            Op::Solve => map.solve().map(|r| Some(r.marginals)),
-            Op::FollowUp => map.start_follow_up().map(|()| None),
+            Op::Solve => {
+                let result = map.solve();
+                if result.is_ok() {
+                    assert_eq!(state(&twin.solve()), state(&result));
+                }
+                result.map(|r| Some(r.marginals))
+            }
+            Op::FollowUp => {
+                let result = map.start_follow_up();
+                if result.is_ok() {
+                    assert_eq!(state(&twin.start_follow_up()), state(&result));
+                }
+                result.map(|()| None)
+            }
             Op::Query(x) => {
                 let x = x.get();
                 let sigma = map.sigma_m(x);
@@ -201,6 +225,7 @@ fuzz_target!(|input: Input| {
         match result {
             Ok(marginals) => check(&map, marginals),
             Err(e) => {
+                refused = true;
                 assert_eq!(
                     fingerprint(&map),
                     before,
@@ -208,6 +233,14 @@ fuzz_target!(|input: Input| {
                 );
             }
         }
+    }
+    // Without a refusal the twin saw the same operations: nothing to compare.
+    if refused {
+        assert_eq!(
+            state(&map),
+            state(&twin),
+            "a refused operation changed the map's internal state"
+        );
     }
 });
 

@@ -1,12 +1,18 @@
 //! search's tracker from outside data: arbitrary camera, guidance settings, frame, prior and
-//! survey interval, then arbitrary sequences of steps (any time, any pose, any 3 x 3 tile
-//! grid seen from any pose) and follow-up requests.
+//! survey interval, then arbitrary sequences of steps and faults (any time, any pose: an
+//! outlier, a navigation reset flagged or not; any 3 x 3 tile grid seen from any pose, with
+//! or without an image time; a frame delivered again), follow-up and resume requests.
 //!
-//! Asserts: no panic; a refused step or follow-up leaves the tracker exactly as it was (its
-//! whole state as `Debug` shows it, the route map's storage included); a step with finite,
-//! physical input and a time that does not go back never errors; every command is finite
-//! and reports the tracker's mode; `Done` holds until a follow-up; the route map keeps its
-//! invariants (finite estimates, envelope within `[sigma_min, sigma_max]`).
+//! Asserts: no panic; a refused step, follow-up or resume leaves the tracker as it was (its
+//! mode, segment, frame counts and route map at once; its whole state as `Debug` shows it,
+//! the route map's storage included, at the end of the input against a twin tracker that saw
+//! only the accepted operations, which also gives the same report for each); a step with
+//! finite, physical input and a time that does not go back never errors; every command is
+//! finite and reports the tracker's mode; a held step (a pose beyond the speed bound)
+//! repeats the last command; `Done` is entered only from a trusted pose past the end of the
+//! interval (no stuck Done while poses are good) and holds until a follow-up or a resume;
+//! the route map keeps its invariants (finite estimates, envelope within
+//! `[sigma_min, sigma_max]`).
 #![no_main]
 
 use arbitrary::Arbitrary;
@@ -16,7 +22,7 @@ use cable_graph::RouteBuffers;
 use cable_search::{
     Field, FrameResult, Mode, StepInput, Tracker, TrackerConfig, TrackerError, TrackerSettings,
 };
-use fuzz_inputs::route::check;
+use fuzz_inputs::route::{check, fingerprint, state};
 use fuzz_inputs::{Real, physical};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Point2;
@@ -25,9 +31,12 @@ use nalgebra::Point2;
 const NODES: usize = 48;
 /// Observation storage.
 const OBS: usize = 64;
-/// Envelope table capacity: at the paper's 0.1 m step it covers 102 m of the profile,
-/// beyond where the trial cable's envelope reaches sigma_max (a shorter table is refused).
-const E: usize = 1024;
+/// Envelope table capacity: at [`ENVELOPE_STEP_M`] it covers 96 m of the profile, beyond
+/// where the trial cable's envelope reaches sigma_max (a shorter table is refused).
+const E: usize = 192;
+/// The envelope table's step, m (the embedded example's): a table a fifth of the paper's
+/// 0.1 m one to build for every input.
+const ENVELOPE_STEP_M: f64 = 0.5;
 /// Steps per input.
 const MAX_STEPS: usize = 96;
 
@@ -57,8 +66,18 @@ enum Op {
         /// Tile bits (row-major, 9 used) and the pose the image was taken at (`None`: the
         /// current pose).
         frame: Option<(u16, Option<PoseChoice>)>,
+        /// The image was taken this many tenths of a second before the step (`None`: no
+        /// image time).
+        image_age: Option<u8>,
+        /// The step says the navigation filter was reset.
+        nav_reset: bool,
+    },
+    /// The last frame result delivered again, at a later step at the same pose.
+    Redeliver {
+        dt: Real,
     },
     FollowUp,
+    Resume,
 }
 
 #[derive(Arbitrary, Debug)]
@@ -124,40 +143,75 @@ fuzz_target!(|input: Input| {
         direction,
         &prior,
         buffers.storage(),
-    ) else {
+    )
+    .map_err(|e| {
+        // E is sized for the paper's cable at this step: a refusal is for the input.
+        assert_ne!(e, TrackerError::EnvelopeTableTooSmall);
+    }) else {
         return;
     };
+    // What the tracker accepted, to replay into a twin if anything was refused.
+    let mut accepted: Vec<Accepted> = Vec::new();
     assert_eq!(tracker.mode(), Mode::Search);
     check(tracker.route(), None);
     let physical_frame = physical(ox) && physical(oy);
 
     let mut time_s = 0.0_f64;
     let mut last_time_s = f64::NEG_INFINITY;
+    let mut last_step: Option<StepInput<3>> = None;
+    let mut last_command = None;
+    let mut refused = false;
     for op in input.ops.iter().take(MAX_STEPS) {
-        let before = format!("{tracker:?}");
+        let before = lite(&tracker);
         let mode_before = tracker.mode();
-        match op {
-            Op::FollowUp => match tracker.start_follow_up() {
-                Ok(()) => {
-                    assert_eq!(mode_before, Mode::Done);
-                    assert_eq!(tracker.mode(), Mode::Search);
-                    check(tracker.route(), None);
-                }
-                Err(e) => {
-                    if mode_before != Mode::Done {
-                        assert_eq!(e, TrackerError::NotDone);
+        let (step, physical_input) = match op {
+            Op::FollowUp | Op::Resume => {
+                let resume = matches!(op, Op::Resume);
+                let result = if resume {
+                    tracker.resume()
+                } else {
+                    tracker.start_follow_up()
+                };
+                match result {
+                    Ok(()) => {
+                        assert_eq!(mode_before, Mode::Done);
+                        assert_eq!(tracker.mode(), Mode::Search);
+                        check(tracker.route(), None);
+                        accepted.push(if resume {
+                            Accepted::Resume
+                        } else {
+                            Accepted::FollowUp
+                        });
+                        // A new phase: the next held step repeats nothing from before.
+                        last_command = None;
                     }
-                    assert_eq!(
-                        format!("{tracker:?}"),
-                        before,
-                        "refused follow-up changed state"
-                    );
+                    Err(e) => {
+                        refused = true;
+                        if mode_before != Mode::Done {
+                            assert_eq!(e, TrackerError::NotDone);
+                        }
+                        assert_eq!(lite(&tracker), before, "refused {op:?} changed state");
+                    }
                 }
-            },
+                continue;
+            }
+            Op::Redeliver { dt } => {
+                let Some(last) = last_step.filter(|s| s.frame.is_some()) else {
+                    continue;
+                };
+                let step = StepInput {
+                    time_s: time_s + dt.get(),
+                    nav_reset: false,
+                    ..last
+                };
+                (step, physical_frame)
+            }
             Op::Step {
                 dt,
                 pose,
                 frame: seen,
+                image_age,
+                nav_reset,
             } => {
                 let t = time_s + dt.get();
                 let Some((pose, pose_physical)) = pose_of(&tracker, pose) else {
@@ -178,71 +232,137 @@ fuzz_target!(|input: Input| {
                             *cell = bits >> k & 1 == 1;
                         }
                         let tiles = TileGrid::from_bools(detected);
-                        (
-                            Some(FrameResult {
-                                image_time_s: None,
-                                pose_at_image,
-                                tiles,
-                            }),
-                            physical_image,
-                        )
+                        let result = FrameResult::new(pose_at_image, tiles);
+                        let result = match image_age {
+                            Some(age) => result.with_image_time_s(t - 0.1 * f64::from(*age)),
+                            None => result,
+                        };
+                        (Some(result), physical_image)
                     }
                 };
-                let step = StepInput {
-                    nav_reset: false,
-                    time_s: t,
-                    pose,
-                    frame: frame_result,
-                };
-                match tracker.step(&step) {
-                    Ok(report) => {
-                        time_s = t;
-                        last_time_s = t;
-                        let c = report.command;
-                        assert_eq!(c.mode, tracker.mode());
-                        // Known: far outside any physical range (|pose| ~ 1e130 m) the
-                        // return-to-route command can be NaN (found by this target; reported
-                        // to search). Finite commands are demanded for physical input.
-                        if physical_frame && pose_physical && image_physical {
-                            assert!(c.heading_rad.is_finite(), "command {c:?}");
-                            assert!(c.segment_start.is_finite() && c.target.is_finite(), "{c:?}");
-                            assert!(c.cross_track_m.is_finite(), "command {c:?}");
-                        }
-                        if mode_before == Mode::Done {
-                            assert_eq!(tracker.mode(), Mode::Done, "left Done without a follow-up");
-                        }
-                        if let Some(o) = report.observation {
-                            assert!(o.position().is_finite() && o.bearing_rad().is_finite());
-                        }
-                        check(tracker.route(), None);
+                let step = StepInput::new(t, pose, frame_result).with_nav_reset(*nav_reset);
+                (step, physical_frame && pose_physical && image_physical)
+            }
+        };
+        let t = step.time_s;
+        let direction = tracker.direction();
+        match tracker.step(&step) {
+            Ok(report) => {
+                time_s = t;
+                last_time_s = t;
+                last_step = Some(step);
+                let c = report.command;
+                assert_eq!(c.mode, tracker.mode());
+                accepted.push(Accepted::Step(step, report));
+                // Known: far outside any physical range (|pose| ~ 1e130 m) the
+                // return-to-route command can be NaN (found by this target; reported
+                // to search). Finite commands are demanded for physical input.
+                if physical_input {
+                    assert!(c.heading_rad.is_finite(), "command {c:?}");
+                    assert!(c.segment_start.is_finite() && c.target.is_finite(), "{c:?}");
+                    assert!(c.cross_track_m.is_finite(), "command {c:?}");
+                }
+                if mode_before == Mode::Done {
+                    assert_eq!(tracker.mode(), Mode::Done, "left Done without a request");
+                }
+                if !report.pose.is_trusted() {
+                    // Held: the last command again, in the mode it was in.
+                    assert_eq!(tracker.mode(), mode_before);
+                    assert_eq!(report.observation, None);
+                    assert!(!report.route_updated);
+                    if let Some(last) = last_command {
+                        assert_eq!(state(&c), state(&last), "a held step changed the command");
                     }
-                    Err(e) => {
-                        assert_eq!(
-                            format!("{tracker:?}"),
-                            before,
-                            "refused step ({e}) changed state"
-                        );
-                        let input_ok = t.is_finite()
-                            && t >= last_time_s
-                            && physical_frame
-                            && pose_physical
-                            && image_physical;
-                        assert!(
-                            !input_ok,
-                            "a step with finite, physical input was refused: {e}"
-                        );
-                        match e {
-                            TrackerError::NonFinite
-                            | TrackerError::OutOfRange
-                            | TrackerError::TimeReversed => {}
-                            other => panic!("step: unexpected {other:?}"),
-                        }
-                    }
+                } else if mode_before != Mode::Done && tracker.mode() == Mode::Done {
+                    // Done only from a trusted pose past the end of the interval.
+                    let along = tracker
+                        .frame()
+                        .world_to_cable(&step.pose.position())
+                        .along_m;
+                    let beyond = match direction {
+                        SurveyDirection::Increasing => along - interval.end_m(),
+                        SurveyDirection::Decreasing => interval.start_m() - along,
+                    };
+                    assert!(
+                        beyond >= -1e-9 * (1.0 + along.abs()),
+                        "Done {beyond} m before the end"
+                    );
+                }
+                last_command = Some(c);
+                if let Some(o) = report.observation {
+                    assert!(o.position().is_finite() && o.bearing_rad().is_finite());
+                }
+                check(tracker.route(), None);
+            }
+            Err(e) => {
+                refused = true;
+                assert_eq!(lite(&tracker), before, "refused step ({e}) changed state");
+                let input_ok = t.is_finite() && t >= last_time_s && physical_input;
+                assert!(
+                    !input_ok,
+                    "a step with finite, physical input was refused: {e}"
+                );
+                match e {
+                    TrackerError::NonFinite
+                    | TrackerError::OutOfRange
+                    | TrackerError::TimeReversed => {}
+                    other => panic!("step: unexpected {other:?}"),
                 }
             }
         }
     }
+    // A twin that sees only the accepted operations must give the same reports and end in
+    // the same state, to the last bit (without a refusal it would see the same operations:
+    // nothing to compare).
+    if refused {
+        let mut twin_buffers = Box::new(RouteBuffers::<NODES, OBS>::new());
+        let Ok(mut twin) = Tracker::<3, E>::try_new(
+            config,
+            frame,
+            interval,
+            direction,
+            &prior,
+            twin_buffers.storage(),
+        ) else {
+            panic!("the same construction was refused the second time");
+        };
+        for op in &accepted {
+            match op {
+                Accepted::Step(step, report) => assert_eq!(
+                    state(&twin.step(step)),
+                    state(&Ok::<_, TrackerError>(*report)),
+                    "the twin's report differs"
+                ),
+                Accepted::FollowUp => assert_eq!(twin.start_follow_up(), Ok(())),
+                Accepted::Resume => assert_eq!(twin.resume(), Ok(())),
+            }
+        }
+        assert_eq!(
+            state(&tracker),
+            state(&twin),
+            "a refused operation changed the tracker's internal state"
+        );
+    }
 });
+
+/// An operation the tracker accepted, with its report.
+enum Accepted {
+    Step(StepInput<3>, cable_search::StepReport),
+    FollowUp,
+    Resume,
+}
+
+/// What the API shows of the tracker (cheap: no formatting of its tables).
+fn lite<const N: usize, const E2: usize>(
+    tracker: &Tracker<'_, N, E2>,
+) -> (Mode, String, cable_search::FrameCounts, Vec<u64>) {
+    (
+        tracker.mode(),
+        state(&tracker.segment()),
+        tracker.frame_counts(),
+        fingerprint(tracker.route()),
+    )
+}
 
 fn config(settings: &Settings) -> Option<TrackerConfig> {
     let camera = match settings.camera {
@@ -250,6 +370,7 @@ fn config(settings: &Settings) -> Option<TrackerConfig> {
         Some((h, v, alt)) => Camera::try_new(h.get_f32(), v.get_f32(), alt.get_f32()).ok()?,
     };
     let mut s = TrackerSettings::paper_trial(camera);
+    s.envelope_step_m = ENVELOPE_STEP_M;
     if let Some(l) = settings.waypoint_distance {
         let l = l.get();
         s.guidance.waypoint_distance_m = l;

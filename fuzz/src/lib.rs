@@ -150,7 +150,8 @@ pub mod route {
         );
     }
 
-    /// Everything observable about the map, as bits, so that NaN and -0.0 compare exactly.
+    /// Everything observable about the map through its API, as bits, so that NaN and -0.0
+    /// compare exactly (cheap: no formatting).
     pub fn fingerprint<const N: usize>(map: &RouteMap<'_, N>) -> Vec<u64> {
         let mut bits = Vec::new();
         for node in map.nodes() {
@@ -183,9 +184,14 @@ pub mod route {
             bits.push(map.sigma_m(x).to_bits());
             bits.push(map.lateral_m(x).map_or(u64::MAX, f64::to_bits));
         }
-        // And the whole internal state, storage and solver scratch included, as Debug
-        // shows it (shortest round-trip decimals, so every f64 but NaN payloads is exact).
-        bits.extend(format!("{map:?}").bytes().map(u64::from));
         bits
+    }
+
+    /// The whole internal state, storage and solver scratch included, as Debug shows it
+    /// (shortest round-trip decimals, so every f64 but NaN payloads is exact). Costly (every
+    /// table entry formatted): the targets compare it once per input, between the map and a
+    /// twin that saw only the operations the map accepted, not once per operation.
+    pub fn state<T: core::fmt::Debug>(value: &T) -> String {
+        format!("{value:?}")
     }
 }
