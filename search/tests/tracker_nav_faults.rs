@@ -373,3 +373,17 @@ fn a_finite_pose_beyond_the_range_is_out_of_range_not_non_finite() {
     let far = StepInput::new(0.2, Pose2::try_new(1e9, 7.5, 0.0).unwrap(), None);
     assert_eq!(tracker.step(&far), Err(TrackerError::OutOfRange));
 }
+
+#[test]
+fn a_non_finite_image_time_is_refused_and_changes_nothing() {
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker(&mut buffers);
+    let mut t = 0.0;
+    fly(&mut tracker, &mut t, 0.0, 5.0);
+    let before = format!("{tracker:?}");
+    for bad in [f64::NAN, f64::INFINITY] {
+        let r = tracker.step(&seen(t, 5.2, 7.5, (5.2, 7.5, Some(bad))));
+        assert_eq!(r, Err(TrackerError::NonFinite));
+        assert_eq!(format!("{tracker:?}"), before);
+    }
+}
