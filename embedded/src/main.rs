@@ -195,8 +195,9 @@ fn survey(tracker: &mut Tracker<'static, TILES, ENVELOPE>, start_time_s: f64) ->
         } else {
             None
         };
+        // The first step puts the vehicle at the survey's start: a navigation reset.
         let Ok(report) = tracker.step(&StepInput {
-            nav_reset: false,
+            nav_reset: step == 0,
             time_s,
             pose,
             frame,
