@@ -167,6 +167,38 @@ impl<const N: usize> Envelope<N> {
         }
     }
 
+    /// Whether a table of `N` nodes at `step_m` holds the profile of `params` until it
+    /// reaches `limits.max_m` or ends (breaking load, right angle): if not, the envelope
+    /// [`Self::try_new`] builds would be cut short and jump to `sigma_max` at its end. The
+    /// same integration as the table's, with nothing stored: `N` RK4 steps at most, a few
+    /// hundred bytes of stack.
+    ///
+    /// ```
+    /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
+    /// let limits = SigmaLimits::PAPER_TRIAL;
+    /// assert!(Envelope::<320>::table_holds(CableParams::PAPER_TRIAL, limits, 0.5)?);
+    /// assert!(!Envelope::<4>::table_holds(CableParams::PAPER_TRIAL, limits, 0.5)?);
+    /// # Ok::<(), cable_catenary::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Those of [`ProfileIter::try_new`] for the step.
+    pub fn table_holds(
+        params: CableParams,
+        limits: SigmaLimits,
+        step_m: f64,
+    ) -> Result<bool, Error> {
+        let mut profile = ProfileIter::try_new(params, step_m, f64::INFINITY)?;
+        let mut nodes = 0;
+        for node in profile.by_ref().take(N) {
+            if node.y_m >= limits.max_m {
+                return Ok(true);
+            }
+            nodes += 1;
+        }
+        Ok(nodes < N || profile.end().is_some())
+    }
+
     /// Integrates the profile of `params` with step `step_m` into this envelope's own table,
     /// as [`Self::try_new`] does into a new one: no envelope is built on the stack.
     ///

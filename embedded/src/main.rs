@@ -231,6 +231,7 @@ fn survey(
         let frame = if step % STEPS_PER_IMAGE == 0 {
             let arrived = pending.take();
             pending = Some(FrameResult {
+                image_time_s: None,
                 pose_at_image: pose,
                 tiles: classify(&camera, &pose),
             });
@@ -240,7 +241,9 @@ fn survey(
         };
         #[cfg(feature = "qemu")]
         let (arrived, started) = (frame.is_some(), meter.now());
+        // The first step puts the vehicle at the survey's start: a navigation reset.
         let Ok(report) = tracker.step(&StepInput {
+            nav_reset: step == 0,
             time_s,
             pose,
             frame,

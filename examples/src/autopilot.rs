@@ -14,6 +14,8 @@ use crate::camera::N;
 pub struct Frame {
     /// Estimated pose when the image was taken.
     pub pose_at_image: Pose2,
+    /// Simulation time when the image was taken, s.
+    pub time_s: f64,
     /// Tiles marked as cable.
     pub tiles: TileGrid<N>,
 }
@@ -28,7 +30,7 @@ pub struct PilotInput<'a> {
     /// A classifier result that arrived at this step.
     pub frame: Option<&'a Frame>,
     /// The navigation estimate was reset at this step (a known step change of the
-    /// navigation error). No pilot uses it yet: the tracker's step input has no such field.
+    /// navigation error): the tracker trusts the step's pose however far it jumped.
     pub nav_reset: bool,
 }
 

@@ -8,8 +8,8 @@ use cable_detect_tiles::{Camera, DetectorConfig};
 use cable_graph::Kernel;
 use cable_graph::route::{AnchorCorrelation, RouteMapSettings};
 use cable_search::{
-    Acquisition, GuidanceSettings, ImprovementSet, Improvements, LosSettings, ReturnSettings, Side,
-    TrackerSettings, ZigZagSettings,
+    Acquisition, GuidanceSettings, ImprovementSet, Improvements, LosSettings, NavigationSettings,
+    ReturnSettings, Side, SpeedSettings, TrackerSettings, ZigZagSettings,
 };
 
 use crate::status::{
@@ -376,6 +376,10 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
         envelope_step_m: c.envelope_step_m,
         camera,
         detector,
+        // The C settings have no navigation fields: the library's defaults.
+        detector_grid: CT_TILE_GRID_SIZE,
+        navigation: NavigationSettings::DEFAULT,
+        speed: SpeedSettings::DEFAULT,
     })
 }
 

@@ -299,10 +299,12 @@ unsafe fn step(
     check_out(out)?;
     outside(handle, out as usize, size_of::<ct_command>())?;
     let input = StepInput {
+        nav_reset: false,
         time_s,
         pose: pose2(&pose)?,
         frame: match frame {
             Some(f) => Some(FrameResult {
+                image_time_s: None,
                 pose_at_image: pose2(&f.pose_at_image)?,
                 tiles: TileGrid::from_bools(f.tiles.map(|row| row.map(|t| t != 0))),
             }),

@@ -73,6 +73,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
             pending = Some((
                 t + delay,
                 FrameResult {
+                    image_time_s: None,
                     pose_at_image: pose,
                     tiles,
                 },
@@ -88,6 +89,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
         };
         let report = tracker
             .step(&StepInput {
+                nav_reset: false,
                 time_s: t,
                 pose,
                 frame,
@@ -136,6 +138,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
     // Done holds until a follow-up is requested; the follow-up runs back.
     let hold = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: t + 1.0,
             pose,
             frame: None,
@@ -155,6 +158,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
     assert_eq!(tracker.mode(), Mode::Search);
     let next = tracker
         .step(&StepInput {
+            nav_reset: false,
             time_s: t + 2.0,
             pose,
             frame: None,

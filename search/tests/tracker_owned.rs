@@ -45,6 +45,7 @@ fn fly<S: RouteStore>(
     for k in 0..steps {
         let frame = (k % 4 == 0).then(|| FrameResult {
             pose_at_image: *pose,
+            image_time_s: None,
             tiles: if pose.y_m().abs() < 1.0 {
                 line
             } else {
@@ -52,6 +53,7 @@ fn fly<S: RouteStore>(
             },
         });
         let report = tracker.step(&StepInput {
+            nav_reset: false,
             time_s: *t,
             pose: *pose,
             frame,
@@ -76,11 +78,7 @@ fn an_idle_tracker_refuses_to_step_until_restarted() {
     let mut tracker: Box<Owned> = Box::new(OwnedTracker::idle(RouteBuffers::new()));
     assert_eq!(tracker.mode(), Mode::Done);
     assert!(tracker.route().is_empty());
-    let input = StepInput {
-        time_s: 0.0,
-        pose: start(),
-        frame: None,
-    };
+    let input = StepInput::new(0.0, start(), None);
     assert_eq!(tracker.step(&input), Err(TrackerError::NoRoute));
     assert_eq!(
         tracker.start_follow_up(),

@@ -151,10 +151,11 @@ proptest! {
             let along = s.along * prior.length;
             let pose = prior.pose(along, s.normal, s.heading);
             let frame = s.frame.map(|(da, dn, tiles)| FrameResult {
+                image_time_s: None,
                 pose_at_image: prior.pose(along + da, s.normal + dn, s.heading),
                 tiles: TileGrid::from_bools(tiles),
             });
-            let input = StepInput { time_s: t, pose, frame };
+            let input = StepInput { time_s: t, pose, frame , nav_reset: false };
             let r = route.step(&input).unwrap();
             let c = cable.step(&input).unwrap();
             prop_assert!(

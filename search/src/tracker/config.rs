@@ -7,7 +7,9 @@ use core::f64::consts::FRAC_PI_2;
 
 use super::error::{Field, TrackerError};
 use super::improvement::{Improvement, ImprovementSet};
+use super::nav_guard::NavigationSettings;
 use super::settings::{Acquisition, Improvements, TrackerSettings, check};
+use super::speed::SpeedSettings;
 use crate::{IlosConfig, ReturnConfig, ZigZagConfig};
 
 /// Everything the tracker needs, validated once: built from [`TrackerSettings`] by
@@ -132,6 +134,8 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
                 )
             })?;
         check(positive(settings.envelope_step_m), Field::EnvelopeStep)?;
+        settings.navigation.validate()?;
+        settings.speed.validate()?;
         Ok(Self {
             settings,
             improvements,
@@ -183,6 +187,9 @@ impl TrackerConfig {
                 envelope_step_m: 1.0,
                 camera,
                 detector,
+                detector_grid: 3,
+                navigation: super::nav_guard::NavigationSettings::DEFAULT,
+                speed: super::speed::SpeedSettings::DEFAULT,
             },
             improvements: Improvements::PAPER,
             ilos: IlosConfig::PLAIN_UNIT,
@@ -314,6 +321,18 @@ impl TrackerConfig {
     #[must_use]
     pub fn follow_miss_frames(&self) -> u32 {
         self.improvements.follow_miss_frames
+    }
+
+    /// The navigation-fault settings (the speed bound and the distance past the end).
+    #[must_use]
+    pub fn navigation(&self) -> NavigationSettings {
+        self.settings.navigation
+    }
+
+    /// When the command asks to slow down.
+    #[must_use]
+    pub fn speed(&self) -> SpeedSettings {
+        self.settings.speed
     }
 
     /// The acquisition sweep, if any.

@@ -37,6 +37,16 @@ pub enum Field {
     AcquisitionAngle,
     /// `envelope_step_m`: finite and positive.
     EnvelopeStep,
+    /// `navigation.max_speed_mps`: finite and positive.
+    MaxSpeed,
+    /// `navigation.jump_margin_m`: finite and non-negative.
+    JumpMargin,
+    /// `navigation.confirm_poses`: at least 1.
+    ConfirmPoses,
+    /// `navigation.done_distance_m`: finite and non-negative.
+    DoneDistance,
+    /// `speed.slow_after_s`: finite and positive.
+    SlowAfter,
 }
 
 impl fmt::Display for Field {
@@ -62,6 +72,11 @@ impl fmt::Display for Field {
             Self::FollowMissFrames => "`improvements.follow_miss_frames` must be at least 1",
             Self::AcquisitionAngle => "`improvements.acquisition.beta_rad` must lie in (0, pi/2)",
             Self::EnvelopeStep => "`envelope_step_m` must be finite and positive",
+            Self::MaxSpeed => "`navigation.max_speed_mps` must be finite and positive",
+            Self::JumpMargin => "`navigation.jump_margin_m` must be finite and non-negative",
+            Self::ConfirmPoses => "`navigation.confirm_poses` must be at least 1",
+            Self::DoneDistance => "`navigation.done_distance_m` must be finite and non-negative",
+            Self::SlowAfter => "`speed.slow_after_s` must be finite and positive",
         })
     }
 }
@@ -73,9 +88,23 @@ impl fmt::Display for Field {
 pub enum TrackerError {
     /// A time, pose or observation is NaN or infinite (or overflows in the cable frame).
     NonFinite,
+    /// A finite pose beyond the documented range: farther than
+    /// [`MAX_RANGE_M`](super::MAX_RANGE_M) from the frame's origin, along or across.
+    OutOfRange,
+    /// The detector's thresholds were made for another tile grid than the tracker's `N`
+    /// ([`TrackerSettings::detector_grid`](super::TrackerSettings::detector_grid)).
+    DetectorGridMismatch {
+        /// The grid size the settings' detector was made for.
+        configured: usize,
+        /// The tracker's grid size `N`.
+        grid: usize,
+    },
+    /// The envelope table (`E` entries at `envelope_step_m`) ends before the catenary
+    /// envelope reaches `sigma_max`: beyond it the envelope would jump to `sigma_max`.
+    EnvelopeTableTooSmall,
     /// The step's time is earlier than the previous step's.
     TimeReversed,
-    /// `start_follow_up` outside [`Mode::Done`](super::Mode::Done).
+    /// `start_follow_up` or `resume` outside [`Mode::Done`](super::Mode::Done).
     NotDone,
     /// The planned survey interval reaches beyond the route's first or last node.
     IntervalOutsideRoute,
@@ -101,9 +130,19 @@ impl fmt::Display for TrackerError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NonFinite => f.write_str("a time, pose or observation is NaN or infinite"),
+            Self::OutOfRange => {
+                f.write_str("a pose is beyond the tracker's range (MAX_RANGE_M from the origin)")
+            }
+            Self::DetectorGridMismatch { configured, grid } => write!(
+                f,
+                "the detector's thresholds are for a {configured} x {configured} tile grid, the tracker's is {grid} x {grid}"
+            ),
+            Self::EnvelopeTableTooSmall => f.write_str(
+                "the envelope table ends before the envelope reaches sigma_max (raise E or the step)",
+            ),
             Self::TimeReversed => f.write_str("the step's time is earlier than the previous one"),
             Self::NotDone => {
-                f.write_str("a follow-up survey can only start once the survey is done")
+                f.write_str("a survey can only be followed up or resumed once it is done")
             }
             Self::IntervalOutsideRoute => {
                 f.write_str("the survey interval reaches beyond the route's nodes")

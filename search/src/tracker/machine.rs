@@ -13,11 +13,14 @@ use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage, RouteStore}
 use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
 use super::config::TrackerConfig;
 use super::error::TrackerError;
+use super::frame_guard::{FrameCounts, FrameGuard};
+use super::nav_guard::{Fix, NavGuard, PoseCheck};
 use super::phase::{Facts, Next, Phase, decide};
 use super::route_corridor::RouteCorridor;
 use super::search::Context;
+use super::speed::SpeedRequest;
 use super::types::{Command, Mode, StepInput, StepReport};
-use crate::{Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
+use crate::{Corridor, Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
 
 /// Relative tolerance when checking that the survey interval lies within the route.
 const INTERVAL_TOLERANCE: f64 = 1e-9;
@@ -49,6 +52,16 @@ pub struct Tracker<
     /// The last step's vehicle position, in the frame and in the world: the centre of the
     /// next step's [`KpHint`] (nothing for a straight frame, which needs no hint).
     pub(super) last_fix: F::Fix,
+    /// The pose check against the speed bound and the distance past the end (module
+    /// `nav_guard`).
+    pub(super) nav: NavGuard,
+    /// The last command made, which a held step repeats.
+    pub(super) last_command: Option<Command>,
+    /// The pose history that frames are checked against, and the frames ignored (module
+    /// `frame_guard`).
+    pub(super) frames: FrameGuard,
+    /// When the last classifier result that was used arrived, s (for the speed request).
+    pub(super) last_frame_time_s: f64,
 }
 
 /// The guidance state: the phase, the controllers it drives, and the survey-level facts.
@@ -85,6 +98,28 @@ pub(super) fn interval_within(interval: SurveyInterval, start_m: f64, end_m: f64
     !(interval.start_m() < start_m - scale || interval.end_m() > end_m + scale)
 }
 
+/// The checks of a configuration against the tracker's const parameters, made before
+/// anything is built or written ([`Tracker::try_new`] and [`Tracker::restart`]): the
+/// detector is configured for the grid `N`, and a table of `E` envelope nodes holds the
+/// profile until it reaches `sigma_max` or ends (a table cut short by `E` would jump to
+/// `sigma_max` at its end; a profile that ends, at the breaking load or a right angle, is
+/// complete as it is). Time: at most `E` RK4 steps; no table is built.
+pub(super) fn check_construction<const N: usize, const E: usize>(
+    config: &TrackerConfig,
+) -> Result<(), TrackerError> {
+    let configured = config.settings().detector_grid;
+    if configured != N {
+        return Err(TrackerError::DetectorGridMismatch {
+            configured,
+            grid: N,
+        });
+    }
+    if !Envelope::<E>::table_holds(config.cable(), config.limits(), config.envelope_step_m())? {
+        return Err(TrackerError::EnvelopeTableTooSmall);
+    }
+    Ok(())
+}
+
 /// The largest distance from the cable frame's origin, along or across, that a step accepts,
 /// metres: a hundred thousand kilometres, beyond any route, and far below where the
 /// guidance's squared distances overflow.
@@ -113,7 +148,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     ///     &prior,
     ///     buffers.storage(),
     /// )?;
-    /// let report = tracker.step(&StepInput { time_s: 0.0, pose: Pose2::try_new(0.0, 7.5, 0.0)?, frame: None })?;
+    /// let report = tracker.step(&StepInput::new(0.0, Pose2::try_new(0.0, 7.5, 0.0)?, None))?;
     /// assert_eq!(report.command.mode, Mode::Search);
     /// assert!(report.command.heading_rad.is_finite());
     /// # Ok::<(), Box<dyn core::error::Error>>(())
@@ -122,8 +157,12 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     /// # Errors
     /// [`TrackerError::Catenary`] for the envelope, [`TrackerError::Route`] for the route
     /// map (prior, storage, an envelope `sigma_max` that cannot be the default anchor),
-    /// [`TrackerError::IntervalOutsideRoute`]. The settings were checked when the
-    /// configuration was built ([`TrackerSettings::build`](super::TrackerSettings::build)).
+    /// [`TrackerError::IntervalOutsideRoute`]; for the const parameters,
+    /// [`TrackerError::DetectorGridMismatch`] when the settings' detector was made for
+    /// another grid than `N` and [`TrackerError::EnvelopeTableTooSmall`] when `E` entries at
+    /// the envelope step end before the envelope reaches `sigma_max`. The settings were
+    /// checked when the configuration was built
+    /// ([`TrackerSettings::build`](super::TrackerSettings::build)).
     pub fn try_new(
         config: TrackerConfig,
         frame: F,
@@ -132,6 +171,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         prior: &[CablePoint],
         storage: S,
     ) -> Result<Self, TrackerError> {
+        check_construction::<N, E>(&config)?;
         let envelope =
             Envelope::<E>::try_new(config.cable(), config.limits(), config.envelope_step_m())?;
         let route = RouteMap::try_new(config.route(), envelope, prior, storage)?;
@@ -148,6 +188,10 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             state: State::start(&config),
             last_time_s: f64::NEG_INFINITY,
             last_fix: F::Fix::default(),
+            nav: NavGuard::NEW,
+            last_command: None,
+            frames: FrameGuard::NEW,
+            last_frame_time_s: f64::NEG_INFINITY,
         })
     }
 
@@ -157,19 +201,61 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     /// panics.
     ///
     /// # Errors
-    /// [`TrackerError::NonFinite`] for a non-finite time, a pose farther than
-    /// [`MAX_RANGE_M`] along or across the frame (where squared distances in the guidance
-    /// would overflow; found by fuzzing at 1e130 m), or an observation that overflows in the
-    /// cable frame; [`TrackerError::TimeReversed`] for a time before the previous step's. The
-    /// tracker is unchanged on error; finite input within range never errors.
+    /// [`TrackerError::NonFinite`] for a non-finite time or image time, or a pose or
+    /// observation that overflows in the cable frame; [`TrackerError::OutOfRange`] for a
+    /// finite pose farther than [`MAX_RANGE_M`] along or across the frame (where squared
+    /// distances in the guidance would overflow; found by fuzzing at 1e130 m);
+    /// [`TrackerError::TimeReversed`] for a time before the previous step's. The
+    /// tracker is unchanged on error; finite input within range never errors. A pose beyond
+    /// the speed bound is not an error: the step holds the last command and says so in
+    /// [`StepReport::pose`] (module docs, "Navigation faults").
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn step(&mut self, input: &StepInput<N>) -> Result<StepReport, TrackerError> {
         let (position, at) = self.validate(input)?;
         let seen = self.observe(input, position)?;
         // Validated: nothing below fails.
+        let verdict = self.nav.assess(
+            &self.config.navigation(),
+            input.pose.position(),
+            input.time_s,
+            input.nav_reset,
+        );
+        self.nav.commit(&verdict);
+        if !verdict.check.is_trusted() {
+            // The time stays that of the last trusted step: the next one integrates over
+            // all the time the held command was flown.
+            return Ok(self.held(verdict.check, &input.pose, position));
+        }
+        let now = Fix {
+            position: input.pose.position(),
+            time_s: input.time_s,
+        };
+        let frame_refused = input.frame.and_then(|frame| {
+            let image = Fix {
+                position: frame.pose_at_image.position(),
+                time_s: frame.image_time_s.unwrap_or(f64::NAN),
+            };
+            let settings = self.config.navigation();
+            self.frames
+                .check(&settings, image, frame.image_time_s.is_some(), &now)
+        });
+        self.frames
+            .commit(now, input.frame.and_then(|f| f.image_time_s), frame_refused);
+        // An ignored frame is as if none had arrived.
+        let (seen, input) = if frame_refused.is_some() {
+            (
+                None,
+                &StepInput {
+                    frame: None,
+                    ..*input
+                },
+            )
+        } else {
+            (seen, input)
+        };
         let dt_s = self.advance_time(input.time_s);
         self.last_fix = F::fix(position.along_m, input.pose.position());
-        let (mut facts, recorded) = self.record(seen, input, position);
+        let (mut facts, recorded) = self.record(seen, input, position, verdict.moved_m);
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m())
                 .with_half_width_cap_m(self.half_width_cap_m(position));
@@ -185,8 +271,57 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             at,
             direction: self.direction,
         };
-        let command = self.state.command(&context, &input.pose, position, dt_s);
-        Ok(self.report(command, seen, recorded, action))
+        let mut command = self.state.command(&context, &input.pose, position, dt_s);
+        if input.frame.is_some() {
+            self.last_frame_time_s = input.time_s;
+        }
+        command.speed = self
+            .config
+            .speed()
+            .request(command.mode, input.time_s - self.last_frame_time_s);
+        self.last_command = Some(command);
+        let mut report = self.report(command, seen, recorded, action, verdict.check);
+        report.frame_refused = frame_refused;
+        Ok(report)
+    }
+
+    /// The report of a step whose pose is not trusted: the last command again (in the mode
+    /// the tracker is in), no observation, nothing recorded.
+    fn held(&self, check: PoseCheck, pose: &Pose2, position: CablePoint) -> StepReport {
+        // Not reached without a last command: the first step is always trusted.
+        let last = self.last_command.unwrap_or_else(|| hold(pose, position));
+        StepReport {
+            command: Command {
+                mode: self.mode(),
+                ..last
+            },
+            observation: None,
+            route_updated: false,
+            filter: None,
+            route_error: None,
+            pose: check,
+            frame_refused: None,
+        }
+    }
+
+    /// Leaves [`Mode::Done`] and carries the same survey on, in [`Mode::Search`] from wherever
+    /// the vehicle is, in the same direction and over the same interval (for a survey that
+    /// ended on a bad fix, or that the operator extends after moving the vehicle back). The
+    /// route map keeps everything; the distance past the end counts again from zero, so a
+    /// vehicle still past the end is done again once it has flown
+    /// [`NavigationSettings::done_distance_m`](super::NavigationSettings::done_distance_m)
+    /// more.
+    ///
+    /// # Errors
+    /// [`TrackerError::NotDone`] in any other mode (nothing changes).
+    pub fn resume(&mut self) -> Result<(), TrackerError> {
+        if self.state.phase != Phase::Done {
+            return Err(TrackerError::NotDone);
+        }
+        self.state.transition(Next::Search, &Facts::default());
+        self.state.ret.reset();
+        self.nav.restart_end();
+        Ok(())
     }
 
     /// Starts a follow-up survey in the opposite direction from the updated route and
@@ -208,6 +343,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             self.route.start_follow_up()?;
         }
         self.direction = self.direction.reversed();
+        self.nav.restart_end();
         // A new survey: the search from scratch, and none of the last survey's facts.
         self.state.transition(Next::Search, &Facts::default());
         self.state.ret.reset();
@@ -218,6 +354,12 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             0
         };
         Ok(())
+    }
+
+    /// The frame results ignored so far, by reason (module docs, "Navigation faults").
+    #[must_use]
+    pub fn frame_counts(&self) -> FrameCounts {
+        self.frames.counts
     }
 
     /// The current mode.
@@ -268,10 +410,13 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         if self.route.is_empty() {
             return Err(TrackerError::NoRoute);
         }
-        if !input.time_s.is_finite() {
+        let image_time_finite = input
+            .frame
+            .is_none_or(|f| f.image_time_s.is_none_or(f64::is_finite));
+        if !(input.time_s.is_finite() && image_time_finite) {
             return Err(TrackerError::NonFinite);
         }
-        if input.time_s < self.last_time_s {
+        if input.time_s < self.last_time_s || input.time_s < self.nav.held_time_s() {
             return Err(TrackerError::TimeReversed);
         }
         let located = self
@@ -285,8 +430,11 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             && located.kp_rate.is_finite()
             && located.kp_rate > 0.0
             && located.kp_per_dcc.is_finite();
-        if !(in_range && vehicle.heading_rad.is_finite() && rates) {
+        if !(vehicle.heading_rad.is_finite() && rates) {
             return Err(TrackerError::NonFinite);
+        }
+        if !in_range {
+            return Err(TrackerError::OutOfRange);
         }
         Ok((vehicle.position, located))
     }
@@ -330,13 +478,14 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         KpHint::try_new(kp_m, 2.0 * moved_m + margin_m).ok()
     }
 
-    /// The frame result as an observation in the frame and its waypoint, if it is a line.
-    /// Changes nothing.
+    /// The frame result as an observation in the frame and its waypoint, if it is a line;
+    /// no waypoint for a line beyond the envelope by more than the return threshold, where
+    /// the cable cannot physically be (it never steers). Changes nothing.
     fn observe(
         &self,
         input: &StepInput<N>,
         position: CablePoint,
-    ) -> Result<Option<(CableObservation, CablePoint)>, TrackerError> {
+    ) -> Result<Option<(CableObservation, Option<CablePoint>)>, TrackerError> {
         let Some(result) = input.frame else {
             return Ok(None);
         };
@@ -364,7 +513,13 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             self.config.waypoint_distance_m(),
         )
         .map_err(|_| TrackerError::NonFinite)?;
-        Ok(Some((observation, waypoint)))
+        // Outside the corridor's along range there is no envelope to judge by: it steers.
+        let outside = corridor.centre_m(at).is_some_and(|centre| {
+            let beyond_m =
+                libm::fabs(observation.position().normal_m - centre) - corridor.half_width_m(at);
+            beyond_m > self.config.ret().threshold_m()
+        });
+        Ok(Some((observation, (!outside).then_some(waypoint))))
     }
 
     /// The paper's `t_CB' = H_CI H_IB t_BB'` and the line's bearing, in the frame (for a
@@ -410,32 +565,40 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
 
     /// The step's facts that come before the corridor: the frame counted for the miss
     /// budget, the observation handed to the route map's consecutive filter (an accepted
-    /// run re-solves the map) with its follow segment, and the end of the interval. Done
+    /// run re-solves the map) with its follow segment, and the end of the interval (once
+    /// the vehicle has flown the done distance past it, `moved_m` this step). Done
     /// holds (rule 1): the map is final until a follow-up starts, so nothing is recorded.
     fn record(
         &mut self,
-        seen: Option<(CableObservation, CablePoint)>,
+        seen: Option<(CableObservation, Option<CablePoint>)>,
         input: &StepInput<N>,
         position: CablePoint,
+        moved_m: f64,
     ) -> (Facts, Option<Result<FilterOutcome, RouteError>>) {
         let mut facts = Facts::default();
         if self.state.phase == Phase::Done {
             return (facts, None);
         }
-        self.state
-            .count_frame(seen.is_some(), input.frame.is_some());
-        facts.passed_end = self.passed_end(position);
+        // A line that does not steer is not the cable: a miss.
+        let steers = seen.is_some_and(|(_, waypoint)| waypoint.is_some());
+        self.state.count_frame(steers, input.frame.is_some());
+        facts.passed_end = self.nav.stayed_past_end(
+            self.beyond_end_m(position),
+            moved_m,
+            self.config.navigation().done_distance_m,
+        );
         let Some((observation, waypoint)) = seen else {
             return (facts, None);
         };
         let outcome = self
             .route
             .add_observation(observation.position(), input.time_s);
-        facts.detection = PathSegment::try_new(observation.position(), waypoint).ok();
+        facts.detection =
+            waypoint.and_then(|w| PathSegment::try_new(observation.position(), w).ok());
         // Only an observation that continues a run (a second one within d_obs) anchors the
         // local search: isolated false positives, frequent at a fast classifier rate, would
         // otherwise pin the search to where no cable is.
-        if self.route.current_run().0 >= 2 {
+        if facts.detection.is_some() && self.route.current_run().0 >= 2 {
             facts.confirmed = Some(observation.position());
         }
         (facts, Some(outcome))
@@ -446,9 +609,10 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     fn report(
         &mut self,
         command: Command,
-        seen: Option<(CableObservation, CablePoint)>,
+        seen: Option<(CableObservation, Option<CablePoint>)>,
         recorded: Option<Result<FilterOutcome, RouteError>>,
         action: RouteAction,
+        pose: PoseCheck,
     ) -> StepReport {
         let (filter, mut route_error) = match recorded {
             Some(Ok(outcome)) => (Some(outcome), None),
@@ -475,14 +639,19 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             route_updated,
             filter,
             route_error,
+            pose,
+            frame_refused: None,
         }
     }
 
-    fn passed_end(&self, position: CablePoint) -> bool {
-        match self.direction {
-            SurveyDirection::Increasing => position.along_m >= self.interval.end_m(),
-            SurveyDirection::Decreasing => position.along_m <= self.interval.start_m(),
-        }
+    /// How far past the end of the interval in the survey direction the vehicle is, m
+    /// (`None` before it).
+    fn beyond_end_m(&self, position: CablePoint) -> Option<f64> {
+        let beyond_m = match self.direction {
+            SurveyDirection::Increasing => position.along_m - self.interval.end_m(),
+            SurveyDirection::Decreasing => self.interval.start_m() - position.along_m,
+        };
+        (beyond_m >= 0.0).then_some(beyond_m)
     }
 }
 
@@ -586,6 +755,7 @@ impl State {
                 segment_start: position,
                 target: command.target,
                 cross_track_m: command.offset_m,
+                speed: SpeedRequest::Cruise,
             },
             Phase::Follow { segment, .. } => match self.ilos.steer(&segment, position, dt_s) {
                 Ok(out) => steer_command(&context.at, Mode::Follow, &segment, &out),
@@ -638,6 +808,7 @@ pub(super) fn steer_command(
         segment_start: segment.start(),
         target: segment.end(),
         cross_track_m: out.cross_track_m,
+        speed: SpeedRequest::Cruise,
     }
 }
 
@@ -658,6 +829,7 @@ pub(super) fn direct(
         segment_start: position,
         target,
         cross_track_m: 0.0,
+        speed: SpeedRequest::Cruise,
     }
 }
 
@@ -669,5 +841,6 @@ fn hold(pose: &Pose2, position: CablePoint) -> Command {
         segment_start: position,
         target: position,
         cross_track_m: 0.0,
+        speed: SpeedRequest::Hold,
     }
 }

@@ -95,7 +95,7 @@
 //! | # | phase | fact | next | rule |
 //! |---|---|---|---|---|
 //! | 1 | Done | any | stay (hold) | item 6 |
-//! | 2 | any | past the interval's end | Done, after a final solve | item 6 |
+//! | 2 | any | past the interval's end, by the done distance | Done, after a final solve | item 6 |
 //! | 3 | any | beyond the envelope by the return threshold | Return | paper's return to route; item 5 |
 //! | 4 | any | a detection whose follow holds | Follow its segment | paper's cable following; item 2 |
 //! | 5 | any | a detection whose follow does not hold | Search, restarted | item 4 |
@@ -188,6 +188,30 @@
 //! of objects); the workspace README shows its tables for the field trial, its GPU variant
 //! and the earlier simulation's rates.
 //!
+//! # Navigation faults
+//!
+//! Before the rules, each step's pose is checked against a speed bound from the last
+//! trusted pose ([`NavigationSettings`]): a pose that jumped further than the vehicle can
+//! have moved is not trusted until the navigation confirms it with
+//! [`NavigationSettings::confirm_poses`] consistent poses at the new place, or the caller
+//! sets [`StepInput::nav_reset`]. An untrusted step repeats the last command
+//! ([`StepReport::pose`] is [`PoseCheck::Held`]) and changes nothing but the check and the
+//! time. Rule 2 needs the vehicle to have flown [`NavigationSettings::done_distance_m`] past
+//! the end, and [`Tracker::resume`] leaves Done to carry the same survey on.
+//!
+//! A frame result is then checked against the last [`POSE_HISTORY`] trusted poses: one
+//! re-delivered (the same [`FrameResult::image_time_s`] as the last) or taken at a pose the
+//! vehicle was not near at that time is ignored, reported in [`StepReport::frame_refused`]
+//! and counted ([`Tracker::frame_counts`]). A line observed beyond the envelope by more than
+//! the return threshold never steers, in any mode (item 5): it reaches the route map's
+//! filter only.
+//!
+//! # The speed request
+//!
+//! Every [`Command`] carries a [`SpeedRequest`] besides its heading: hold station in Done,
+//! slow while following once no classifier result has arrived for
+//! [`SpeedSettings::slow_after_s`], cruise otherwise (module `speed`).
+//!
 //! # Failure behaviour
 //!
 //! Settings are validated once ([`TrackerSettings::build`] into a [`TrackerConfig`], naming
@@ -202,26 +226,32 @@
 mod bearing;
 mod config;
 mod error;
+mod frame_guard;
 mod improvement;
 mod local;
 mod machine;
+mod nav_guard;
 mod owned;
 mod phase;
 mod route_corridor;
 mod search;
 mod settings;
+mod speed;
 mod start;
 mod types;
 
 pub use config::TrackerConfig;
 pub use error::{Field, TrackerError};
+pub use frame_guard::{FrameCounts, FrameRefusal, POSE_HISTORY};
 pub use improvement::{Improvement, ImprovementSet};
 pub use machine::{MAX_RANGE_M, Tracker};
+pub use nav_guard::{NavigationSettings, PoseCheck};
 pub use owned::OwnedTracker;
 pub use route_corridor::RouteCorridor;
 pub use settings::{
     Acquisition, GuidanceSettings, Improvements, LosSettings, ReturnSettings, TrackerSettings,
     ZigZagSettings,
 };
+pub use speed::{SpeedRequest, SpeedSettings};
 pub use start::RouteStorageLengths;
 pub use types::{Command, FrameResult, Mode, StepInput, StepReport};

@@ -18,7 +18,9 @@ use cable_graph::{RouteBuffers, RouteMap, RouteStore};
 
 use super::config::TrackerConfig;
 use super::error::TrackerError;
-use super::machine::{State, Tracker, interval_within};
+use super::frame_guard::FrameGuard;
+use super::machine::{State, Tracker, check_construction, interval_within};
+use super::nav_guard::NavGuard;
 use super::phase::Phase;
 use crate::{Ilos, IlosConfig, ReturnConfig, ReturnToRoute, ZigZag, ZigZagConfig};
 
@@ -35,7 +37,7 @@ use crate::{Ilos, IlosConfig, ReturnConfig, ReturnToRoute, ZigZag, ZigZagConfig}
 /// static mut TRACKER: OwnedTracker<3, 320, 100, 256> = OwnedTracker::idle(RouteBuffers::new());
 /// let mut tracker = Box::new(OwnedTracker::<3, 320, 100, 256>::idle(RouteBuffers::new()));
 /// let pose = Pose2::try_new(0.0, 7.5, 0.0)?;
-/// let input = StepInput { time_s: 0.0, pose, frame: None };
+/// let input = StepInput::new(0.0, pose, None);
 /// assert_eq!(tracker.step(&input), Err(TrackerError::NoRoute));
 ///
 /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
@@ -79,6 +81,10 @@ impl<'a, const N: usize, const E: usize, S: RouteStore> Tracker<'a, N, E, CableF
             },
             last_time_s: f64::NEG_INFINITY,
             last_fix: (),
+            nav: NavGuard::NEW,
+            last_command: None,
+            frames: FrameGuard::NEW,
+            last_frame_time_s: f64::NEG_INFINITY,
         }
     }
 
@@ -90,7 +96,9 @@ impl<'a, const N: usize, const E: usize, S: RouteStore> Tracker<'a, N, E, CableF
     /// bytes. Nothing the size of the envelope or the storage is built on the stack.
     ///
     /// # Errors
-    /// Those of [`Self::try_new`]: [`TrackerError::IntervalOutsideRoute`] (checked against
+    /// Those of [`Self::try_new`]: [`TrackerError::DetectorGridMismatch`] and
+    /// [`TrackerError::EnvelopeTableTooSmall`] first, then
+    /// [`TrackerError::IntervalOutsideRoute`] (checked against
     /// the prior's first and last nodes before the route map's own checks, so with several
     /// faults the first one reported may differ from `try_new`'s),
     /// [`TrackerError::Route`] for the prior, the storage or the route settings. Everything
@@ -103,6 +111,7 @@ impl<'a, const N: usize, const E: usize, S: RouteStore> Tracker<'a, N, E, CableF
         direction: SurveyDirection,
         prior: &[CablePoint],
     ) -> Result<(), TrackerError> {
+        check_construction::<N, E>(&config)?;
         // The route's extent is its first and last prior node; a prior too short or not
         // finite is the route map's to refuse.
         if let (Some(first), Some(last)) = (prior.first(), prior.last())
@@ -129,6 +138,10 @@ impl<'a, const N: usize, const E: usize, S: RouteStore> Tracker<'a, N, E, CableF
         self.state = State::start(&config);
         self.last_time_s = f64::NEG_INFINITY;
         self.last_fix = ();
+        self.nav = NavGuard::NEW;
+        self.last_command = None;
+        self.frames = FrameGuard::NEW;
+        self.last_frame_time_s = f64::NEG_INFINITY;
         Ok(())
     }
 }

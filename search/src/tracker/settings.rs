@@ -13,6 +13,8 @@ use cable_graph::route::RouteMapSettings;
 use super::config::TrackerConfig;
 use super::error::{Field, TrackerError};
 use super::improvement::ImprovementSet;
+use super::nav_guard::NavigationSettings;
+use super::speed::SpeedSettings;
 use crate::{ReturnConfig, Side};
 
 /// Everything the tracker needs, as plain settings (module docs).
@@ -52,6 +54,18 @@ pub struct TrackerSettings {
     /// The line detector's thresholds (e.g. [`DetectorConfig::for_camera`] for the grid size
     /// in use).
     pub detector: DetectorConfig,
+    /// The tile grid size the detector's thresholds were made for: a tracker of another grid
+    /// `N` refuses the settings ([`TrackerError::DetectorGridMismatch`]);
+    /// [`Self::for_grid`] sets both (absent from a file: 3, the paper's).
+    #[cfg_attr(feature = "serde", serde(default = "paper_grid"))]
+    pub detector_grid: usize,
+    /// Navigation faults: the speed bound on pose jumps and the distance past the end before
+    /// Done (absent from a file: [`NavigationSettings::DEFAULT`]).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub navigation: NavigationSettings,
+    /// When the command asks to slow down (absent from a file: [`SpeedSettings::DEFAULT`]).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub speed: SpeedSettings,
 }
 
 /// The paper's guidance settings.
@@ -96,6 +110,11 @@ pub struct ZigZagSettings {
     /// is more likely ([`ZigZag`](crate::ZigZag), "Sides"); absent from a file: `Positive`.
     #[cfg_attr(feature = "serde", serde(default = "positive_side"))]
     pub tie_side: Side,
+}
+
+#[cfg(feature = "serde")]
+fn paper_grid() -> usize {
+    3
 }
 
 #[cfg(feature = "serde")]
@@ -167,7 +186,7 @@ impl TrackerSettings {
     /// 10 m (tangent baseline 2 m), LOS lookahead [`Self::PAPER_LOS_LOOKAHEAD_M`], the
     /// route map's [`RouteMapSettings::paper_trial`], the envelope limits
     /// [`SigmaLimits::PAPER_TRIAL`] (3 to 14.14 m), the trial cable, a 0.1 m envelope step, and the detector thresholds of [`DetectorConfig::for_camera`] for the paper's
-    /// 3 x 3 tiles; with this crate's [`Improvements::DEFAULT`] and ILOS gain
+    /// 3 x 3 tiles, the navigation checks of [`NavigationSettings::DEFAULT`]; with this crate's [`Improvements::DEFAULT`] and ILOS gain
     /// [`Improvements::DEFAULT_ILOS_GAIN_MPS`], which [`Self::paper_method`] turns off.
     ///
     /// ```
@@ -206,6 +225,9 @@ impl TrackerSettings {
             envelope_step_m: 0.1,
             camera,
             detector: DetectorConfig::for_camera::<3>(&camera),
+            detector_grid: 3,
+            navigation: NavigationSettings::DEFAULT,
+            speed: SpeedSettings::DEFAULT,
         }
     }
 
@@ -259,6 +281,28 @@ impl TrackerSettings {
         improvements.enabled = enabled;
         Self {
             improvements: Some(improvements),
+            ..self
+        }
+    }
+
+    /// The same settings with the detector's thresholds for an `N` x `N` tile grid
+    /// ([`DetectorConfig::for_camera`], the line checks kept as they were), for a
+    /// `Tracker<N, _>`.
+    ///
+    /// ```
+    /// use cable_detect_tiles::Camera;
+    /// use cable_search::TrackerSettings;
+    /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
+    /// let settings = TrackerSettings::paper_trial(camera).for_grid::<5>();
+    /// assert_eq!(settings.detector_grid, 5);
+    /// # Ok::<(), cable_detect_tiles::Error>(())
+    /// ```
+    #[must_use]
+    pub fn for_grid<const N: usize>(self) -> Self {
+        let checks = self.detector.line_checks();
+        Self {
+            detector: DetectorConfig::for_camera::<N>(&self.camera).with_line_checks(checks),
+            detector_grid: N,
             ..self
         }
     }

@@ -6,6 +6,10 @@ use cable_detect_tiles::{CableObservation, TileGrid};
 use cable_frame::{CablePoint, Pose2};
 use cable_graph::{FilterOutcome, RouteError};
 
+use super::frame_guard::FrameRefusal;
+use super::nav_guard::PoseCheck;
+use super::speed::SpeedRequest;
+
 /// The tracker's mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -56,6 +60,10 @@ pub struct FrameResult<const N: usize> {
     pub pose_at_image: Pose2,
     /// The tiles the classifier marked as cable.
     pub tiles: TileGrid<N>,
+    /// The time the image was taken, s, on the clock of [`StepInput::time_s`] (`None`:
+    /// unknown, and then a re-delivery cannot be told apart and the image pose is checked
+    /// against the pose history without it; module `frame_guard` of the tracker).
+    pub image_time_s: Option<f64>,
 }
 
 /// One control step's input.
@@ -67,28 +75,51 @@ pub struct StepInput<const N: usize> {
     pub pose: Pose2,
     /// A classifier result that arrived since the last step, if any.
     pub frame: Option<FrameResult<N>>,
+    /// The navigation filter was reset at this step (a known jump of its estimate): the pose
+    /// is trusted however far it moved ([`PoseCheck::Reset`]). `false` from [`Self::new`].
+    pub nav_reset: bool,
 }
 
 impl<const N: usize> FrameResult<N> {
-    /// The result `tiles` of the image taken at `pose_at_image`.
+    /// The result `tiles` of the image taken at `pose_at_image`, at an unknown time.
     #[must_use]
     pub const fn new(pose_at_image: Pose2, tiles: TileGrid<N>) -> Self {
         Self {
             pose_at_image,
             tiles,
+            image_time_s: None,
+        }
+    }
+
+    /// The same result, of the image taken at `time_s`.
+    #[must_use]
+    pub const fn with_image_time_s(self, time_s: f64) -> Self {
+        Self {
+            image_time_s: Some(time_s),
+            ..self
         }
     }
 }
 
 impl<const N: usize> StepInput<N> {
     /// The input at `time_s` with the vehicle at `pose` and, if one arrived, a classifier
-    /// result `frame`.
+    /// result `frame`; no navigation reset.
     #[must_use]
     pub const fn new(time_s: f64, pose: Pose2, frame: Option<FrameResult<N>>) -> Self {
         Self {
             time_s,
             pose,
             frame,
+            nav_reset: false,
+        }
+    }
+
+    /// The same input with the navigation filter's reset flag set to `reset`.
+    #[must_use]
+    pub const fn with_nav_reset(self, reset: bool) -> Self {
+        Self {
+            nav_reset: reset,
+            ..self
         }
     }
 }
@@ -112,6 +143,9 @@ pub struct Command {
     /// Search); the lateral offset `y_v - centre(x_v)` from the estimated route (Return);
     /// 0 (Done).
     pub cross_track_m: f64,
+    /// The speed asked for: cruise, slow (following while the classifier is slow), hold
+    /// (Done); module docs of the tracker, "The speed request".
+    pub speed: SpeedRequest,
 }
 
 /// What one step did.
@@ -129,6 +163,12 @@ pub struct StepReport {
     /// A route map refusal that the tracker absorbed (an observation beyond the route ends,
     /// full storage): guidance went on without it.
     pub route_error: Option<RouteError>,
+    /// What the check of the step's pose against the speed bound found; when
+    /// [`PoseCheck::Held`], the command is the last one, repeated, and nothing else changed.
+    pub pose: PoseCheck,
+    /// Why the step's frame result was ignored, if it was (module `frame_guard` of the
+    /// tracker): then it reached neither guidance nor the route map.
+    pub frame_refused: Option<FrameRefusal>,
 }
 
 /// By hand: the observation is logged as its position and bearing.
@@ -138,12 +178,14 @@ impl defmt::Format for StepReport {
         let observation = self.observation.map(|o| (o.position(), o.bearing_rad()));
         defmt::write!(
             f,
-            "StepReport {{ command: {}, observation: {}, route_updated: {}, filter: {}, route_error: {} }}",
+            "StepReport {{ command: {}, observation: {}, route_updated: {}, filter: {}, route_error: {}, pose: {}, frame_refused: {} }}",
             self.command,
             observation,
             self.route_updated,
             self.filter,
-            self.route_error
+            self.route_error,
+            self.pose,
+            self.frame_refused
         );
     }
 }
