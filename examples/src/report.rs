@@ -94,8 +94,16 @@ pub struct Summary {
     /// Runs whose initial survey accepted a run of observations (re-solved the route map
     /// from it), which is what moves the route for the follow-up.
     pub initial_surveys_with_accepted_run: usize,
-    /// Surveys stopped by the time limit.
+    /// Surveys stopped by the time limit (each a warning).
     pub timed_out: usize,
+    /// Surveys stopped by an error (each an error).
+    pub surveys_errored: usize,
+    /// The message of the first survey stopped by an error (null when none was).
+    pub first_error: Option<String>,
+    /// The warnings the table prints, counted: surveys stopped by the time limit or by an
+    /// error (`timed_out + surveys_errored`), so a script can fail a run set on a non-zero
+    /// count without reading the table.
+    pub warnings: usize,
     /// Mean per-run wall time, s.
     #[serde(rename = "wall_s_per_run")]
     pub wall_s: f64,
@@ -108,9 +116,6 @@ pub struct Summary {
     /// The first message of a step the tracker refused.
     #[serde(skip)]
     pub first_refusal: Option<String>,
-    /// Surveys stopped by an error, with the first message.
-    #[serde(skip)]
-    pub errors: (usize, Option<String>),
     /// Observations per tracker survey (mean) and the share whose image truly held cable.
     #[serde(skip)]
     pub observations: (f64, f64),
@@ -212,6 +217,7 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
     let frames: usize = tracker_surveys.iter().map(|s| s.frames).sum();
     let frames_cable: usize = tracker_surveys.iter().map(|s| s.frames_with_cable).sum();
     let errors: Vec<&String> = surveys().filter_map(|s| s.error.as_ref()).collect();
+    let timed_out = surveys().filter(|s| s.timed_out).count();
     let mut faults_injected = FaultCounts::default();
     for s in &tracker_surveys {
         faults_injected.add(&s.faults);
@@ -232,11 +238,13 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
                     .is_some_and(|s| s.observations.iter().any(|o| o.route_updated))
             })
             .count(),
-        timed_out: surveys().filter(|s| s.timed_out).count(),
+        timed_out,
+        surveys_errored: errors.len(),
+        first_error: errors.first().map(|s| (*s).clone()),
+        warnings: timed_out + errors.len(),
         faults_injected,
         faults_refused: tracker_surveys.iter().map(|s| s.refused).sum(),
         first_refusal: tracker_surveys.iter().find_map(|s| s.first_refusal.clone()),
-        errors: (errors.len(), errors.first().map(|s| (*s).clone())),
         wall_s: trials.iter().map(|t| t.wall_s).sum::<f64>() / trials.len().max(1) as f64,
         observations: (obs as f64 / ns, obs_true as f64 / obs.max(1) as f64),
         frames: (
@@ -410,7 +418,8 @@ fn notes(setup: &Setup, s: &Summary) -> String {
     if let Some(m) = &s.first_refusal {
         let _ = writeln!(out, "First step the tracker refused: {m}");
     }
-    if let (n, Some(m)) = &s.errors {
+    if let Some(m) = &s.first_error {
+        let n = s.surveys_errored;
         let _ = writeln!(out, "WARNING: {n} survey(s) stopped by an error, e.g.: {m}");
     }
     let _ = writeln!(out, "Mean wall time per run: {:.2} s.", s.wall_s);

@@ -59,6 +59,9 @@ const FAULT_KINDS: [&str; 5] = [
     "out_of_order_frame",
 ];
 
+/// The keys added for the surveys a run set lost to the time limit or an error.
+const WARNING_KEYS: [&str; 3] = ["first_error", "surveys_errored", "warnings"];
+
 fn two_trials() -> (Setup, Vec<Trial>) {
     let setup = Setup::new(Scenario::field_trial().unwrap()).unwrap();
     let trials = (1..=2).map(|s| run_trial(&setup, s).unwrap()).collect();
@@ -77,13 +80,16 @@ fn json_summary_is_flat_in_percent() {
     let keys: Vec<&str> = obj
         .keys()
         .map(String::as_str)
-        .filter(|k| !FAULT_KEYS.contains(k) && !route(k))
+        .filter(|k| !FAULT_KEYS.contains(k) && !WARNING_KEYS.contains(k) && !route(k))
         .collect();
     assert_eq!(keys, KEYS);
     assert_eq!(
         obj.len(),
-        KEYS.len() + FAULT_KEYS.len() + 2 * ROUTE_KEYS.len()
+        KEYS.len() + FAULT_KEYS.len() + WARNING_KEYS.len() + 2 * ROUTE_KEYS.len()
     );
+    assert_eq!(obj["warnings"], 0);
+    assert_eq!(obj["surveys_errored"], 0);
+    assert!(obj["first_error"].is_null());
     for k in ROUTE_KEYS {
         assert!(
             obj.contains_key(k) && obj.contains_key(&format!("{k}_sd")),
@@ -176,4 +182,51 @@ fn injected_faults_are_summed_and_printed() {
     // Without faults the line is not printed.
     let (setup, trials) = two_trials();
     assert!(!table(&setup, &summarise(&setup, &trials, 1)).contains("Faults injected"));
+}
+
+#[test]
+fn warnings_and_errors_are_counted_in_the_json() {
+    // A time limit far below what a survey needs: every survey stops at it.
+    let text = include_str!("../scenarios/field-trial.toml")
+        .replace("max_time_factor = 30.0", "max_time_factor = 0.5");
+    let setup = Setup::new(Scenario::from_toml(&text).unwrap()).unwrap();
+    let mut trials: Vec<Trial> = (1..=2).map(|s| run_trial(&setup, s).unwrap()).collect();
+    let surveys = |trials: &[Trial]| {
+        trials
+            .iter()
+            .flat_map(|t| [&t.initial, &t.follow_up, &t.lawnmower])
+            .flatten()
+            .filter(|s| s.timed_out)
+            .count()
+    };
+    let timed_out = surveys(&trials);
+    assert!(timed_out > 0);
+    let v = json(&summarise(&setup, &trials, 1)).unwrap();
+    assert_eq!(v["timed_out"], timed_out);
+    assert_eq!(v["surveys_errored"], 0);
+    assert_eq!(v["warnings"], timed_out);
+    assert!(v["first_error"].is_null());
+    // Two surveys stopped by an error: counted, the first message kept, and the table says so.
+    let messages = ["first failure", "second failure"];
+    for (t, m) in trials.iter_mut().zip(messages) {
+        if let Some(s) = t.initial.as_mut() {
+            s.error = Some(m.into());
+        }
+    }
+    let summary = summarise(&setup, &trials, 1);
+    let v = json(&summary).unwrap();
+    assert_eq!(v["surveys_errored"], 2);
+    assert_eq!(v["first_error"], "first failure");
+    assert_eq!(v["warnings"], timed_out + 2);
+    let printed = table(&setup, &summary);
+    assert!(
+        printed.contains("WARNING: 2 survey(s) stopped by an error, e.g.: first failure"),
+        "{printed}"
+    );
+    assert!(
+        printed.contains(&format!(
+            "WARNING: {timed_out} survey(s) stopped at the time limit."
+        )),
+        "{printed}"
+    );
 }
