@@ -3,7 +3,7 @@
 
 use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
 
-const SHIPPED: [(&str, &str); 11] = [
+const SHIPPED: [(&str, &str); 13] = [
     ("field-trial", include_str!("../scenarios/field-trial.toml")),
     (
         "field-trial-lwp6",
@@ -35,6 +35,14 @@ const SHIPPED: [(&str, &str); 11] = [
     (
         "sim-2fp-25fn-on-cable",
         include_str!("../scenarios/sim-2fp-25fn-on-cable.toml"),
+    ),
+    (
+        "parallel-ridges",
+        include_str!("../scenarios/parallel-ridges.toml"),
+    ),
+    (
+        "parallel-ridges-strong",
+        include_str!("../scenarios/parallel-ridges-strong.toml"),
     ),
 ];
 
