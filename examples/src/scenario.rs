@@ -380,6 +380,10 @@ pub struct TrackerParams {
     pub d_obs_m: f64,
     /// Consecutive filter count `N_obs`.
     pub n_obs: usize,
+    /// The along-route span a run must also cover before it is accepted, metres (the
+    /// `run_span` improvement; absent: the tracker's default).
+    #[serde(default)]
+    pub min_run_span_m: Option<f64>,
     /// The tracker's rules: this crate's (the default) or the paper's alone.
     #[serde(default)]
     pub method: TrackerMethod,

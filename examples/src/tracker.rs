@@ -46,6 +46,9 @@ pub fn settings(scenario: &Scenario, camera: Camera) -> Result<TrackerSettings, 
     settings.route.observation_sigma_m = t.observation_sigma_m;
     settings.route.d_obs_m = t.d_obs_m;
     settings.route.n_obs = t.n_obs;
+    if let Some(span) = t.min_run_span_m {
+        settings.route.min_run_span_m = span;
+    }
     settings.cable = CableParams::try_new(
         c.wet_weight_n_per_m,
         c.mu_normal,

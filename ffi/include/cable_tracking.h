@@ -62,6 +62,9 @@
 // Improvement bit: the follow-up survey keeps the first survey's observation factors.
 #define CT_IMPROVEMENT_KEPT_EVIDENCE (1 << 9)
 
+// Improvement bit: a run of observations must also span a minimum along the route.
+#define CT_IMPROVEMENT_RUN_SPAN (1 << 10)
+
 // Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 #define CT_ANCHOR_INDEPENDENT 0
 
@@ -77,12 +80,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19800
+#define CT_TRACKER_HEADER_SIZE 19824
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19608
+#define CT_TRACKER_HEADER_SIZE 19632
 #endif
 
 // Bytes of storage per route node.

@@ -48,6 +48,8 @@ pub const CT_IMPROVEMENT_ROBUST_KERNEL: u16 = 1 << 7;
 pub const CT_IMPROVEMENT_LINE_CHECKS: u16 = 1 << 8;
 /// Improvement bit: the follow-up survey keeps the first survey's observation factors.
 pub const CT_IMPROVEMENT_KEPT_EVIDENCE: u16 = 1 << 9;
+/// Improvement bit: a run of observations must also span a minimum along the route.
+pub const CT_IMPROVEMENT_RUN_SPAN: u16 = 1 << 10;
 
 /// Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 pub const CT_ANCHOR_INDEPENDENT: u32 = 0;
@@ -370,6 +372,8 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
             anchor_sigma_m: (c.has_anchor_sigma != 0).then_some(c.anchor_sigma_m),
             anchor_correlation,
             along_sigma_m: c.along_sigma_m,
+            // Not in the C settings: the tracker's `run_span` switch sets it.
+            min_run_span_m: 0.0,
         },
         limits,
         cable,

@@ -52,14 +52,27 @@ fn the_paper_method_has_no_improvement_end_to_end() {
         );
         assert!(!config.detector().line_checks());
         assert!(!config.keeps_evidence());
+        assert_eq!(config.route().min_run_span_m(), 0.0);
     }
     let all = TrackerSettings::paper_trial(camera()).build().unwrap();
     assert_eq!(all.improvements(), ImprovementSet::ALL);
     assert!(all.zigzag_at_once() && all.detector().line_checks());
+    // The route map's own settings, with the tracker's run span (change 11).
     assert_eq!(
         all.route(),
-        RouteMapSettings::paper_trial().build().unwrap()
+        RouteMapSettings {
+            min_run_span_m: cable_search::Improvements::MIN_RUN_SPAN_M,
+            ..RouteMapSettings::paper_trial()
+        }
+        .build()
+        .unwrap()
     );
+    // A span the route settings give is kept, and switched off it is the paper's 0.
+    let mut given = TrackerSettings::paper_trial(camera());
+    given.route.min_run_span_m = 2.5;
+    assert_eq!(given.build().unwrap().route().min_run_span_m(), 2.5);
+    let off = given.with_improvements(ImprovementSet::ALL.without(Improvement::RunSpan));
+    assert_eq!(off.build().unwrap().route().min_run_span_m(), 0.0);
 }
 
 #[test]
@@ -81,6 +94,7 @@ fn each_switch_turns_off_its_change_alone() {
             but.route().kernel() != all.route().kernel(),
             but.detector() != all.detector(),
             but.keeps_evidence() != all.keeps_evidence(),
+            but.route().min_run_span_m() != all.route().min_run_span_m(),
         ];
         let which: Vec<usize> = (0..differs.len()).filter(|&k| differs[k]).collect();
         let expected = Improvement::ALL.iter().position(|j| *j == i).unwrap();

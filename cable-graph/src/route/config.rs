@@ -64,6 +64,13 @@ pub struct RouteMapSettings {
     pub anchor_correlation: AnchorCorrelation,
     /// Along-track standard deviation of a shape factor, m (finite, positive).
     pub along_sigma_m: f64,
+    /// The along-route span a run must also cover, from its first to its last observation
+    /// in `x_c`, before it is accepted, m (finite, non-negative; 0 is the paper's filter,
+    /// `N_obs` observations alone). At a fast image rate a few frames of one patch of
+    /// texture are `N_obs` observations within a few decimetres; a line is coherent along
+    /// the route.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub min_run_span_m: f64,
 }
 
 impl RouteMapSettings {
@@ -81,6 +88,7 @@ impl RouteMapSettings {
             anchor_sigma_m: None,
             anchor_correlation: AnchorCorrelation::CatenaryLength,
             along_sigma_m: 0.01,
+            min_run_span_m: 0.0,
         }
     }
 
@@ -166,6 +174,9 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
             positive(sigma, ConfigField::AnchorSigma)?;
         }
         positive(s.along_sigma_m, ConfigField::AlongSigma)?;
+        if !(s.min_run_span_m.is_finite() && s.min_run_span_m >= 0.0) {
+            return Err(RouteError::InvalidConfig(ConfigField::MinRunSpan));
+        }
         Ok(Self::from_checked(s))
     }
 }
@@ -186,6 +197,7 @@ pub struct RouteMapConfig {
     anchor_sigma_m: Option<f64>,
     anchor_correlation: AnchorCorrelation,
     along_sigma_m: f64,
+    min_run_span_m: f64,
 }
 
 impl RouteMapConfig {
@@ -257,6 +269,7 @@ impl RouteMapConfig {
             anchor_sigma_m: s.anchor_sigma_m,
             anchor_correlation: s.anchor_correlation,
             along_sigma_m: s.along_sigma_m,
+            min_run_span_m: s.min_run_span_m,
         }
     }
 
@@ -349,6 +362,7 @@ impl RouteMapConfig {
             anchor_sigma_m: self.anchor_sigma_m,
             anchor_correlation: self.anchor_correlation,
             along_sigma_m: self.along_sigma_m,
+            min_run_span_m: self.min_run_span_m,
         }
     }
 
@@ -398,6 +412,12 @@ impl RouteMapConfig {
     #[must_use]
     pub fn along_sigma_m(&self) -> f64 {
         self.along_sigma_m
+    }
+
+    /// The along-route span a run must cover before it is accepted, m (0: `N_obs` alone).
+    #[must_use]
+    pub fn min_run_span_m(&self) -> f64 {
+        self.min_run_span_m
     }
 }
 

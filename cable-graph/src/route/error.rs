@@ -51,6 +51,8 @@ pub enum ConfigField {
     AnchorSigma,
     /// Along-track standard deviation of a shape factor.
     AlongSigma,
+    /// The along-route span a run must cover: finite and non-negative.
+    MinRunSpan,
     /// The envelope's `sigma_max`: it must be finite and positive (it is the anchor's
     /// default standard deviation).
     SigmaMax,
@@ -68,6 +70,7 @@ impl fmt::Display for ConfigField {
             Self::MaxIterations => "solver iteration limit",
             Self::AnchorSigma => "anchor sigma",
             Self::AlongSigma => "along-track shape sigma",
+            Self::MinRunSpan => "minimum run span",
             Self::SigmaMax => "the envelope's sigma_max",
             Self::EnvelopeStep => "the envelope table's step",
         })

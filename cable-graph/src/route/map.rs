@@ -314,7 +314,8 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
 
     /// Feeds one observation (cable-frame position, time of its image) to the consecutive
     /// filter. A run is a sequence of observations each within `d_obs` (Euclidean, in the
-    /// cable frame) of the previous one; when it reaches `N_obs` observations it is accepted:
+    /// cable frame) of the previous one; when it reaches `N_obs` observations (spanning at
+    /// least [`RouteMapConfig::min_run_span_m`] in `x_c`) it is accepted:
     /// its observations become envelope sources, it is associated with the nodes and the map
     /// is re-solved. Each later observation of the same run is accepted as it comes, and
     /// re-associates the run and re-solves (one windowed re-solve, [`Self::solve`], per
@@ -931,13 +932,19 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let end = run.start + run.len;
         let run_slots = observations.get_mut(run.start..=end).ok_or(exhausted)?;
         let position = insert_sorted(run_slots, slot);
+        let span_m = match (run_slots.first(), run_slots.last()) {
+            (Some(a), Some(b)) => b.point.along_m - a.point.along_m,
+            _ => 0.0,
+        };
         let len = run.len + 1;
         let extended = Run {
             len,
             last: slot.point,
             ..run
         };
-        if !(run.accepted || len >= self.config.n_obs()) {
+        // The filter: `N_obs` observations that also span the minimum along the route.
+        let complete = len >= self.config.n_obs() && span_m >= self.config.min_run_span_m();
+        if !(run.accepted || complete) {
             self.run = Some(extended);
             return Ok(FilterOutcome::Pending { run_len: len });
         }

@@ -96,6 +96,13 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
         if !on(Improvement::RouteAnchor) {
             route = route.without_prior_anchor();
         }
+        // Off, the paper's filter whatever the route settings say; on, their span, or the
+        // tracker's when they leave it at the paper's 0.
+        if !on(Improvement::RunSpan) {
+            route.min_run_span_m = 0.0;
+        } else if route.min_run_span_m == 0.0 {
+            route.min_run_span_m = Improvements::MIN_RUN_SPAN_M;
+        }
         let route = route.build()?;
         let paper = Improvements::PAPER;
         let improvements = Improvements {

@@ -39,11 +39,16 @@ pub enum Improvement {
     /// instead of making the estimate its prior and dropping them
     /// ([`RouteMap::start_follow_up`](cable_graph::RouteMap::start_follow_up)).
     KeptEvidence,
+    /// Change 11: a run of observations is accepted only once it also spans
+    /// [`Improvements::MIN_RUN_SPAN_M`](super::Improvements::MIN_RUN_SPAN_M) along the route
+    /// ([`RouteMapSettings::min_run_span_m`](cable_graph::route::RouteMapSettings)), not on
+    /// `N_obs` observations alone.
+    RunSpan,
 }
 
 impl Improvement {
     /// Every improvement, in the order of the tracker's module docs.
-    pub const ALL: [Self; 10] = [
+    pub const ALL: [Self; 11] = [
         Self::ZigzagAtOnce,
         Self::BearingFusion,
         Self::LocalSearch,
@@ -54,6 +59,7 @@ impl Improvement {
         Self::RobustKernel,
         Self::LineChecks,
         Self::KeptEvidence,
+        Self::RunSpan,
     ];
 
     /// The name of a mission file or a scenario (`"bearing_fusion"`, ...).
@@ -77,6 +83,7 @@ impl Improvement {
             Self::RobustKernel => "robust_kernel",
             Self::LineChecks => "line_checks",
             Self::KeptEvidence => "kept_evidence",
+            Self::RunSpan => "run_span",
         }
     }
 
@@ -99,7 +106,7 @@ impl Improvement {
 /// let set = ImprovementSet::ALL.without(Improvement::LocalSearch);
 /// assert!(!set.contains(Improvement::LocalSearch));
 /// assert!(set.contains(Improvement::BearingFusion));
-/// assert_eq!(set.iter().count(), 9);
+/// assert_eq!(set.iter().count(), 10);
 /// assert_eq!(ImprovementSet::NONE.with(Improvement::LocalSearch).iter().count(), 1);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -187,7 +194,7 @@ mod serde_impl {
 
     struct Name;
 
-    const NAMES: [&str; 10] = [
+    const NAMES: [&str; 11] = [
         "zigzag_at_once",
         "bearing_fusion",
         "local_search",
@@ -198,6 +205,7 @@ mod serde_impl {
         "robust_kernel",
         "line_checks",
         "kept_evidence",
+        "run_span",
     ];
 
     impl Visitor<'_> for Name {

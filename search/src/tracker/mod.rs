@@ -177,6 +177,19 @@
 //!     factors. The route map's factor storage then holds both surveys' factors (about
 //!     `2 n`, as [`RouteBuffers`](cable_graph::RouteBuffers) provides); a run that does not
 //!     fit is refused and reported, and nothing already in the graph is dropped.
+//! 11. **`run_span`** (cable-graph): a run is accepted once it has `N_obs` observations
+//!     that also span [`Improvements::MIN_RUN_SPAN_M`] (1 m) in `x_c`
+//!     ([`RouteMapSettings::min_run_span_m`](cable_graph::route::RouteMapSettings::min_run_span_m);
+//!     one subtraction per observation, one `f64` of configuration). At the GPU's 0.3 s an
+//!     image overlaps the last by 95 % (0.06 m of travel against a 1.7 m footprint), so
+//!     three frames of one patch of texture are `N_obs` observations within a few
+//!     decimetres: in seed 75 of `field-trial-gpu` such a cluster (0.43 m, then 0.33 m in
+//!     the follow-up) passed the paper's filter, closed the envelope to +/-3 m about the
+//!     prior and kept the cable 7.5 m away out of both surveys (0.0 % inspected; with the
+//!     span 100 %). At the CPU's 4.5 s consecutive frames are 0.9 m apart and a run of three
+//!     spans about 1.3 to 1.8 m: a 2 m span cost `anchor-drag` 4.6 points of inspection on
+//!     tuning seeds, 1 m nothing measurable. A run that never spans it is dropped when its
+//!     follow ends, as a short run is. Off, `N_obs` alone.
 //!
 //! What each is worth is measured by the simulator, on the same seeds, for any scenario:
 //!

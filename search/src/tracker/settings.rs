@@ -342,6 +342,11 @@ impl Improvements {
         legs: 2,
     };
 
+    /// Change 11 (`run_span`): the along-route span a run must cover before it is accepted,
+    /// m, when the route settings leave
+    /// [`RouteMapSettings::min_run_span_m`](cable_graph::route::RouteMapSettings) at 0.
+    pub const MIN_RUN_SPAN_M: f64 = 1.0;
+
     /// All of the changes at their defaults.
     pub const DEFAULT: Self = Self {
         enabled: ImprovementSet::ALL,
