@@ -27,7 +27,7 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_semihosting::{debug, hprintln};
 
 use crate::Outcome;
-use cable_graph::FilterOutcome;
+use cable_graph::{FilterOutcome, SolveReport};
 use cable_search::{Mode, StepReport};
 
 /// Iterations of the calibration loop (2 instructions each, plus 2).
@@ -41,6 +41,57 @@ pub struct Meter {
     /// Instructions per SysTick tick, measured.
     per_tick: f64,
     kinds: [Tally; StepKind::COUNT],
+    /// What the windowed re-solves solved: windows and solver iterations.
+    resolves: ResolveTally,
+}
+
+/// The windowed re-solves' windows (nodes) and solver iterations: count, sums and extremes,
+/// and how many solved the whole route (a window the rule let grow to every node).
+#[derive(Clone, Copy, Default)]
+struct ResolveTally {
+    count: u32,
+    whole_route: u32,
+    window_sum: u64,
+    window_min: usize,
+    window_max: usize,
+    iterations_sum: u64,
+    iterations_max: u32,
+}
+
+impl ResolveTally {
+    fn record(&mut self, report: &SolveReport) {
+        let window = report.window_len;
+        self.window_min = if self.count == 0 {
+            window
+        } else {
+            self.window_min.min(window)
+        };
+        self.window_max = self.window_max.max(window);
+        self.window_sum += window as u64;
+        self.iterations_sum += u64::from(report.solver.iterations);
+        self.iterations_max = self.iterations_max.max(report.solver.iterations);
+        if window >= crate::NODES {
+            self.whole_route += 1;
+        }
+        self.count += 1;
+    }
+
+    fn show(&self) {
+        if self.count == 0 {
+            return;
+        }
+        let count = f64::from(self.count);
+        hprintln!(
+            "  re-solve windows: min {}, mean {:.1}, max {} nodes ({} of {} the whole route); solver iterations: mean {:.2}, max {}",
+            self.window_min,
+            self.window_sum as f64 / count,
+            self.window_max,
+            self.whole_route,
+            self.count,
+            self.iterations_sum as f64 / count,
+            self.iterations_max
+        );
+    }
 }
 
 /// Count, sum and extremes of one kind of step, in ticks, and what the slowest one did.
@@ -67,6 +118,7 @@ impl Meter {
             syst,
             per_tick: 1.0,
             kinds: [Tally::default(); StepKind::COUNT],
+            resolves: ResolveTally::default(),
         };
         let started = meter.now();
         cortex_m::asm::delay(CALIBRATION_ITERATIONS - 1);
@@ -91,6 +143,11 @@ impl Meter {
     pub fn record(&mut self, started: u32, frame_arrived: bool, report: &StepReport) {
         let ticks = self.ticks_since(started);
         let kind = StepKind::of(frame_arrived, report);
+        if let (StepKind::ReSolve, Some(FilterOutcome::Accepted { report, .. })) =
+            (kind, report.filter)
+        {
+            self.resolves.record(&report);
+        }
         if let Some(t) = self.kinds.get_mut(kind as usize) {
             t.min = if t.count == 0 {
                 ticks
@@ -150,6 +207,9 @@ impl Meter {
                     window
                 ),
                 None => {}
+            }
+            if let StepKind::ReSolve = kind {
+                self.resolves.show();
             }
         }
     }

@@ -18,9 +18,9 @@ use super::outcome::{FilterOutcome, RouteNode, SolveReport};
 use super::storage::{FactorSlot, NodeSlot, ObservationSlot, RouteStorage};
 use super::store::RouteStore;
 use super::window::{self, GainBound, Lanes};
-use crate::{
-    Between, ChainProblem, Kernel, Solver, SolverConfig, Unary, Workspace, marginal_covariances,
-};
+#[cfg(feature = "marginals")]
+use crate::marginal_covariances;
+use crate::{Between, ChainProblem, Kernel, Solver, SolverConfig, Unary, Workspace};
 
 /// Relative tolerance on the prior's even spacing.
 const SPACING_TOLERANCE: f64 = 1e-6;
@@ -733,6 +733,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             self.solver
                 .solve_decoupled(&problem, estimate, &mut Workspace::new(workspace))?;
         let covariance = covariance.get_mut(lo..=hi).ok_or(too_small(n))?;
+        #[cfg(feature = "marginals")]
         let marginals = marginal_covariances(
             &problem,
             estimate,
@@ -740,6 +741,10 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             covariance,
         )
         .is_ok();
+        // Without the feature the window's marginals are unknown: infinite, as when they
+        // cannot be computed.
+        #[cfg(not(feature = "marginals"))]
+        let marginals = false;
         if !marginals {
             covariance.fill(Matrix2::new(f64::INFINITY, 0.0, 0.0, f64::INFINITY));
         }

@@ -50,7 +50,8 @@ pub struct SolveReport {
     /// Accepted observations (envelope sources) at the time of the solve.
     pub accepted_observations: usize,
     /// Whether the marginal covariances could be computed (always, for a well-posed map; if
-    /// not, [`RouteNode::marginal_std_m`] is infinite).
+    /// not, [`RouteNode::marginal_std_m`] is infinite). Always `false` without the
+    /// `marginals` feature, which computes them.
     pub marginals: bool,
     /// First node of the window that was solved (0 for the full solve).
     pub window_start: usize,
@@ -70,6 +71,7 @@ pub struct RouteNode {
     /// The envelope at the node: `sigma(d)` of its along-distance to the nearest accepted
     /// observation, `sigma_max` without one, m.
     pub sigma_m: f64,
-    /// Lateral (`y_c`) marginal standard deviation of the estimate, `sqrt((H^-1)_kk,yy)`, m.
+    /// Lateral (`y_c`) marginal standard deviation of the estimate, `sqrt((H^-1)_kk,yy)`, m;
+    /// infinite when it could not be computed, and always without the `marginals` feature.
     pub marginal_std_m: f64,
 }
