@@ -50,7 +50,9 @@ use cable_catenary::CableParams;
 use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{BodyOffset, CableFrame, CablePoint, Pose2, SurveyInterval};
 use cable_graph::RouteBuffers;
-use cable_search::{FrameResult, Mode, OwnedTracker, StepInput, TrackerSettings};
+use cable_search::{
+    FrameResult, Mode, OwnedTracker, StepInput, StepReport, TrackerError, TrackerSettings,
+};
 use cortex_m_rt::entry;
 use nalgebra::Point2;
 
@@ -242,12 +244,15 @@ fn survey(
         #[cfg(feature = "qemu")]
         let (arrived, started) = (frame.is_some(), meter.now());
         // The first step puts the vehicle at the survey's start: a navigation reset.
-        let Ok(report) = tracker.step(&StepInput {
-            nav_reset: step == 0,
-            time_s,
-            pose,
-            frame,
-        }) else {
+        let Ok(report) = step_once(
+            tracker,
+            &StepInput {
+                nav_reset: step == 0,
+                time_s,
+                pose,
+                frame,
+            },
+        ) else {
             break;
         };
         #[cfg(feature = "qemu")]
@@ -284,6 +289,16 @@ fn survey(
         .lateral_m(0.5 * (interval.start_m() + interval.end_m()))
         .unwrap_or(f64::NAN);
     outcome
+}
+
+/// One step of the tracker. Not inlined, so that the step's locals have a frame of their own
+/// instead of adding to `survey`'s (with `opt-level = "z"` the two together exceed 2 KiB).
+#[inline(never)]
+fn step_once(
+    tracker: &mut SurveyTracker,
+    input: &StepInput<TILES>,
+) -> Result<StepReport, TrackerError> {
+    tracker.step(input)
 }
 
 /// The synthetic classifier: a tile shows cable when its centre lies within half a tile
