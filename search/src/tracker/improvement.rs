@@ -44,11 +44,16 @@ pub enum Improvement {
     /// ([`RouteMapSettings::min_run_span_m`](cable_graph::route::RouteMapSettings)), not on
     /// `N_obs` observations alone.
     RunSpan,
+    /// Change 12: the searched corridor does not close below `sigma_max` until the accepted
+    /// observations span
+    /// [`Improvements::CONFIRMED_SPAN_M`](super::Improvements::CONFIRMED_SPAN_M) along the
+    /// route (the route map's envelope is unchanged).
+    ConfirmedSpan,
 }
 
 impl Improvement {
     /// Every improvement, in the order of the tracker's module docs.
-    pub const ALL: [Self; 11] = [
+    pub const ALL: [Self; 12] = [
         Self::ZigzagAtOnce,
         Self::BearingFusion,
         Self::LocalSearch,
@@ -60,6 +65,7 @@ impl Improvement {
         Self::LineChecks,
         Self::KeptEvidence,
         Self::RunSpan,
+        Self::ConfirmedSpan,
     ];
 
     /// The name of a mission file or a scenario (`"bearing_fusion"`, ...).
@@ -84,6 +90,7 @@ impl Improvement {
             Self::LineChecks => "line_checks",
             Self::KeptEvidence => "kept_evidence",
             Self::RunSpan => "run_span",
+            Self::ConfirmedSpan => "confirmed_span",
         }
     }
 
@@ -106,7 +113,7 @@ impl Improvement {
 /// let set = ImprovementSet::ALL.without(Improvement::LocalSearch);
 /// assert!(!set.contains(Improvement::LocalSearch));
 /// assert!(set.contains(Improvement::BearingFusion));
-/// assert_eq!(set.iter().count(), 10);
+/// assert_eq!(set.iter().count(), 11);
 /// assert_eq!(ImprovementSet::NONE.with(Improvement::LocalSearch).iter().count(), 1);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -194,7 +201,7 @@ mod serde_impl {
 
     struct Name;
 
-    const NAMES: [&str; 11] = [
+    const NAMES: [&str; 12] = [
         "zigzag_at_once",
         "bearing_fusion",
         "local_search",
@@ -206,6 +213,7 @@ mod serde_impl {
         "line_checks",
         "kept_evidence",
         "run_span",
+        "confirmed_span",
     ];
 
     impl Visitor<'_> for Name {

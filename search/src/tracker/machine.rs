@@ -13,6 +13,7 @@ use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteStorage, RouteStore}
 use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direction_rad};
 use super::config::TrackerConfig;
 use super::error::TrackerError;
+use super::evidence::EvidenceSpan;
 use super::frame_guard::{FrameCounts, FrameGuard};
 use super::nav_guard::{Fix, NavGuard, PoseCheck};
 use super::phase::{Facts, Next, Phase, decide};
@@ -77,6 +78,8 @@ pub(super) struct State {
     pub(super) anchor: Option<CablePoint>,
     /// Acquisition legs still to complete in this survey (change 6 of the module docs).
     pub(super) acquisition_left: u32,
+    /// The along-route extent of the accepted observations, both surveys (change 12).
+    pub(super) evidence: EvidenceSpan,
 }
 
 /// What the route map must do once the step's command is made.
@@ -258,6 +261,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         let (mut facts, recorded) = self.record(seen, input, position, verdict.moved_m);
         let corridor =
             RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m())
+                .with_half_width_floor_m(self.half_width_floor_m())
                 .with_half_width_cap_m(self.half_width_cap_m(position));
         self.state
             .sense(&corridor, &self.config, &mut facts, position, dt_s);
@@ -497,7 +501,8 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         // The observed bearing fused with the route's direction (module `bearing`), over the
         // route as it was before this observation.
         let corridor =
-            RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m());
+            RouteCorridor::new(&self.route, self.interval.start_m(), self.interval.end_m())
+                .with_half_width_floor_m(self.half_width_floor_m());
         let at = observation.position().along_m;
         let beta = fused_bearing_rad(
             observation.bearing_rad(),
@@ -552,6 +557,26 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             .map_err(|_| TrackerError::NonFinite)
     }
 
+    /// The least half width of the searched corridor: `sigma_max` while the accepted
+    /// evidence spans less than [`Improvements::CONFIRMED_SPAN_M`] along the route, with
+    /// `confirmed_span` on (change 12, module `evidence`); 0 otherwise.
+    ///
+    /// [`Improvements::CONFIRMED_SPAN_M`]: super::Improvements::CONFIRMED_SPAN_M
+    fn half_width_floor_m(&self) -> f64 {
+        if self
+            .config
+            .improvements()
+            .contains(super::Improvement::ConfirmedSpan)
+        {
+            self.state.evidence.floor_m(
+                super::Improvements::CONFIRMED_SPAN_M,
+                self.config.limits().max_m(),
+            )
+        } else {
+            0.0
+        }
+    }
+
     /// The time step since the previous step, s (0 at the first), and the time kept.
     fn advance_time(&mut self, time_s: f64) -> f64 {
         let dt_s = if self.last_time_s.is_finite() {
@@ -593,6 +618,9 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         let outcome = self
             .route
             .add_observation(observation.position(), input.time_s);
+        if matches!(outcome, Ok(o) if o.is_accepted()) {
+            self.state.evidence.extend(observation.position().along_m);
+        }
         facts.detection =
             waypoint.and_then(|w| PathSegment::try_new(observation.position(), w).ok());
         // Only an observation that continues a run (a second one within d_obs) anchors the

@@ -239,6 +239,7 @@
 mod bearing;
 mod config;
 mod error;
+mod evidence;
 mod frame_guard;
 mod improvement;
 mod local;

@@ -18,6 +18,7 @@ use cable_graph::{RouteBuffers, RouteMap, RouteStore};
 
 use super::config::TrackerConfig;
 use super::error::TrackerError;
+use super::evidence::EvidenceSpan;
 use super::frame_guard::FrameGuard;
 use super::machine::{State, Tracker, check_construction, interval_within};
 use super::nav_guard::NavGuard;
@@ -78,6 +79,7 @@ impl<'a, const N: usize, const E: usize, S: RouteStore> Tracker<'a, N, E, CableF
                 ret: ReturnToRoute::new(ReturnConfig::paper_trial()),
                 anchor: None,
                 acquisition_left: 0,
+                evidence: EvidenceSpan::EMPTY,
             },
             last_time_s: f64::NEG_INFINITY,
             last_fix: (),
@@ -156,6 +158,7 @@ impl State {
             ret: ReturnToRoute::new(config.ret()),
             anchor: None,
             acquisition_left: config.acquisition().map_or(0, |a| a.legs),
+            evidence: EvidenceSpan::EMPTY,
         }
     }
 }

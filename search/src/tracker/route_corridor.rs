@@ -15,6 +15,8 @@ pub struct RouteCorridor<'m, 'a, const E: usize, S = RouteStorage<'a>> {
     last_m: f64,
     /// The largest half width, metres (infinite unless capped).
     cap_m: f64,
+    /// The least half width before the cap, metres (0 unless raised).
+    floor_m: f64,
 }
 
 impl<'m, 'a, const E: usize, S: RouteStore> RouteCorridor<'m, 'a, E, S> {
@@ -45,6 +47,7 @@ impl<'m, 'a, const E: usize, S: RouteStore> RouteCorridor<'m, 'a, E, S> {
             first_m: first_m.max(interval.start_m()),
             last_m: last_m.min(interval.end_m()),
             cap_m: f64::INFINITY,
+            floor_m: 0.0,
         }
     }
 
@@ -73,6 +76,17 @@ impl<'m, 'a, const E: usize, S: RouteStore> RouteCorridor<'m, 'a, E, S> {
             ..self
         }
     }
+
+    /// The same corridor with its half width at least `floor_m` before the cap:
+    /// `min(max(sigma(x_c), floor_m), cap_m)` (a NaN floor is none). The tracker raises it
+    /// to `sigma_max` while its accepted evidence is short (`confirmed_span`).
+    #[must_use]
+    pub fn with_half_width_floor_m(self, floor_m: f64) -> Self {
+        Self {
+            floor_m: if floor_m.is_nan() { 0.0 } else { floor_m },
+            ..self
+        }
+    }
 }
 
 impl<const E: usize, S: RouteStore> Corridor for RouteCorridor<'_, '_, E, S> {
@@ -85,7 +99,10 @@ impl<const E: usize, S: RouteStore> Corridor for RouteCorridor<'_, '_, E, S> {
     }
 
     fn half_width_m(&self, along_m: f64) -> f64 {
-        self.route.sigma_m(along_m).min(self.cap_m)
+        self.route
+            .sigma_m(along_m)
+            .max(self.floor_m)
+            .min(self.cap_m)
     }
 
     fn along_range(&self) -> (f64, f64) {

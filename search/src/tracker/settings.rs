@@ -347,6 +347,11 @@ impl Improvements {
     /// [`RouteMapSettings::min_run_span_m`](cable_graph::route::RouteMapSettings) at 0.
     pub const MIN_RUN_SPAN_M: f64 = 1.0;
 
+    /// Change 12 (`confirmed_span`): how far along the route the accepted observations must
+    /// reach before the searched corridor may close below `sigma_max`, m (module
+    /// `evidence`).
+    pub const CONFIRMED_SPAN_M: f64 = 10.0;
+
     /// All of the changes at their defaults.
     pub const DEFAULT: Self = Self {
         enabled: ImprovementSet::ALL,
