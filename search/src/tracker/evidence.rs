@@ -1,7 +1,7 @@
-//! How far along the route the accepted evidence reaches (change 12, `confirmed_span`): the
-//! envelope the tracker searches in does not close below the full band until the accepted
-//! observations span [`Improvements::CONFIRMED_SPAN_M`](super::Improvements::CONFIRMED_SPAN_M)
-//! along the route.
+//! Whether the accepted evidence is confirmed (change 12, `confirmed_span`): the envelope the
+//! tracker searches in does not close below the full band until a dense run was accepted or
+//! the accepted observations span
+//! [`Improvements::CONFIRMED_SPAN_M`](super::Improvements::CONFIRMED_SPAN_M) along the route.
 //!
 //! A run that passes the consecutive filter closes the route map's envelope about itself to
 //! `sigma_min` and lets it grow back only with the along-route distance from it. One run of
@@ -9,12 +9,21 @@
 //! yields three or four observations over two or three metres (seeds 99 and 55 of
 //! `field-trial-gpu`), and the search then zig-zags in a +/-3 m band about a place where no
 //! cable is, for both surveys. A cable, followed, soon gives accepted observations over many
-//! metres. Until the evidence spans that far, the corridor's half width is kept at least
-//! `sigma_max` (the band before any evidence); the route map itself, its estimate and its
-//! envelope, are unchanged.
+//! metres. What tells the two apart is the density of the run: the false one is `N_obs`
+//! lines among some forty classified frames (isolated false positives that happen to fall
+//! within `d_obs` of each other), a cable's run is `N_obs` lines among a few frames. A run
+//! accepted with at least one line per [`DENSE_RUN_FRAMES`] classified frames since its
+//! first observation confirms the evidence; otherwise, until the accepted observations span
+//! the confirmation length, the corridor's half width is kept at least `sigma_max` (the
+//! band before any evidence). At the CPU rate (4.5 s) every accepted run is dense and
+//! nothing changes; the route map itself, its estimate and its envelope, are unchanged.
 //!
-//! Cost: two `f64` of tracker state (16 bytes), two comparisons per accepted observation and
-//! one per corridor half width.
+//! Cost: 24 bytes of tracker state (two `f64`, a frame count, a flag), a few comparisons
+//! per classified frame and one per corridor half width.
+
+/// A run is dense when it has at least one line per this many classified frames since its
+/// first observation (a run of `N_obs = 3` within 12 frames).
+pub(super) const DENSE_RUN_FRAMES: u32 = 4;
 
 /// The along-route extent `[first, last]` of the accepted observations seen by the tracker
 /// (both surveys), `x_c`; empty before the first.
@@ -22,6 +31,10 @@
 pub(super) struct EvidenceSpan {
     first_m: f64,
     last_m: f64,
+    /// Classified frames since the current run's first observation (that one included).
+    run_frames: u32,
+    /// A dense run was accepted.
+    confirmed: bool,
 }
 
 impl EvidenceSpan {
@@ -29,7 +42,27 @@ impl EvidenceSpan {
     pub(super) const EMPTY: Self = Self {
         first_m: f64::INFINITY,
         last_m: f64::NEG_INFINITY,
+        run_frames: 0,
+        confirmed: false,
     };
+
+    /// Counts a classified frame; `new_run` when its observation started a run.
+    pub(super) fn count_frame(&mut self, new_run: bool) {
+        self.run_frames = if new_run {
+            1
+        } else {
+            self.run_frames.saturating_add(1)
+        };
+    }
+
+    /// An accepted observation at `along_m`, in a run of `run_len` observations.
+    pub(super) fn accept(&mut self, along_m: f64, run_len: usize) {
+        let lines = u32::try_from(run_len).unwrap_or(u32::MAX);
+        if lines.saturating_mul(DENSE_RUN_FRAMES) >= self.run_frames {
+            self.confirmed = true;
+        }
+        self.extend(along_m);
+    }
 
     /// The extent with one more accepted observation at `along_m` (a non-finite one is
     /// ignored).
@@ -49,11 +82,11 @@ impl EvidenceSpan {
         }
     }
 
-    /// The least half width of the corridor: `band_m` until the evidence spans `confirm_m`
-    /// (and only once there is evidence: before it the route map's envelope is the band
-    /// already), 0 after.
+    /// The least half width of the corridor: `band_m` while there is evidence (before it the
+    /// route map's envelope is the band already) but no dense run and a span below
+    /// `confirm_m`; 0 otherwise.
     pub(super) fn floor_m(&self, confirm_m: f64, band_m: f64) -> f64 {
-        if self.last_m >= self.first_m && self.span_m() < confirm_m {
+        if !self.confirmed && self.last_m >= self.first_m && self.span_m() < confirm_m {
             band_m
         } else {
             0.0
@@ -78,5 +111,28 @@ mod tests {
         span.extend(-5.0);
         assert_eq!(span.span_m(), 12.5);
         assert_eq!(span.floor_m(10.0, 14.0), 0.0);
+    }
+
+    #[test]
+    fn a_dense_run_confirms_a_sparse_one_does_not() {
+        let mut sparse = EvidenceSpan::EMPTY;
+        sparse.count_frame(true);
+        for _ in 0..39 {
+            sparse.count_frame(false);
+        }
+        sparse.accept(1.0, 3);
+        assert_eq!(sparse.floor_m(5.0, 14.0), 14.0);
+        let mut dense = EvidenceSpan::EMPTY;
+        dense.count_frame(true);
+        for _ in 0..3 {
+            dense.count_frame(false);
+        }
+        dense.accept(1.0, 3);
+        assert_eq!(dense.floor_m(5.0, 14.0), 0.0);
+        // A new run starts the count afresh.
+        sparse.count_frame(true);
+        sparse.count_frame(false);
+        sparse.accept(1.5, 3);
+        assert_eq!(sparse.floor_m(5.0, 14.0), 0.0);
     }
 }

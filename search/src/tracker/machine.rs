@@ -613,13 +613,21 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             self.config.navigation().done_distance_m,
         );
         let Some((observation, waypoint)) = seen else {
+            if input.frame.is_some() {
+                self.state.evidence.count_frame(false);
+            }
             return (facts, None);
         };
         let outcome = self
             .route
             .add_observation(observation.position(), input.time_s);
-        if matches!(outcome, Ok(o) if o.is_accepted()) {
-            self.state.evidence.extend(observation.position().along_m);
+        self.state
+            .evidence
+            .count_frame(matches!(outcome, Ok(FilterOutcome::NewRun)));
+        if let Ok(FilterOutcome::Accepted { run_len, .. }) = outcome {
+            self.state
+                .evidence
+                .accept(observation.position().along_m, run_len);
         }
         facts.detection =
             waypoint.and_then(|w| PathSegment::try_new(observation.position(), w).ok());

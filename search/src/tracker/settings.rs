@@ -350,7 +350,7 @@ impl Improvements {
     /// Change 12 (`confirmed_span`): how far along the route the accepted observations must
     /// reach before the searched corridor may close below `sigma_max`, m (module
     /// `evidence`).
-    pub const CONFIRMED_SPAN_M: f64 = 10.0;
+    pub const CONFIRMED_SPAN_M: f64 = 5.0;
 
     /// All of the changes at their defaults.
     pub const DEFAULT: Self = Self {
