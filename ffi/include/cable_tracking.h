@@ -65,6 +65,10 @@
 // Improvement bit: a run of observations must also span a minimum along the route.
 #define CT_IMPROVEMENT_RUN_SPAN (1 << 10)
 
+// Improvement bit: the searched corridor stays the full band until the evidence is
+// confirmed.
+#define CT_IMPROVEMENT_CONFIRMED_SPAN (1 << 11)
+
 // Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 #define CT_ANCHOR_INDEPENDENT 0
 
@@ -80,12 +84,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19824
+#define CT_TRACKER_HEADER_SIZE 19848
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19632
+#define CT_TRACKER_HEADER_SIZE 19656
 #endif
 
 // Bytes of storage per route node.

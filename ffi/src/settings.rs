@@ -50,6 +50,9 @@ pub const CT_IMPROVEMENT_LINE_CHECKS: u16 = 1 << 8;
 pub const CT_IMPROVEMENT_KEPT_EVIDENCE: u16 = 1 << 9;
 /// Improvement bit: a run of observations must also span a minimum along the route.
 pub const CT_IMPROVEMENT_RUN_SPAN: u16 = 1 << 10;
+/// Improvement bit: the searched corridor stays the full band until the evidence is
+/// confirmed.
+pub const CT_IMPROVEMENT_CONFIRMED_SPAN: u16 = 1 << 11;
 
 /// Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 pub const CT_ANCHOR_INDEPENDENT: u32 = 0;

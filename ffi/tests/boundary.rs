@@ -235,6 +235,7 @@ fn presets_refuse_null_misaligned_and_bad_cameras_without_writing() {
         CT_IMPROVEMENT_LINE_CHECKS,
         CT_IMPROVEMENT_KEPT_EVIDENCE,
         CT_IMPROVEMENT_RUN_SPAN,
+        CT_IMPROVEMENT_CONFIRMED_SPAN,
     ];
     assert_eq!(
         settings().improvement_set,

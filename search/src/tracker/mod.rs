@@ -190,6 +190,21 @@
 //!     spans about 1.3 to 1.8 m: a 2 m span cost `anchor-drag` 4.6 points of inspection on
 //!     tuning seeds, 1 m nothing measurable. A run that never spans it is dropped when its
 //!     follow ends, as a short run is. Off, `N_obs` alone.
+//! 12. **`confirmed_span`** (module `evidence`): the corridor the tracker searches in does
+//!     not close below `sigma_max` until the accepted evidence is confirmed: a run accepted
+//!     with at least one line per four classified frames since its first observation, or
+//!     accepted observations spanning [`Improvements::CONFIRMED_SPAN_M`] (5 m) along the
+//!     route. The route map's estimate and envelope are unchanged. At the GPU's 0.3 s
+//!     isolated false positives near the prior fall within `d_obs` of each other by chance:
+//!     in seeds 99 and 55 of `field-trial-gpu` three lines among some forty frames over 2 to
+//!     3 m passed the filter (and the span), closed the envelope to +/-3 m about the prior
+//!     and kept the cable 7.5 m away out of both surveys (2.2 % and 3.3 % combined
+//!     inspection; with the switch 53.3 % and 45.7 %; seeds 1 to 100: worst 2.2 % -> 45.7 %,
+//!     mean 97.3 % -> 98.6 %). At the CPU's 4.5 s every accepted run is dense, and every
+//!     other shipped scenario flies exactly as without it (20 runs each). Floor by span
+//!     alone (no density test) cost `field-trial` 4.8 points of inspection on tuning seeds.
+//!     Cost: 24 bytes of tracker state, a few comparisons per classified frame. Off, the
+//!     route map's envelope as it is.
 //!
 //! What each is worth is measured by the simulator, on the same seeds, for any scenario:
 //!
