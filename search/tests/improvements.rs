@@ -95,6 +95,7 @@ fn each_switch_turns_off_its_change_alone() {
             but.detector() != all.detector(),
             but.keeps_evidence() != all.keeps_evidence(),
             but.route().min_run_span_m() != all.route().min_run_span_m(),
+            but.confirms_evidence() != all.confirms_evidence(),
         ];
         let which: Vec<usize> = (0..differs.len()).filter(|&k| differs[k]).collect();
         let expected = Improvement::ALL.iter().position(|j| *j == i).unwrap();

@@ -304,6 +304,15 @@ impl TrackerConfig {
             .contains(Improvement::KeptEvidence)
     }
 
+    /// Whether the searched corridor stays at `sigma_max` until the accepted evidence is
+    /// confirmed ([`Improvement::ConfirmedSpan`]).
+    #[must_use]
+    pub fn confirms_evidence(&self) -> bool {
+        self.improvements
+            .enabled
+            .contains(Improvement::ConfirmedSpan)
+    }
+
     /// The camera.
     #[must_use]
     pub fn camera(&self) -> Camera {

@@ -563,11 +563,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     ///
     /// [`Improvements::CONFIRMED_SPAN_M`]: super::Improvements::CONFIRMED_SPAN_M
     fn half_width_floor_m(&self) -> f64 {
-        if self
-            .config
-            .improvements()
-            .contains(super::Improvement::ConfirmedSpan)
-        {
+        if self.config.confirms_evidence() {
             self.state.evidence.floor_m(
                 super::Improvements::CONFIRMED_SPAN_M,
                 self.config.limits().max_m(),
