@@ -16,7 +16,9 @@
 //! first observation confirms the evidence; otherwise, until the accepted observations span
 //! the confirmation length, the corridor's half width is kept at least `sigma_max` (the
 //! band before any evidence). At the CPU rate (4.5 s) every accepted run is dense and
-//! nothing changes; the route map itself, its estimate and its envelope, are unchanged.
+//! nothing changes; the route map itself, its estimate and its envelope, are unchanged. The
+//! local search's band about the last line (change 3) lies inside the corridor and still
+//! applies over its own distance from that line; the floor widens the search beyond it.
 //!
 //! Cost: 24 bytes of tracker state (two `f64`, a frame count, a flag), a few comparisons
 //! per classified frame and one per corridor half width.
