@@ -1,5 +1,5 @@
 //! Calls every entry point that carries `#[no_panic]` (the solver, and `RouteMap`'s
-//! `add_observation`, `end_run`, `solve`, `solve_full`, `lateral_m`, `sigma_m`, `start_follow_up` and
+//! `add_observation`, `add_observation_with_sigma_m`, `end_run`, `solve`, `solve_full`, `lateral_m`, `sigma_m`, `start_follow_up` and
 //! `continue_follow_up`), so
 //! that a release build with the `no-panic` feature links them and fails if the compiler cannot
 //! prove one panic-free.
@@ -34,6 +34,9 @@ fn route_map_entry_points_link_without_panics() {
         let seen = CablePoint::new(black_box(20.0 + 0.9 * i as f64), black_box(0.0));
         map.add_observation(seen, i as f64).unwrap();
     }
+    let seen = CablePoint::new(black_box(23.6), black_box(0.0));
+    map.add_observation_with_sigma_m(seen, 4.0, black_box(5.0))
+        .unwrap();
     map.end_run();
     map.solve().unwrap();
     map.solve_full().unwrap();

@@ -90,9 +90,9 @@ const MAX_STEPS: u32 = 60 * NODES as u32;
 type SurveyTracker = OwnedTracker<TILES, ENVELOPE, NODES, OBS>;
 
 // The RAM split that README.md states, checked on this target: the route storage is
-// `464 NODES + 24 OBS` bytes (cable-graph's storage docs) and the envelope table `8 ENVELOPE`.
+// `480 NODES + 32 OBS` bytes (cable-graph's storage docs) and the envelope table `8 ENVELOPE`.
 const _: () = {
-    assert!(size_of::<RouteBuffers<NODES, OBS>>() == 464 * NODES + 24 * OBS);
+    assert!(size_of::<RouteBuffers<NODES, OBS>>() == 480 * NODES + 32 * OBS);
     assert!(size_of::<SurveyTracker>() > size_of::<RouteBuffers<NODES, OBS>>() + 8 * ENVELOPE);
 };
 

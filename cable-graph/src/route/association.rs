@@ -35,17 +35,24 @@
 //!   interpolated values, but a long run would then pull less per node than a short one. Here
 //!   each factor carries the full `1 / sigma^2`, as each node's interpolated value is itself a
 //!   measurement of about that accuracy.
+//!
+//! Each observation has its own standard deviation (the configured one, or a larger one from
+//! the navigation's covariance, [`RouteMap::add_observation_with_sigma_m`]); a factor takes
+//! the larger of its pair's (the run's largest for the mean factor), so that it claims no more
+//! than the worse of the measurements it is made from.
+//!
+//! [`RouteMap::add_observation_with_sigma_m`]: super::RouteMap::add_observation_with_sigma_m
 
 use super::grid::Grid;
 use super::storage::{NodeSlot, ObservationSlot};
 
-/// Calls `emit(node, lateral_m)` for every factor of the sorted run `run`, in node order, and
-/// returns how many there were. An empty run gives none.
+/// Calls `emit(node, lateral_m, sigma_m)` for every factor of the sorted run `run`, in node
+/// order, and returns how many there were. An empty run gives none.
 pub(crate) fn associate(
     run: &[ObservationSlot],
     nodes: &[NodeSlot],
     grid: &Grid,
-    mut emit: impl FnMut(usize, f64),
+    mut emit: impl FnMut(usize, f64, f64),
 ) -> usize {
     let (Some(first), Some(last)) = (run.first(), run.last()) else {
         return 0;
@@ -80,6 +87,7 @@ pub(crate) fn associate(
                 emit(
                     k,
                     a.point.normal_m + t * (b.point.normal_m - a.point.normal_m),
+                    a.sigma_m.max(b.sigma_m),
                 );
                 count += 1;
             }
@@ -91,8 +99,9 @@ pub(crate) fn associate(
         let (sum_a, sum_y) = run.iter().fold((0.0, 0.0), |(sa, sy), o| {
             (sa + o.point.along_m, sy + o.point.normal_m)
         });
+        let sigma_m = run.iter().fold(0.0_f64, |s, o| s.max(o.sigma_m));
         let k = grid.nearest_node(nodes, grid.clamp(sum_a / m));
-        emit(k, sum_y / m);
+        emit(k, sum_y / m, sigma_m);
         count = 1;
     }
     count

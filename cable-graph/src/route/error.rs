@@ -84,6 +84,8 @@ pub enum RouteError {
     InvalidConfig(ConfigField),
     /// An observation coordinate or its time is NaN or infinite.
     NonFiniteObservation,
+    /// An observation's standard deviation is not finite and positive.
+    InvalidObservationSigma,
     /// An observation's `x_c` lies beyond the route's ends by more than one node spacing.
     ObservationOffRoute,
     /// An observation's time is earlier than the previous observation's.
@@ -135,6 +137,9 @@ impl fmt::Display for RouteError {
             }
             Self::NonFiniteObservation => {
                 f.write_str("an observation or its time is NaN or infinite")
+            }
+            Self::InvalidObservationSigma => {
+                f.write_str("the observation's standard deviation is not finite and positive")
             }
             Self::ObservationOffRoute => {
                 f.write_str("the observation lies beyond the ends of the route")

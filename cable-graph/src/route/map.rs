@@ -313,28 +313,58 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     }
 
     /// Feeds one observation (cable-frame position, time of its image) to the consecutive
-    /// filter. A run is a sequence of observations each within `d_obs` (Euclidean, in the
-    /// cable frame) of the previous one; when it reaches `N_obs` observations it is accepted:
-    /// its observations become envelope sources, it is associated with the nodes and the map
-    /// is re-solved. Each later observation of the same run is accepted as it comes, and
-    /// re-associates the run and re-solves (one windowed re-solve, [`Self::solve`], per
-    /// accepted observation: the map is always current, within the window tolerance, at a
-    /// cost that does not grow with the route's length; batching would save solves at the
-    /// price of a stale map during the run).
+    /// filter, with the configured observation sigma: [`Self::add_observation_with_sigma_m`]
+    /// at [`RouteMapConfig::observation_sigma_m`].
     ///
     /// # Errors
-    /// [`RouteError::NonFiniteObservation`], [`RouteError::ObservationOffRoute`] (beyond the
-    /// route ends by more than one spacing), [`RouteError::TimeReversed`],
-    /// [`RouteError::CapacityExhausted`]. On error the map is exactly as it was.
+    /// Those of [`Self::add_observation_with_sigma_m`] but
+    /// [`RouteError::InvalidObservationSigma`]. On error the map is exactly as it was.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn add_observation(
         &mut self,
         observation: CablePoint,
         time_s: f64,
     ) -> Result<FilterOutcome, RouteError> {
+        self.add_observation_with_sigma_m(observation, time_s, self.config.observation_sigma_m())
+    }
+
+    /// Feeds one observation (cable-frame position, time of its image, its standard
+    /// deviation) to the consecutive filter. A run is a sequence of observations each within
+    /// `d_obs` (Euclidean, in the cable frame) of the previous one; when it reaches `N_obs`
+    /// observations it is accepted: its observations become envelope sources, it is
+    /// associated with the nodes and the map is re-solved. Each later observation of the same
+    /// run is accepted as it comes, and re-associates the run and re-solves (one windowed
+    /// re-solve, [`Self::solve`], per accepted observation: the map is always current, within
+    /// the window tolerance, at a cost that does not grow with the route's length; batching
+    /// would save solves at the price of a stale map during the run).
+    ///
+    /// `sigma_m` is the observation's isotropic standard deviation, m, floored at the
+    /// configured [`RouteMapConfig::observation_sigma_m`] (the detector's own accuracy: a
+    /// smaller value gives exactly the result of [`Self::add_observation`]). It is kept with
+    /// the observation, so the observation keeps its weight `1 / sigma^2` through every
+    /// re-association, re-solve and follow-up; a factor interpolated between two
+    /// observations takes the larger of their sigmas (module `association`).
+    ///
+    /// # Errors
+    /// [`RouteError::InvalidObservationSigma`] unless `sigma_m` is finite and positive,
+    /// [`RouteError::NonFiniteObservation`], [`RouteError::ObservationOffRoute`] (beyond the
+    /// route ends by more than one spacing), [`RouteError::TimeReversed`],
+    /// [`RouteError::CapacityExhausted`]. On error the map is exactly as it was.
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+    // Inlined into `add_observation` for its proof (as `solve` is, below).
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    pub fn add_observation_with_sigma_m(
+        &mut self,
+        observation: CablePoint,
+        time_s: f64,
+        sigma_m: f64,
+    ) -> Result<FilterOutcome, RouteError> {
         if self.grid.n < 2 {
             // An idle map: no route to observe.
             return Err(RouteError::TooFewNodes);
+        }
+        if !(sigma_m.is_finite() && sigma_m > 0.0) {
+            return Err(RouteError::InvalidObservationSigma);
         }
         if !(observation.is_finite() && time_s.is_finite()) {
             return Err(RouteError::NonFiniteObservation);
@@ -350,6 +380,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let slot = ObservationSlot {
             point: observation,
             time_s,
+            sigma_m: sigma_m.max(self.config.observation_sigma_m()),
         };
         let outcome = match self.run {
             Some(run) if distance_m(&run.last, &observation) <= self.config.d_obs_m() => {
@@ -597,8 +628,6 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn observation_curvature(&mut self) {
         let n = self.grid.n;
-        let sigma = self.config.observation_sigma_m();
-        let w = 1.0 / (sigma * sigma);
         let kernel = self.config.kernel();
         let RouteStorage {
             nodes,
@@ -615,6 +644,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         }
         for f in sources {
             if let (Some(s), Some(x)) = (nodes.get_mut(f.node), estimate.get(f.node)) {
+                let w = f.information;
                 let e = Vector2::new(x.x - s.prior.along_m, x.y - f.lateral_m);
                 let (weight, beta) = kernel.weight_curvature(w * e.norm_squared(), true);
                 s.curvature += w * (weight + beta * w * e.y * e.y).max(0.0);
@@ -714,7 +744,6 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             sources,
             unary.get_mut(used..).unwrap_or(&mut []),
             self.anchor_information,
-            self.config.observation_sigma_m(),
             self.config.kernel(),
         );
         if let (Some(b), Some(f), Some(slot)) = (
@@ -1043,9 +1072,13 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             .get(run.start..run.start + run.len)
             .unwrap_or(&[]);
         let mut targets = factors.iter_mut().skip(run.factor_start);
-        associate(slots, nodes, &self.grid, |node, lateral_m| {
+        associate(slots, nodes, &self.grid, |node, lateral_m, sigma_m| {
             if write && let Some(f) = targets.next() {
-                *f = FactorSlot { node, lateral_m };
+                *f = FactorSlot {
+                    node,
+                    lateral_m,
+                    information: 1.0 / (sigma_m * sigma_m),
+                };
             }
         })
     }
@@ -1071,7 +1104,8 @@ pub type OwnedRouteMap<const E: usize, const NODES: usize, const OBS: usize> =
 /// Writes the solver's unary factors of the nodes `first ..` (`nodes` are theirs) sorted by
 /// node (a counting sort over the nodes), numbered from 0 at `first`: each node's anchor
 /// towards its prior, then its observation factors, `e = x_k - z_k` with
-/// `z_k = (x_c,k, y'_obs)`; factors on other nodes are skipped. Returns how many were written.
+/// `z_k = (x_c,k, y'_obs)` and its own isotropic information; factors on other nodes are
+/// skipped. Returns how many were written.
 #[cfg_attr(feature = "no-panic", inline(always))]
 fn scatter_unary(
     nodes: &mut [NodeSlot],
@@ -1079,7 +1113,6 @@ fn scatter_unary(
     sources: &[FactorSlot],
     unary: &mut [Unary],
     anchor_information: f64,
-    observation_sigma_m: f64,
     kernel: Kernel,
 ) -> usize {
     for s in nodes.iter_mut() {
@@ -1105,15 +1138,14 @@ fn scatter_unary(
         }
         s.cursor += 1;
     }
-    let v = 1.0 / (observation_sigma_m * observation_sigma_m);
-    let information = Matrix2::new(v, 0.0, 0.0, v);
     for f in sources {
         if let Some(k) = local(f)
             && let Some(s) = nodes.get_mut(k)
         {
             if let Some(u) = unary.get_mut(s.cursor) {
                 let target = Vector2::new(s.prior.along_m, f.lateral_m);
-                *u = Unary::new(k, target, information).with_kernel(kernel);
+                let v = f.information;
+                *u = Unary::new(k, target, Matrix2::new(v, 0.0, 0.0, v)).with_kernel(kernel);
             }
             s.cursor += 1;
         }

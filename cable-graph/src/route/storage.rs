@@ -12,16 +12,16 @@
 //! | `estimate` | `>= n` | 16 B |
 //! | `covariance` | `>= n` | 32 B |
 //! | `between` | `>= n - 1` | 48 B |
-//! | `factors` | `F` | 16 B: observation factor sources (node, lateral target) |
+//! | `factors` | `F` | 24 B: observation factor sources (node, lateral target, information) |
 //! | `unary` | `n + F` | 72 B: the solver's factors, `n` anchors and `F` observations |
 //! | `workspace` | `>= n` | 64 B |
-//! | `observations` | `O` | 24 B |
+//! | `observations` | `O` | 32 B: position, time, standard deviation |
 //!
-//! In all `288 n − 48 + 88 F + 24 O` bytes for `n` nodes, `F` observation factors and `O`
+//! In all `288 n − 48 + 96 F + 32 O` bytes for `n` nodes, `F` observation factors and `O`
 //! observations ([`RouteStorage::bytes_for`], with the slice lengths from
 //! [`RouteStorage::node_len`], [`RouteStorage::between_len`] and [`RouteStorage::unary_len`];
 //! `tests/route_storage.rs` checks the table against `size_of` of the slot types): about
-//! 380 B per node with one observation factor per node, 2.9 GB for a 1,000 km route of
+//! 390 B per node with one observation factor per node, 2.9 GB for a 1,000 km route of
 //! 10 million nodes before any observation. The windowed re-solve ([`RouteMap::solve`]) uses
 //! no more of it than the full one.
 //!
@@ -79,6 +79,9 @@ impl Default for NodeSlot {
 pub struct ObservationSlot {
     pub(crate) point: CablePoint,
     pub(crate) time_s: f64,
+    /// Its standard deviation, m: the configured one or, from the navigation's covariance,
+    /// a larger one (never smaller).
+    pub(crate) sigma_m: f64,
 }
 
 impl ObservationSlot {
@@ -86,6 +89,7 @@ impl ObservationSlot {
     pub const ZERO: Self = Self {
         point: CablePoint::new(0.0, 0.0),
         time_s: 0.0,
+        sigma_m: 0.0,
     };
 }
 
@@ -95,12 +99,15 @@ impl Default for ObservationSlot {
     }
 }
 
-/// One observation factor's source: the node and the interpolated lateral target. Opaque:
-/// initialise arrays with [`FactorSlot::ZERO`].
+/// One observation factor's source: the node, the interpolated lateral target and its
+/// information. Opaque: initialise arrays with [`FactorSlot::ZERO`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FactorSlot {
     pub(crate) node: usize,
     pub(crate) lateral_m: f64,
+    /// `1 / sigma^2` of the observations it is made from (module `association`), 1/m^2,
+    /// isotropic.
+    pub(crate) information: f64,
 }
 
 impl FactorSlot {
@@ -108,6 +115,7 @@ impl FactorSlot {
     pub const ZERO: Self = Self {
         node: 0,
         lateral_m: 0.0,
+        information: 0.0,
     };
 }
 
@@ -266,7 +274,7 @@ impl<'a> RouteStorage<'a> {
     /// // A 100 km route at 10 m spacing, one factor per node, 20,000 observations.
     /// let (n, f, o) = (10_001, 10_001, 20_000);
     /// let bytes = RouteStorage::bytes_for(n, f, o);
-    /// assert_eq!(bytes, 288 * n - 48 + 88 * f + 24 * o); // the module docs' formula
+    /// assert_eq!(bytes, 288 * n - 48 + 96 * f + 32 * o); // the module docs' formula
     /// assert!(bytes < 5 << 20); // under 5 MiB
     /// ```
     #[must_use]
@@ -326,8 +334,8 @@ impl<'a> RouteStorage<'a> {
 /// `OBS` observations and `2 NODES` observation factors (the route observed twice over).
 ///
 /// `RouteStorage::bytes_for(NODES, 2 NODES, OBS) + 48` bytes (`between` holds `NODES`
-/// entries, one unused): `464 NODES + 24 OBS`, so 100 nodes and 256 observations take about
-/// 53 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
+/// entries, one unused): `480 NODES + 32 OBS`, so 100 nodes and 256 observations take about
+/// 56 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
 /// `Box`, or hand it to the map, which then owns it ([`OwnedRouteMap`](super::OwnedRouteMap):
 /// map and storage in one value, built in place by `RouteMap::idle` and
 /// [`RouteMap::restart`](super::RouteMap::restart)).
