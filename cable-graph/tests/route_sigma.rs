@@ -102,7 +102,7 @@ fn observations_keep_their_weight() {
     let prior = prior();
     let config = RouteMapConfig::paper_trial();
     let survey = |follow_up: bool, weighted: bool| {
-        let sigma = |i: usize| weighted.then_some(if i % 2 == 0 { 12.0 } else { 3.0 });
+        let sigma = |i: usize| weighted.then_some(if i.is_multiple_of(2) { 12.0 } else { 3.0 });
         let mut host = Host::new(60, 120, 64);
         let mut map = RouteMap::try_new(config, envelope(), &prior, host.storage()).unwrap();
         feed(&mut map, 20.0, 2.0, 10, 0.0, sigma);

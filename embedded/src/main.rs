@@ -231,6 +231,7 @@ fn survey(
         let frame = if step % STEPS_PER_IMAGE == 0 {
             let arrived = pending.take();
             pending = Some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles: classify(&camera, &pose),

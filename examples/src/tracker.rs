@@ -142,6 +142,7 @@ impl<F: TrackFrame> Autopilot for TrackerPilot<'_, F> {
             time_s: input.time_s,
             pose: input.pose,
             frame: input.frame.map(|f| FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: Some(f.time_s),
                 pose_at_image: f.pose_at_image,
                 tiles: f.tiles,

@@ -86,10 +86,10 @@
 #endif
 
 // Bytes of storage per route node.
-#define CT_TRACKER_NODE_SIZE 496
+#define CT_TRACKER_NODE_SIZE 512
 
 // Bytes of storage per observation.
-#define CT_TRACKER_OBSERVATION_SIZE 24
+#define CT_TRACKER_OBSERVATION_SIZE 32
 
 // Route nodes of the fixed-capacity storage [`CT_TRACKER_FIXED_STORAGE_SIZE`].
 #define CT_TRACKER_FIXED_NODES 100

@@ -6,9 +6,9 @@
 //! | world route points (scratch while the tracker is built) | `n` | 16 B |
 //! | resampled prior (scratch while the tracker is built) | `n` | 16 B |
 //! | node slots, estimates, covariances, shape factors, solver scratch | `n` each | |
-//! | observation factor sources | `2 n` | 16 B |
+//! | observation factor sources | `2 n` | 24 B |
 //! | unary factors (one anchor per node, then the observation factors) | `3 n` | 72 B |
-//! | observations | `m` | 24 B |
+//! | observations | `m` | 32 B |
 //!
 //! Every entry's size is a multiple of [`CT_TRACKER_ALIGN`] and no alignment exceeds it, so
 //! the regions follow one another with no padding and the size is exactly
@@ -54,10 +54,10 @@ pub const CT_TRACKER_HEADER_SIZE: usize = 19800;
 pub const CT_TRACKER_HEADER_SIZE: usize = 19608;
 
 /// Bytes of storage per route node.
-pub const CT_TRACKER_NODE_SIZE: usize = 496;
+pub const CT_TRACKER_NODE_SIZE: usize = 512;
 
 /// Bytes of storage per observation.
-pub const CT_TRACKER_OBSERVATION_SIZE: usize = 24;
+pub const CT_TRACKER_OBSERVATION_SIZE: usize = 32;
 
 /// Route nodes of the fixed-capacity storage [`CT_TRACKER_FIXED_STORAGE_SIZE`].
 pub const CT_TRACKER_FIXED_NODES: usize = 100;

@@ -304,6 +304,7 @@ unsafe fn step(
         pose: pose2(&pose)?,
         frame: match frame {
             Some(f) => Some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose2(&f.pose_at_image)?,
                 tiles: TileGrid::from_bools(f.tiles.map(|row| row.map(|t| t != 0))),

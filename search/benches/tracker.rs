@@ -89,6 +89,7 @@ fn input(t: f64, pose: Pose2, seen: bool) -> StepInput<N> {
         time_s: t,
         pose,
         frame: seen.then_some(FrameResult {
+            nav_covariance_m2: None,
             image_time_s: None,
             pose_at_image: pose,
             tiles: line(),

@@ -24,10 +24,10 @@ pub use lawnmower::{Lawnmower, LawnmowerCommand, LawnmowerFollower};
 pub use los::{Ilos, IlosConfig, Los, LosOutput, PathSegment, TrackErrors};
 pub use recovery::{ReturnCommand, ReturnConfig, ReturnToRoute};
 pub use tracker::{
-    Acquisition, Command, Field, FrameCounts, FrameRefusal, FrameResult, GuidanceSettings,
-    Improvement, ImprovementSet, Improvements, LosSettings, MAX_RANGE_M, Mode, NavigationSettings,
-    OwnedTracker, POSE_HISTORY, PoseCheck, ReturnSettings, RouteCorridor, RouteStorageLengths,
-    SpeedRequest, SpeedSettings, StepInput, StepReport, Tracker, TrackerConfig, TrackerError,
-    TrackerSettings, ZigZagSettings,
+    Acquisition, Command, CovarianceFault, Field, FrameCounts, FrameRefusal, FrameResult,
+    GuidanceSettings, Improvement, ImprovementSet, Improvements, LosSettings, MAX_RANGE_M, Mode,
+    NavigationSettings, OwnedTracker, POSE_HISTORY, PoseCheck, ReturnSettings, RouteCorridor,
+    RouteStorageLengths, SpeedRequest, SpeedSettings, StepInput, StepReport, Tracker,
+    TrackerConfig, TrackerError, TrackerSettings, ZigZagSettings,
 };
 pub use zigzag::{Leg, LegEnd, Side, ZigZag, ZigZagConfig};

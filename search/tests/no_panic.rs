@@ -40,6 +40,7 @@ fn tracker_step_links_without_panics() {
             time_s: black_box(i as f64),
             pose,
             frame: black_box(seen).then_some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles: black_box(line),
@@ -96,6 +97,7 @@ fn owned_tracker_step_links_without_panics() {
             time_s: black_box(i as f64),
             pose,
             frame: black_box(seen).then_some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles: black_box(line),

@@ -59,6 +59,7 @@ fn route_tracker_step_links_without_panics() {
             time_s: black_box(10.0 * i as f64),
             pose,
             frame: black_box(seen).then_some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles: black_box(line),

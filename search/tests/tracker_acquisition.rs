@@ -24,6 +24,7 @@ fn search_legs(
     let mut t = 0.0;
     while found.len() < legs && t < 5000.0 {
         let frame = tiles_at(t).map(|tiles| FrameResult {
+            nav_covariance_m2: None,
             image_time_s: None,
             pose_at_image: pose,
             tiles,

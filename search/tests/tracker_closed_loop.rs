@@ -73,6 +73,7 @@ fn finds_follows_and_maps_the_cable_then_finishes() {
             pending = Some((
                 t + delay,
                 FrameResult {
+                    nav_covariance_m2: None,
                     image_time_s: None,
                     pose_at_image: pose,
                     tiles,

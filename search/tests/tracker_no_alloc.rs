@@ -52,6 +52,7 @@ fn steps_never_allocate() {
                 time_s: i as f64,
                 pose,
                 frame: seen.then_some(FrameResult {
+                    nav_covariance_m2: None,
                     image_time_s: None,
                     pose_at_image: pose,
                     tiles: line,

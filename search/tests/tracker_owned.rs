@@ -44,6 +44,7 @@ fn fly<S: RouteStore>(
     let mut reports = Vec::new();
     for k in 0..steps {
         let frame = (k % 4 == 0).then(|| FrameResult {
+            nav_covariance_m2: None,
             pose_at_image: *pose,
             image_time_s: None,
             tiles: if pose.y_m().abs() < 1.0 {

@@ -94,6 +94,7 @@ fn run(tracker: &mut Tracker<'_, N, E>, t: &mut f64, s: &Step) -> StepReport {
     *t += s.dt;
     let pose = world(tracker, s.along, s.normal, s.heading);
     let frame = s.frame.map(|(da, dn, tiles)| FrameResult {
+        nav_covariance_m2: None,
         image_time_s: None,
         pose_at_image: world(tracker, s.along + da, s.normal + dn, s.heading),
         tiles: TileGrid::from_bools(tiles),
@@ -271,6 +272,7 @@ fn a_line_detection_switches_to_follow_along_the_observed_cable() {
             time_s: 0.0,
             pose,
             frame: Some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles,
@@ -352,6 +354,7 @@ fn a_two_tile_diagonal_bearing_is_mostly_replaced_by_the_route_direction() {
             time_s: 0.0,
             pose,
             frame: Some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles,
@@ -388,6 +391,7 @@ fn a_follow_ends_after_the_configured_frames_without_a_line() {
     let tiles = TileGrid::from_tiles(&[(0, 1), (1, 1), (2, 1)]).unwrap();
     let frame = |tiles| {
         Some(FrameResult {
+            nav_covariance_m2: None,
             image_time_s: None,
             pose_at_image: pose,
             tiles,

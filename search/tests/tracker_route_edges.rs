@@ -155,6 +155,7 @@ fn bad_steps_are_refused_and_leave_the_tracker_intact() {
             time_s: t,
             pose,
             frame: Some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles: line,
@@ -170,6 +171,7 @@ fn bad_steps_are_refused_and_leave_the_tracker_intact() {
     let far_image = |t: f64| StepInput {
         nav_reset: false,
         frame: Some(FrameResult {
+            nav_covariance_m2: None,
             image_time_s: None,
             pose_at_image: Pose2::try_new(f64::MAX, f64::MAX, 0.0).unwrap(),
             tiles: line,

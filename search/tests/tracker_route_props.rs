@@ -151,6 +151,7 @@ proptest! {
             let along = s.along * prior.length;
             let pose = prior.pose(along, s.normal, s.heading);
             let frame = s.frame.map(|(da, dn, tiles)| FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: prior.pose(along + da, s.normal + dn, s.heading),
                 tiles: TileGrid::from_bools(tiles),

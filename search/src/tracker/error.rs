@@ -102,6 +102,9 @@ pub enum TrackerError {
     /// The envelope table (`E` entries at `envelope_step_m`) ends before the catenary
     /// envelope reaches `sigma_max`: beyond it the envelope would jump to `sigma_max`.
     EnvelopeTableTooSmall,
+    /// The frame's navigation covariance is not a covariance: the fault says why (module
+    /// `nav_covariance` of the tracker).
+    NavCovariance(super::CovarianceFault),
     /// The step's time is earlier than the previous step's.
     TimeReversed,
     /// `start_follow_up` or `resume` outside [`Mode::Done`](super::Mode::Done).
@@ -140,6 +143,7 @@ impl fmt::Display for TrackerError {
             Self::EnvelopeTableTooSmall => f.write_str(
                 "the envelope table ends before the envelope reaches sigma_max (raise E or the step)",
             ),
+            Self::NavCovariance(fault) => write!(f, "the frame's navigation covariance: {fault}"),
             Self::TimeReversed => f.write_str("the step's time is earlier than the previous one"),
             Self::NotDone => {
                 f.write_str("a survey can only be followed up or resumed once it is done")

@@ -14,12 +14,13 @@ use super::bearing::{fused_bearing_rad, observed_bearing_sigma_rad, route_direct
 use super::config::TrackerConfig;
 use super::error::TrackerError;
 use super::frame_guard::{FrameCounts, FrameGuard};
+use super::nav_covariance;
 use super::nav_guard::{Fix, NavGuard, PoseCheck};
 use super::phase::{Facts, Next, Phase, decide};
 use super::route_corridor::RouteCorridor;
 use super::search::Context;
 use super::speed::SpeedRequest;
-use super::types::{Command, Mode, StepInput, StepReport};
+use super::types::{Command, FrameResult, Mode, StepInput, StepReport};
 use crate::{Corridor, Ilos, LosOutput, PathSegment, ReturnToRoute, ZigZag};
 
 /// Relative tolerance when checking that the survey interval lies within the route.
@@ -205,7 +206,9 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     /// observation that overflows in the cable frame; [`TrackerError::OutOfRange`] for a
     /// finite pose farther than [`MAX_RANGE_M`] along or across the frame (where squared
     /// distances in the guidance would overflow; found by fuzzing at 1e130 m);
-    /// [`TrackerError::TimeReversed`] for a time before the previous step's. The
+    /// [`TrackerError::TimeReversed`] for a time before the previous step's;
+    /// [`TrackerError::NavCovariance`] for a frame whose navigation covariance is not one
+    /// (module `nav_covariance`). The
     /// tracker is unchanged on error; finite input within range never errors. A pose beyond
     /// the speed bound is not an error: the step holds the last command and says so in
     /// [`StepReport::pose`] (module docs, "Navigation faults").
@@ -419,6 +422,9 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         if input.time_s < self.last_time_s || input.time_s < self.nav.held_time_s() {
             return Err(TrackerError::TimeReversed);
         }
+        if let Some(frame) = input.frame {
+            self.frame_sigma_m(&frame)?;
+        }
         let located = self
             .frame
             .track_pose(&input.pose, self.vehicle_hint(&input.pose.position()))
@@ -437,6 +443,15 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             return Err(TrackerError::OutOfRange);
         }
         Ok((vehicle.position, located))
+    }
+
+    /// The standard deviation of an observation from `frame` (module `nav_covariance`).
+    fn frame_sigma_m(&self, frame: &FrameResult<N>) -> Result<f64, TrackerError> {
+        nav_covariance::observation_sigma_m(
+            frame.nav_covariance_m2,
+            self.route.config().observation_sigma_m(),
+        )
+        .map_err(TrackerError::NavCovariance)
     }
 
     /// The corridor's largest half width about `position`: half the frame's cross reach
@@ -590,9 +605,15 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         let Some((observation, waypoint)) = seen else {
             return (facts, None);
         };
-        let outcome = self
-            .route
-            .add_observation(observation.position(), input.time_s);
+        // Checked in `validate`: a refused covariance never reaches here.
+        let sigma_m = match input.frame {
+            Some(frame) => self.frame_sigma_m(&frame).ok(),
+            None => None,
+        }
+        .unwrap_or(self.route.config().observation_sigma_m());
+        let outcome =
+            self.route
+                .add_observation_with_sigma_m(observation.position(), input.time_s, sigma_m);
         facts.detection =
             waypoint.and_then(|w| PathSegment::try_new(observation.position(), w).ok());
         // Only an observation that continues a run (a second one within d_obs) anchors the

@@ -216,7 +216,8 @@
 //!
 //! Settings are validated once ([`TrackerSettings::build`] into a [`TrackerConfig`], naming
 //! the bad field; then [`Tracker::try_new`]). A step checks
-//! its input first (non-finite or reversed time, a pose or observation that overflows) and
+//! its input first (non-finite or reversed time, a pose or observation that overflows, a
+//! frame's navigation covariance that is not a covariance: module `nav_covariance`) and
 //! changes nothing on error; after that nothing fails: a route map refusal (an observation
 //! beyond the route ends, full storage) is reported in [`StepReport::route_error`] and
 //! guidance goes on. A step never panics and never allocates: with the `no-panic` feature,
@@ -230,6 +231,7 @@ mod frame_guard;
 mod improvement;
 mod local;
 mod machine;
+mod nav_covariance;
 mod nav_guard;
 mod owned;
 mod phase;
@@ -245,6 +247,7 @@ pub use error::{Field, TrackerError};
 pub use frame_guard::{FrameCounts, FrameRefusal, POSE_HISTORY};
 pub use improvement::{Improvement, ImprovementSet};
 pub use machine::{MAX_RANGE_M, Tracker};
+pub use nav_covariance::{CovarianceFault, EIGEN_TOLERANCE, SYMMETRY_TOLERANCE};
 pub use nav_guard::{NavigationSettings, PoseCheck};
 pub use owned::OwnedTracker;
 pub use route_corridor::RouteCorridor;

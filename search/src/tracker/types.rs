@@ -64,6 +64,11 @@ pub struct FrameResult<const N: usize> {
     /// unknown, and then a re-delivery cannot be told apart and the image pose is checked
     /// against the pose history without it; module `frame_guard` of the tracker).
     pub image_time_s: Option<f64>,
+    /// The navigation filter's position covariance at the image time, m^2, world
+    /// north-east (`[[c_nn, c_ne], [c_en, c_ee]]`; `None`: not known, and the observation
+    /// gets the configured observation sigma). It sets the observation's weight in the route
+    /// graph, never above the configured sigma's (module `nav_covariance` of the tracker).
+    pub nav_covariance_m2: Option<[[f64; 2]; 2]>,
 }
 
 /// One control step's input.
@@ -81,13 +86,15 @@ pub struct StepInput<const N: usize> {
 }
 
 impl<const N: usize> FrameResult<N> {
-    /// The result `tiles` of the image taken at `pose_at_image`, at an unknown time.
+    /// The result `tiles` of the image taken at `pose_at_image`, at an unknown time, with no
+    /// navigation covariance.
     #[must_use]
     pub const fn new(pose_at_image: Pose2, tiles: TileGrid<N>) -> Self {
         Self {
             pose_at_image,
             tiles,
             image_time_s: None,
+            nav_covariance_m2: None,
         }
     }
 
@@ -96,6 +103,28 @@ impl<const N: usize> FrameResult<N> {
     pub const fn with_image_time_s(self, time_s: f64) -> Self {
         Self {
             image_time_s: Some(time_s),
+            ..self
+        }
+    }
+
+    /// The same result, with the navigation filter's position covariance `c` at the image
+    /// time (m^2, world north-east; [`Self::nav_covariance_m2`]).
+    ///
+    /// ```
+    /// use cable_detect_tiles::TileGrid;
+    /// use cable_frame::Pose2;
+    /// use cable_search::FrameResult;
+    /// let pose = Pose2::try_new(0.0, 0.0, 0.0)?;
+    /// let frame = FrameResult::new(pose, TileGrid::<3>::empty())
+    ///     .with_image_time_s(12.5)
+    ///     .with_nav_covariance_m2([[16.0, 2.0], [2.0, 9.0]]);
+    /// assert_eq!(frame.nav_covariance_m2, Some([[16.0, 2.0], [2.0, 9.0]]));
+    /// # Ok::<(), cable_frame::Error>(())
+    /// ```
+    #[must_use]
+    pub const fn with_nav_covariance_m2(self, c: [[f64; 2]; 2]) -> Self {
+        Self {
+            nav_covariance_m2: Some(c),
             ..self
         }
     }

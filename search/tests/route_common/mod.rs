@@ -250,6 +250,7 @@ pub fn fly_from<F: TrackFrame>(
             pending.push_back((
                 t + config.delay_s,
                 FrameResult {
+                    nav_covariance_m2: None,
                     image_time_s: None,
                     pose_at_image: pose,
                     tiles: perfect_tiles(&pose, cable),
