@@ -4,8 +4,12 @@
 //! # The rules
 //!
 //! 1. A frame whose [`FrameResult::image_time_s`](super::FrameResult::image_time_s) equals
-//!    the last delivered frame's is a re-delivery: it is ignored
-//!    ([`FrameRefusal::Duplicate`]) and counted ([`FrameCounts::duplicates`]).
+//!    the last used frame's is a re-delivery: it is ignored
+//!    ([`FrameRefusal::Duplicate`]) and counted ([`FrameCounts::duplicates`]). One whose
+//!    image time is earlier arrived out of order (a newer image's result came first): it is
+//!    ignored too ([`FrameRefusal::OutOfOrder`], [`FrameCounts::out_of_order`]), as the route
+//!    map's filter and the follow have already moved on past it (its line would steer the
+//!    vehicle back to where it was).
 //! 2. Its [`pose_at_image`](super::FrameResult::pose_at_image) must lie where the vehicle
 //!    was when the image was taken: the tracker keeps the last [`POSE_HISTORY`] trusted
 //!    poses (a ring, one per trusted step, 64 x 24 bytes; 12.8 s at a 5 Hz control rate, well
@@ -31,8 +35,11 @@ pub const POSE_HISTORY: usize = 64;
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
 pub enum FrameRefusal {
-    /// The same image time as the last frame delivered: a re-delivery.
+    /// The same image time as the last frame used: a re-delivery.
     Duplicate,
+    /// An image time earlier than the last frame used: a result that arrived after a newer
+    /// one.
+    OutOfOrder,
     /// The image pose is farther from where the vehicle was at the image time than it can
     /// have moved (a latency or buffering fault, or a navigation outlier at the image).
     ImagePoseFar,
@@ -47,6 +54,8 @@ pub struct FrameCounts {
     pub duplicates: u32,
     /// Frames taken at a pose the vehicle was not near ([`FrameRefusal::ImagePoseFar`]).
     pub far_image_poses: u32,
+    /// Frames older than the last one used ([`FrameRefusal::OutOfOrder`]).
+    pub out_of_order: u32,
 }
 
 /// The ring of trusted poses, the last image time and the counts.
@@ -73,6 +82,7 @@ impl FrameGuard {
         counts: FrameCounts {
             duplicates: 0,
             far_image_poses: 0,
+            out_of_order: 0,
         },
     };
 
@@ -90,8 +100,13 @@ impl FrameGuard {
         image_time_known: bool,
         now: &Fix,
     ) -> Option<FrameRefusal> {
-        if image_time_known && self.last_image_time_s == Some(image.time_s) {
-            return Some(FrameRefusal::Duplicate);
+        if let Some(last) = self.last_image_time_s.filter(|_| image_time_known) {
+            if image.time_s == last {
+                return Some(FrameRefusal::Duplicate);
+            }
+            if image.time_s < last {
+                return Some(FrameRefusal::OutOfOrder);
+            }
         }
         let near = if image_time_known {
             // The pose nearest in time: the speed bound from it is the tightest.
@@ -109,7 +124,8 @@ impl FrameGuard {
     }
 
     /// Keeps the step's trusted pose and what became of its frame (`image_time_s` of a
-    /// frame that arrived, the refusal if it was ignored).
+    /// frame that arrived, the refusal if it was ignored). The image time of a frame used is
+    /// the one later frames are checked against; an ignored frame's is not kept.
     pub(super) fn commit(
         &mut self,
         now: Fix,
@@ -121,7 +137,7 @@ impl FrameGuard {
         }
         self.next = (self.next + 1) % POSE_HISTORY;
         self.len = (self.len + 1).min(POSE_HISTORY);
-        if image_time_s.is_some() {
+        if image_time_s.is_some() && refusal.is_none() {
             self.last_image_time_s = image_time_s;
         }
         match refusal {
@@ -130,6 +146,9 @@ impl FrameGuard {
             }
             Some(FrameRefusal::ImagePoseFar) => {
                 self.counts.far_image_poses = self.counts.far_image_poses.saturating_add(1);
+            }
+            Some(FrameRefusal::OutOfOrder) => {
+                self.counts.out_of_order = self.counts.out_of_order.saturating_add(1);
             }
             None => {}
         }
@@ -183,5 +202,27 @@ mod tests {
         assert_eq!(refusal, Some(FrameRefusal::Duplicate));
         g.commit(now, Some(0.5), refusal);
         assert_eq!(g.counts.duplicates, 1);
+    }
+
+    #[test]
+    fn an_older_frame_is_refused_and_does_not_move_the_last_time_back() {
+        let s = NavigationSettings::DEFAULT;
+        let mut g = FrameGuard::NEW;
+        let now = fix(0.0, 2.0);
+        g.commit(now, Some(1.5), None);
+        let refusal = g.check(&s, fix(0.0, 1.0), true, &now);
+        assert_eq!(refusal, Some(FrameRefusal::OutOfOrder));
+        g.commit(now, Some(1.0), refusal);
+        assert_eq!(g.counts.out_of_order, 1);
+        // Still checked against 1.5: 1.2 is out of order too, 1.5 a re-delivery, 1.7 new.
+        assert_eq!(
+            g.check(&s, fix(0.0, 1.2), true, &now),
+            Some(FrameRefusal::OutOfOrder)
+        );
+        assert_eq!(
+            g.check(&s, fix(0.0, 1.5), true, &now),
+            Some(FrameRefusal::Duplicate)
+        );
+        assert_eq!(g.check(&s, fix(0.0, 1.7), true, &now), None);
     }
 }

@@ -200,8 +200,9 @@
 //! the end, and [`Tracker::resume`] leaves Done to carry the same survey on.
 //!
 //! A frame result is then checked against the last [`POSE_HISTORY`] trusted poses: one
-//! re-delivered (the same [`FrameResult::image_time_s`] as the last) or taken at a pose the
-//! vehicle was not near at that time is ignored, reported in [`StepReport::frame_refused`]
+//! re-delivered (the same [`FrameResult::image_time_s`] as the last used), out of order (an
+//! earlier one: a newer image's result came first) or taken at a pose the vehicle was not
+//! near at that time is ignored, reported in [`StepReport::frame_refused`]
 //! and counted ([`Tracker::frame_counts`]). A line observed beyond the envelope by more than
 //! the return threshold never steers, in any mode (item 5): it reaches the route map's
 //! filter only.
