@@ -64,7 +64,6 @@ fn an_out_of_order_frame_is_refused_counted_and_never_steers() {
     let (again, none) = fly(at(t, Some(t - 3.2)), at(t, None));
     assert_eq!(again.frame_refused, Some(FrameRefusal::OutOfOrder));
     assert_eq!(again.command, none.command);
-    drop(fly);
     assert_eq!(tracker.frame_counts().out_of_order, 2);
     assert_eq!(twin.frame_counts().out_of_order, 0);
     assert_eq!(
