@@ -8,6 +8,12 @@
  * along the route must both end in Done with the route's estimate at mid-route within 1 m of
  * the true cable; the program exits non-zero otherwise.
  *
+ * Each frame carries its image time and the navigation's covariance then (1 m^2 per axis,
+ * below the configured 3 m observation sigma, so it changes nothing); the step input is
+ * zero-initialised, so its navigation reset flag is off. One result is delivered a second
+ * time, which the tracker must ignore as a re-delivery (CT_FRAME_DUPLICATE). The vehicle
+ * flies the speed the command asks for: cruise, half speed when slow, still when holding.
+ *
  * The tracker lives in a static buffer sized by the header's constants: no allocator.
  * The same source runs on the host and on a Cortex-M4F under QEMU (arm/). */
 #include "cable_tracking.h"
@@ -48,6 +54,7 @@ typedef struct {
     double end_time_s;
     int finished;
     double lateral_at_middle_m; /* the estimate's east at mid-route; the cable is at 0 */
+    unsigned duplicates;        /* re-delivered results the tracker ignored */
 } outcome;
 
 static int check(ct_status status, const char *what) {
@@ -61,12 +68,19 @@ static int check(ct_status status, const char *what) {
 /* The synthetic classifier: a tile shows cable when its centre lies within half a tile
  * width of the true cable (the line east = 0). Tile centres as the library computes them:
  * row 0 is the most forward, column 0 the most to port. */
-static void classify(const ct_pose *pose, ct_frame *frame) {
+static void classify(const ct_pose *pose, double time_s, ct_frame *frame) {
     const double width_m = 2.0 * CAMERA.altitude_m * tan(0.5 * CAMERA.hfov_rad);
     const double height_m = 2.0 * CAMERA.altitude_m * tan(0.5 * CAMERA.vfov_rad);
     const double n = CT_TILE_GRID_SIZE;
     const double c = cos(pose->heading_rad), s = sin(pose->heading_rad);
+    /* Zero-initialised: every optional field is off until set. */
+    *frame = (ct_frame){0};
     frame->pose_at_image = *pose;
+    frame->has_image_time = 1;
+    frame->image_time_s = time_s;
+    frame->has_nav_covariance = 1;
+    frame->nav_covariance_m2[0][0] = 1.0;
+    frame->nav_covariance_m2[1][1] = 1.0;
     for (int row = 0; row < CT_TILE_GRID_SIZE; row++) {
         for (int col = 0; col < CT_TILE_GRID_SIZE; col++) {
             const double forward = (0.5 * n - row - 0.5) * (height_m / n);
@@ -95,11 +109,11 @@ static int survey(ct_tracker *tracker, double start_time_s, int northwards, outc
         .heading_rad = northwards ? 0.0 : 3.14159265358979,
     };
     ct_frame pending;
+    ct_frame arrived;
     int has_pending = 0;
     *out = (outcome){0};
     for (unsigned step = 0; step < MAX_STEPS; step++) {
         const double time_s = start_time_s + step * DT_S;
-        ct_frame arrived;
         const ct_frame *frame = NULL;
         /* An image is taken every STEPS_PER_IMAGE steps; its tiles arrive one image later. */
         if (step % STEPS_PER_IMAGE == 0) {
@@ -107,33 +121,47 @@ static int survey(ct_tracker *tracker, double start_time_s, int northwards, outc
                 arrived = pending;
                 frame = &arrived;
             }
-            classify(&pose, &pending);
+            classify(&pose, time_s, &pending);
             has_pending = 1;
+        } else if (step == 10 * STEPS_PER_IMAGE + 1) {
+            frame = &arrived; /* the last result again: a re-delivery */
         }
+        ct_step_input input = {0};
+        input.time_s = time_s;
+        input.pose = pose;
         ct_command command;
-        if (!check(ct_tracker_step(tracker, time_s, &pose, frame, &command), "step")) {
+        if (!check(ct_tracker_step_input(tracker, &input, frame, &command), "step")) {
             return 0;
         }
+        ct_report report;
+        if (!check(ct_tracker_last_report(tracker, &report), "report")) {
+            return 0;
+        }
+        out->duplicates += report.frame_refused == CT_FRAME_DUPLICATE;
         out->steps = step + 1;
         out->end_time_s = time_s;
         if (command.mode == CT_MODE_DONE) {
             out->finished = 1;
             break;
         }
-        /* Heading follows the command at once; the vehicle moves at constant speed. */
+        /* Heading follows the command at once; the speed is the one asked for. */
+        const double speed_mps = command.speed == CT_SPEED_HOLD   ? 0.0
+                                 : command.speed == CT_SPEED_SLOW ? 0.5 * SPEED_MPS
+                                                                  : SPEED_MPS;
         pose.heading_rad = command.heading_rad;
-        pose.north_m += SPEED_MPS * DT_S * cos(command.heading_rad);
-        pose.east_m += SPEED_MPS * DT_S * sin(command.heading_rad);
+        pose.north_m += speed_mps * DT_S * cos(command.heading_rad);
+        pose.east_m += speed_mps * DT_S * sin(command.heading_rad);
     }
     return lateral_at_middle(tracker, &out->lateral_at_middle_m);
 }
 
 static int show(const char *name, const outcome *o) {
-    const int good = o->finished && fabs(o->lateral_at_middle_m) < TOLERANCE_M;
+    const int good =
+        o->finished && fabs(o->lateral_at_middle_m) < TOLERANCE_M && o->duplicates == 1;
     printf("%s: %u steps (to %.1f s), finished %s, route at mid-route %.3f m east "
-           "(true cable 0.000 m, prior %.3f m)\n",
+           "(true cable 0.000 m, prior %.3f m), %u re-delivered result ignored\n",
            name, o->steps, o->end_time_s, o->finished ? "yes" : "no", o->lateral_at_middle_m,
-           PRIOR_OFFSET_M);
+           PRIOR_OFFSET_M, o->duplicates);
     return good;
 }
 

@@ -1,6 +1,9 @@
 // The C API from C++17: a small RAII wrapper that owns the tracker's storage, and a short
 // survey on the same synthetic input as survey.c (a straight cable along north at east 0,
-// the prior 7.5 m east of it), which must end in Done with the route corrected.
+// the prior 7.5 m east of it), which must end in Done with the route corrected. Frames carry
+// their image time and the navigation covariance (below the 3 m floor: no change); a
+// navigation reset is passed through the step input; the vehicle flies the speed the
+// command asks for.
 #include "cable_tracking.h"
 
 #include <array>
@@ -59,11 +62,23 @@ class Tracker {
     // The storage is released with the wrapper; the tracker holds nothing else.
     ~Tracker() = default;
 
-    ct_command step(double time_s, const ct_pose &pose, const std::optional<ct_frame> &frame) {
+    // One step; `nav_reset`: the navigation filter reported a reset at this step.
+    ct_command step(double time_s, const ct_pose &pose, const std::optional<ct_frame> &frame,
+                    bool nav_reset = false) {
+        ct_step_input input{};
+        input.time_s = time_s;
+        input.pose = pose;
+        input.nav_reset = nav_reset ? 1 : 0;
         ct_command command{};
-        check(ct_tracker_step(handle_, time_s, &pose, frame ? &*frame : nullptr, &command),
-              "ct_tracker_step");
+        check(ct_tracker_step_input(handle_, &input, frame ? &*frame : nullptr, &command),
+              "ct_tracker_step_input");
         return command;
+    }
+
+    ct_report last_report() const {
+        ct_report report{};
+        check(ct_tracker_last_report(handle_, &report), "ct_tracker_last_report");
+        return report;
     }
 
     std::uint32_t mode() const {
@@ -106,12 +121,17 @@ constexpr unsigned kMaxSteps = 6000;
 constexpr ct_camera kCamera{1.04719755f, 0.80285146f, 2.0f, 0.0f, 0.0f};
 
 // Tiles whose centres lie within half a tile width of the cable (east = 0).
-ct_frame classify(const ct_pose &pose) {
+ct_frame classify(const ct_pose &pose, double time_s) {
     const double width = 2.0 * kCamera.altitude_m * std::tan(0.5 * kCamera.hfov_rad);
     const double height = 2.0 * kCamera.altitude_m * std::tan(0.5 * kCamera.vfov_rad);
     const double n = CT_TILE_GRID_SIZE;
-    ct_frame frame{};
+    ct_frame frame{}; // zero-initialised: the optional fields are off until set
     frame.pose_at_image = pose;
+    frame.has_image_time = 1;
+    frame.image_time_s = time_s;
+    frame.has_nav_covariance = 1;
+    frame.nav_covariance_m2[0][0] = 1.0;
+    frame.nav_covariance_m2[1][1] = 1.0;
     for (int row = 0; row < CT_TILE_GRID_SIZE; ++row) {
         for (int col = 0; col < CT_TILE_GRID_SIZE; ++col) {
             const double forward = (0.5 * n - row - 0.5) * (height / n);
@@ -134,15 +154,23 @@ std::optional<double> survey(cable::Tracker &tracker, double start_s, bool north
         std::optional<ct_frame> arrived;
         if (step % kStepsPerImage == 0) {
             arrived = pending;
-            pending = classify(pose);
+            pending = classify(pose, time_s);
         }
-        const ct_command command = tracker.step(time_s, pose, arrived);
+        // The survey starts where the vehicle was put, not where the last one ended: the
+        // first step says the navigation was reset, so the jump is trusted at once.
+        const ct_command command = tracker.step(time_s, pose, arrived, step == 0);
+        if (tracker.last_report().pose_held != 0) {
+            throw std::runtime_error("a good pose was held");
+        }
         if (command.mode == CT_MODE_DONE) {
             return time_s;
         }
+        const double speed = command.speed == CT_SPEED_HOLD   ? 0.0
+                             : command.speed == CT_SPEED_SLOW ? 0.5 * kSpeedMps
+                                                              : kSpeedMps;
         pose.heading_rad = command.heading_rad;
-        pose.north_m += kSpeedMps * kDtS * std::cos(command.heading_rad);
-        pose.east_m += kSpeedMps * kDtS * std::sin(command.heading_rad);
+        pose.north_m += speed * kDtS * std::cos(command.heading_rad);
+        pose.east_m += speed * kDtS * std::sin(command.heading_rad);
     }
     return std::nullopt;
 }

@@ -77,12 +77,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19800
+#define CT_TRACKER_HEADER_SIZE 19808
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19608
+#define CT_TRACKER_HEADER_SIZE 19616
 #endif
 
 // Bytes of storage per route node.
@@ -131,6 +131,30 @@
 // Filter outcome: the observation starts a new run. A pending run it breaks is dropped: an
 // isolated detection never reaches the map.
 #define CT_FILTER_NEW_RUN 3
+
+// Speed request: the survey speed (also what a zero-initialised command says).
+#define CT_SPEED_CRUISE 0
+
+// Speed request: slower, following while the classifier is slow (no result for the
+// tracker's `slow_after_s`, 10 s by default).
+#define CT_SPEED_SLOW 1
+
+// Speed request: hold station, the survey is done.
+#define CT_SPEED_HOLD 2
+
+// Frame: used (or no frame arrived).
+#define CT_FRAME_USED 0
+
+// Frame ignored: the same image time as the last frame used (a re-delivery).
+#define CT_FRAME_DUPLICATE 1
+
+// Frame ignored: an image time earlier than the last frame used (it arrived after a newer
+// one).
+#define CT_FRAME_OUT_OF_ORDER 2
+
+// Frame ignored: its image pose is farther from where the vehicle was at the image time
+// than the vehicle can have moved.
+#define CT_FRAME_IMAGE_POSE_FAR 3
 
 // A tracker living in caller storage. Opaque: obtained from `ct_tracker_new`, it is a
 // pointer into that storage, valid as long as the storage is neither freed, moved nor
@@ -271,7 +295,9 @@ typedef struct ct_pose {
 } ct_pose;
 
 // One image's classifier result, which arrives one processing period after the image was
-// taken: the tiles and the vehicle pose at which the image was taken.
+// taken: the tiles and the vehicle pose at which the image was taken, and optionally the
+// image's time and the navigation's covariance then. Zero-initialise it (`ct_frame f = {0};`)
+// and set what you have: the optional fields are off at zero.
 typedef struct ct_frame {
   // The vehicle pose when the image was taken (world, NED).
   struct ct_pose pose_at_image;
@@ -279,6 +305,21 @@ typedef struct ct_frame {
   // image (the most forward), column 0 at its left (the most to port); 0 is no cable,
   // anything else cable.
   uint8_t tiles[CT_TILE_GRID_SIZE][CT_TILE_GRID_SIZE];
+  // Non-zero if `image_time_s` holds the image's time; 0 (the default): unknown, and then
+  // a re-delivered or out-of-order frame cannot be told apart.
+  uint8_t has_image_time;
+  // Non-zero if `nav_covariance_m2` holds the navigation's covariance at the image time;
+  // 0 (the default): the observation gets the configured `observation_sigma_m`.
+  uint8_t has_nav_covariance;
+  // The time the image was taken, s, on the clock of the step's time (read if
+  // `has_image_time`; must be finite).
+  double image_time_s;
+  // The navigation filter's position covariance at the image time, m^2, world
+  // north-east, `{{c_nn, c_ne}, {c_en, c_ee}}` (read if `has_nav_covariance`): finite,
+  // symmetric and positive semi-definite, else the step returns a `CT_NAV_COVARIANCE_*`
+  // status. It sets the observation's sigma to `sqrt(max(observation_sigma_m^2,
+  // lambda_max))`.
+  double nav_covariance_m2[2][2];
 } ct_frame;
 
 // The guidance command.
@@ -295,7 +336,23 @@ typedef struct ct_command {
   // Cross-track error, m: from the active segment, positive to starboard of it (Follow,
   // Search); the lateral offset from the estimated route (Return); 0 (Done).
   double cross_track_m;
+  // The speed asked for (`CT_SPEED_*`): cruise, slow (following while the classifier is
+  // slow), hold (Done).
+  uint32_t speed;
 } ct_command;
+
+// One control step's input besides the frame, for `ct_tracker_step_input`.
+// Zero-initialise it and set the time and the pose: the flags are off at zero.
+typedef struct ct_step_input {
+  // The time now, s (non-decreasing from step to step).
+  double time_s;
+  // The vehicle pose now (world, NED).
+  struct ct_pose pose;
+  // Non-zero if the navigation filter was reset at this step (a known jump of its
+  // estimate): the pose is trusted however far it moved. 0 (the default): a jump beyond
+  // the speed bound is held until the navigation confirms it.
+  uint8_t nav_reset;
+} ct_step_input;
 
 // One node of the route map: the prior, the estimate, and the envelope.
 typedef struct ct_route_node {
@@ -330,6 +387,12 @@ typedef struct ct_report {
   // A route map refusal that the tracker absorbed (an observation beyond the route ends,
   // full storage): guidance went on without it. `CT_OK` if none.
   ct_status route_error;
+  // Why this step's frame was ignored (`CT_FRAME_*`; `CT_FRAME_USED` if it was not, or
+  // none arrived): an ignored frame reaches neither guidance nor the route map.
+  uint32_t frame_refused;
+  // 1 if this step's pose was not trusted (beyond the speed bound, not confirmed): the
+  // command is the last one, repeated; else 0.
+  uint8_t pose_held;
 } ct_report;
 
 // Success.
@@ -373,6 +436,16 @@ typedef struct ct_report {
 
 // An input or output lies inside the tracker's storage, which the tracker owns.
 #define CT_OVERLAP 12
+
+// The frame's navigation covariance has a NaN or infinite entry, or its eigenvalues
+// overflow.
+#define CT_NAV_COVARIANCE_NON_FINITE 13
+
+// The frame's navigation covariance is not symmetric.
+#define CT_NAV_COVARIANCE_ASYMMETRIC 14
+
+// The frame's navigation covariance has a negative eigenvalue.
+#define CT_NAV_COVARIANCE_NOT_PSD 15
 
 // `waypoint_distance_m` (L_wp) must be finite and positive.
 #define CT_INVALID_WAYPOINT_DISTANCE 100
@@ -546,6 +619,7 @@ ct_status ct_tracker_new(void *storage,
 // now, and the classifier result that arrived since the last step (`frame`, or null for
 // none). Call it at the control rate. O(1) without a re-solve, O(n) with one. Writes the
 // guidance command to `*out`; the step's full report is then `ct_tracker_last_report`.
+// The same as `ct_tracker_step_input` with `nav_reset` 0.
 //
 // # Safety
 // `tracker` is null or a live handle from `ct_tracker_new`; `pose` is null or a readable
@@ -553,14 +627,32 @@ ct_status ct_tracker_new(void *storage,
 // `ct_command`.
 //
 // Returns `CT_NULL_POINTER` (`frame` may be null), `CT_MISALIGNED`, `CT_OVERLAP` (`out`
-// inside the storage), `CT_NON_FINITE` for a non-finite time or pose, a pose too far from
-// the route, or an observation that overflows, `CT_TIME_REVERSED` for a time before the
-// previous step's. On error nothing changes: not the tracker, not `*out`.
+// inside the storage), `CT_NON_FINITE` for a non-finite time, image time or pose, a pose
+// too far from the route, or an observation that overflows, `CT_TIME_REVERSED` for a time
+// before the previous step's, `CT_NAV_COVARIANCE_*` for a frame whose navigation
+// covariance is not one. On error nothing changes: not the tracker, not `*out`.
 ct_status ct_tracker_step(struct ct_tracker *tracker,
                           double time_s,
                           const struct ct_pose *pose,
                           const struct ct_frame *frame,
                           struct ct_command *out);
+
+// One control step with the navigation's reset flag: `ct_tracker_step` with the time and
+// pose read from `*input`, and the pose trusted however far it moved if `input->nav_reset`
+// is non-zero (the navigation filter reported a reset at this step). A zero-initialised
+// `ct_step_input` with the time and the pose set steps exactly as `ct_tracker_step` does.
+//
+// # Safety
+// `tracker` is null or a live handle from `ct_tracker_new`; `input` is null or a readable
+// `ct_step_input`; `frame` is null or a readable `ct_frame`; `out` is null or a writable
+// `ct_command`.
+//
+// Returns what `ct_tracker_step` returns (`CT_NULL_POINTER` also for a null `input`). On
+// error nothing changes: not the tracker, not `*out`.
+ct_status ct_tracker_step_input(struct ct_tracker *tracker,
+                                const struct ct_step_input *input,
+                                const struct ct_frame *frame,
+                                struct ct_command *out);
 
 // The current mode (`CT_MODE_*`), written to `*out`.
 //

@@ -17,7 +17,7 @@
 //!   nothing.
 //! * **No panics across the boundary.** `catch_unwind` does not exist without `std`, so the
 //!   code is built not to panic: no unchecked indexing, no unwrap, checked arithmetic where a
-//!   length comes from the caller. The run-time entry points (`ct_tracker_step`, the reads,
+//!   length comes from the caller. The run-time entry points (`ct_tracker_step`, `ct_tracker_step_input`, the reads,
 //!   `ct_tracker_start_follow_up`, `ct_status_name`, the size queries) are proven
 //!   panic-free at link time (the `no-panic` feature, `tests/no_panic.rs`); the set-up calls
 //!   (`ct_tracker_new`, the settings presets) are not proven. On bare metal the crate is
@@ -26,6 +26,9 @@
 //!   unwinding into C.
 //! * **Plain data.** Every input and output is `#[repr(C)]`; flags are bytes (0 off, other
 //!   values on) and enumerations `uint32_t` constants, so no value C can write is invalid.
+//!   Optional inputs (a frame's image time and navigation covariance, the step's navigation
+//!   reset) are off at zero: a caller that zero-initialises its structs and sets only what
+//!   it has gets the defaults (the configured observation sigma, no reset, no frame time).
 //!
 //! The tile grid is the paper's 3 x 3 ([`CT_TILE_GRID_SIZE`]); the Rust tracker's other grid
 //! sizes are not offered. Routes are given in local metres (north, east); latitude and
@@ -55,12 +58,14 @@ pub use storage::{
 };
 pub use tracker::{
     ct_tracker, ct_tracker_last_report, ct_tracker_mode, ct_tracker_new, ct_tracker_route,
-    ct_tracker_route_len, ct_tracker_start_follow_up, ct_tracker_step,
+    ct_tracker_route_len, ct_tracker_start_follow_up, ct_tracker_step, ct_tracker_step_input,
 };
 pub use types::{
-    CT_FILTER_ACCEPTED, CT_FILTER_NEW_RUN, CT_FILTER_NONE, CT_FILTER_PENDING, CT_MODE_DONE,
-    CT_MODE_FOLLOW, CT_MODE_RETURN, CT_MODE_SEARCH, CT_TILE_GRID_SIZE, ct_command, ct_frame,
-    ct_point, ct_pose, ct_report, ct_route_node,
+    CT_FILTER_ACCEPTED, CT_FILTER_NEW_RUN, CT_FILTER_NONE, CT_FILTER_PENDING, CT_FRAME_DUPLICATE,
+    CT_FRAME_IMAGE_POSE_FAR, CT_FRAME_OUT_OF_ORDER, CT_FRAME_USED, CT_MODE_DONE, CT_MODE_FOLLOW,
+    CT_MODE_RETURN, CT_MODE_SEARCH, CT_SPEED_CRUISE, CT_SPEED_HOLD, CT_SPEED_SLOW,
+    CT_TILE_GRID_SIZE, ct_command, ct_frame, ct_point, ct_pose, ct_report, ct_route_node,
+    ct_step_input,
 };
 
 /// Checks an input pointer: not null, aligned.

@@ -10,7 +10,7 @@ use core::ffi::c_char;
 use cable_catenary::Parameter;
 use cable_graph::RouteError;
 use cable_graph::route::ConfigField;
-use cable_search::{Field, TrackerError};
+use cable_search::{CovarianceFault, Field, TrackerError};
 
 /// What a call did: [`CT_OK`] or why it refused. Every entry point returns one; outputs are
 /// written only on [`CT_OK`].
@@ -45,6 +45,13 @@ pub const CT_INTERNAL: ct_status = 10;
 pub const CT_INVALID_SETTINGS: ct_status = 11;
 /// An input or output lies inside the tracker's storage, which the tracker owns.
 pub const CT_OVERLAP: ct_status = 12;
+/// The frame's navigation covariance has a NaN or infinite entry, or its eigenvalues
+/// overflow.
+pub const CT_NAV_COVARIANCE_NON_FINITE: ct_status = 13;
+/// The frame's navigation covariance is not symmetric.
+pub const CT_NAV_COVARIANCE_ASYMMETRIC: ct_status = 14;
+/// The frame's navigation covariance has a negative eigenvalue.
+pub const CT_NAV_COVARIANCE_NOT_PSD: ct_status = 15;
 
 /// `waypoint_distance_m` (L_wp) must be finite and positive.
 pub const CT_INVALID_WAYPOINT_DISTANCE: ct_status = 100;
@@ -134,6 +141,15 @@ pub extern "C" fn ct_status_name(status: ct_status) -> *const c_char {
         CT_INTERNAL => c"CT_INTERNAL: the solver refused a validated problem",
         CT_INVALID_SETTINGS => c"CT_INVALID_SETTINGS: a setting is out of its range",
         CT_OVERLAP => c"CT_OVERLAP: an input or output lies inside the tracker's storage",
+        CT_NAV_COVARIANCE_NON_FINITE => {
+            c"CT_NAV_COVARIANCE_NON_FINITE: the frame's navigation covariance is NaN, infinite or overflows"
+        }
+        CT_NAV_COVARIANCE_ASYMMETRIC => {
+            c"CT_NAV_COVARIANCE_ASYMMETRIC: the frame's navigation covariance is not symmetric"
+        }
+        CT_NAV_COVARIANCE_NOT_PSD => {
+            c"CT_NAV_COVARIANCE_NOT_PSD: the frame's navigation covariance has a negative eigenvalue"
+        }
         CT_INVALID_WAYPOINT_DISTANCE => {
             c"CT_INVALID_WAYPOINT_DISTANCE: waypoint_distance_m (L_wp) must be finite and positive"
         }
@@ -240,6 +256,11 @@ pub(crate) fn tracker_status(error: TrackerError) -> ct_status {
         TrackerError::DetectorGridMismatch { .. } => CT_INVALID_SETTINGS,
         TrackerError::EnvelopeTableTooSmall => CT_INVALID_ENVELOPE_STEP,
         TrackerError::TimeReversed => CT_TIME_REVERSED,
+        TrackerError::NavCovariance(fault) => match fault {
+            CovarianceFault::NonFinite => CT_NAV_COVARIANCE_NON_FINITE,
+            CovarianceFault::Asymmetric => CT_NAV_COVARIANCE_ASYMMETRIC,
+            _ => CT_NAV_COVARIANCE_NOT_PSD,
+        },
         TrackerError::NotDone => CT_NOT_DONE,
         TrackerError::IntervalOutsideRoute => CT_BAD_ROUTE,
         TrackerError::InvalidConfig(field) => field_status(field),

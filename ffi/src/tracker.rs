@@ -11,7 +11,7 @@ use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
 use cable_graph::{
     FactorSlot, FilterOutcome, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage,
 };
-use cable_search::{Command, FrameResult, Mode, StepInput, StepReport};
+use cable_search::{Command, FrameRefusal, FrameResult, Mode, SpeedRequest, StepInput, StepReport};
 use nalgebra::{Matrix2, Point2, Vector2};
 
 use crate::settings::{ct_settings, to_library};
@@ -21,9 +21,10 @@ use crate::status::{
 };
 use crate::storage::{Handle, Layout};
 use crate::types::{
-    CT_FILTER_ACCEPTED, CT_FILTER_NEW_RUN, CT_FILTER_NONE, CT_FILTER_PENDING, CT_MODE_DONE,
-    CT_MODE_FOLLOW, CT_MODE_RETURN, CT_MODE_SEARCH, ct_command, ct_frame, ct_point, ct_pose,
-    ct_report, ct_route_node,
+    CT_FILTER_ACCEPTED, CT_FILTER_NEW_RUN, CT_FILTER_NONE, CT_FILTER_PENDING, CT_FRAME_DUPLICATE,
+    CT_FRAME_IMAGE_POSE_FAR, CT_FRAME_OUT_OF_ORDER, CT_FRAME_USED, CT_MODE_DONE, CT_MODE_FOLLOW,
+    CT_MODE_RETURN, CT_MODE_SEARCH, CT_SPEED_CRUISE, CT_SPEED_HOLD, CT_SPEED_SLOW, ct_command,
+    ct_frame, ct_point, ct_pose, ct_report, ct_route_node, ct_step_input,
 };
 use crate::{check_in, check_out, read};
 
@@ -251,6 +252,7 @@ fn outside(handle: &Handle, out: usize, len: usize) -> Result<(), ct_status> {
 /// now, and the classifier result that arrived since the last step (`frame`, or null for
 /// none). Call it at the control rate. O(1) without a re-solve, O(n) with one. Writes the
 /// guidance command to `*out`; the step's full report is then `ct_tracker_last_report`.
+/// The same as `ct_tracker_step_input` with `nav_reset` 0.
 ///
 /// # Safety
 /// `tracker` is null or a live handle from `ct_tracker_new`; `pose` is null or a readable
@@ -258,9 +260,10 @@ fn outside(handle: &Handle, out: usize, len: usize) -> Result<(), ct_status> {
 /// `ct_command`.
 ///
 /// Returns `CT_NULL_POINTER` (`frame` may be null), `CT_MISALIGNED`, `CT_OVERLAP` (`out`
-/// inside the storage), `CT_NON_FINITE` for a non-finite time or pose, a pose too far from
-/// the route, or an observation that overflows, `CT_TIME_REVERSED` for a time before the
-/// previous step's. On error nothing changes: not the tracker, not `*out`.
+/// inside the storage), `CT_NON_FINITE` for a non-finite time, image time or pose, a pose
+/// too far from the route, or an observation that overflows, `CT_TIME_REVERSED` for a time
+/// before the previous step's, `CT_NAV_COVARIANCE_*` for a frame whose navigation
+/// covariance is not one. On error nothing changes: not the tracker, not `*out`.
 #[unsafe(no_mangle)]
 #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
 pub unsafe extern "C" fn ct_tracker_step(
@@ -270,26 +273,65 @@ pub unsafe extern "C" fn ct_tracker_step(
     frame: *const ct_frame,
     out: *mut ct_command,
 ) -> ct_status {
+    // SAFETY: the caller's contract: null or a readable pose.
+    let pose = match unsafe { read(pose) } {
+        Ok(p) => p,
+        Err(status) => return status,
+    };
+    let input = ct_step_input {
+        time_s,
+        pose,
+        nav_reset: 0,
+    };
     // SAFETY: the caller's contract, passed on.
-    match unsafe { step(tracker, time_s, pose, frame, out) } {
+    match unsafe { step(tracker, &input, frame, out) } {
+        Ok(()) => CT_OK,
+        Err(status) => status,
+    }
+}
+
+/// One control step with the navigation's reset flag: `ct_tracker_step` with the time and
+/// pose read from `*input`, and the pose trusted however far it moved if `input->nav_reset`
+/// is non-zero (the navigation filter reported a reset at this step). A zero-initialised
+/// `ct_step_input` with the time and the pose set steps exactly as `ct_tracker_step` does.
+///
+/// # Safety
+/// `tracker` is null or a live handle from `ct_tracker_new`; `input` is null or a readable
+/// `ct_step_input`; `frame` is null or a readable `ct_frame`; `out` is null or a writable
+/// `ct_command`.
+///
+/// Returns what `ct_tracker_step` returns (`CT_NULL_POINTER` also for a null `input`). On
+/// error nothing changes: not the tracker, not `*out`.
+#[unsafe(no_mangle)]
+#[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+pub unsafe extern "C" fn ct_tracker_step_input(
+    tracker: *mut ct_tracker,
+    input: *const ct_step_input,
+    frame: *const ct_frame,
+    out: *mut ct_command,
+) -> ct_status {
+    // SAFETY: the caller's contract: null or a readable input.
+    let input = match unsafe { read(input) } {
+        Ok(i) => i,
+        Err(status) => return status,
+    };
+    // SAFETY: the caller's contract, passed on.
+    match unsafe { step(tracker, &input, frame, out) } {
         Ok(()) => CT_OK,
         Err(status) => status,
     }
 }
 
 /// # Safety
-/// As [`ct_tracker_step`].
+/// As [`ct_tracker_step_input`], `input` read.
 unsafe fn step(
     tracker: *mut ct_tracker,
-    time_s: f64,
-    pose: *const ct_pose,
+    input: &ct_step_input,
     frame: *const ct_frame,
     out: *mut ct_command,
 ) -> Result<(), ct_status> {
     // SAFETY: the caller's contract: null or a live handle.
     let handle = unsafe { handle(tracker) }?;
-    // SAFETY: the caller's contract: null or a readable pose.
-    let pose = unsafe { read(pose) }?;
     let frame = if frame.is_null() {
         None
     } else {
@@ -299,13 +341,13 @@ unsafe fn step(
     check_out(out)?;
     outside(handle, out as usize, size_of::<ct_command>())?;
     let input = StepInput {
-        nav_reset: false,
-        time_s,
-        pose: pose2(&pose)?,
+        nav_reset: input.nav_reset != 0,
+        time_s: input.time_s,
+        pose: pose2(&input.pose)?,
         frame: match frame {
             Some(f) => Some(FrameResult {
-                nav_covariance_m2: None,
-                image_time_s: None,
+                nav_covariance_m2: (f.has_nav_covariance != 0).then_some(f.nav_covariance_m2),
+                image_time_s: (f.has_image_time != 0).then_some(f.image_time_s),
                 pose_at_image: pose2(&f.pose_at_image)?,
                 tiles: TileGrid::from_bools(f.tiles.map(|row| row.map(|t| t != 0))),
             }),
@@ -344,6 +386,27 @@ fn mode_code(mode: Mode) -> u32 {
     }
 }
 
+fn speed_code(speed: SpeedRequest) -> u32 {
+    match speed {
+        SpeedRequest::Cruise => CT_SPEED_CRUISE,
+        SpeedRequest::Slow => CT_SPEED_SLOW,
+        SpeedRequest::Hold => CT_SPEED_HOLD,
+        // SpeedRequest is non-exhaustive: a new request needs its CT_SPEED_ constant first.
+        _ => CT_SPEED_CRUISE,
+    }
+}
+
+fn frame_refusal_code(refusal: Option<FrameRefusal>) -> u32 {
+    match refusal {
+        None => CT_FRAME_USED,
+        Some(FrameRefusal::Duplicate) => CT_FRAME_DUPLICATE,
+        Some(FrameRefusal::OutOfOrder) => CT_FRAME_OUT_OF_ORDER,
+        Some(FrameRefusal::ImagePoseFar) => CT_FRAME_IMAGE_POSE_FAR,
+        // FrameRefusal is non-exhaustive: a new reason needs its CT_FRAME_ constant first.
+        Some(_) => CT_FRAME_IMAGE_POSE_FAR,
+    }
+}
+
 fn command(frame: &CableFrame, c: &Command) -> ct_command {
     ct_command {
         mode: mode_code(c.mode),
@@ -351,6 +414,7 @@ fn command(frame: &CableFrame, c: &Command) -> ct_command {
         segment_start: world(frame, &c.segment_start),
         target: world(frame, &c.target),
         cross_track_m: c.cross_track_m,
+        speed: speed_code(c.speed),
     }
 }
 
@@ -373,6 +437,8 @@ fn report(frame: &CableFrame, r: &StepReport) -> ct_report {
         filter,
         run_len: u32::try_from(run_len).unwrap_or(u32::MAX),
         route_error: r.route_error.map_or(CT_OK, route_status),
+        frame_refused: frame_refusal_code(r.frame_refused),
+        pose_held: u8::from(!r.pose.is_trusted()),
     }
 }
 

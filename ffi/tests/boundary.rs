@@ -89,6 +89,7 @@ const SENTINEL: ct_command = ct_command {
         east_m: 4.0,
     },
     cross_track_m: 5.0,
+    speed: 0xbeef,
 };
 
 #[test]
@@ -131,6 +132,9 @@ fn every_status_has_a_name_and_unknown_ones_say_so() {
         CT_INTERNAL,
         CT_INVALID_SETTINGS,
         CT_OVERLAP,
+        CT_NAV_COVARIANCE_NON_FINITE,
+        CT_NAV_COVARIANCE_ASYMMETRIC,
+        CT_NAV_COVARIANCE_NOT_PSD,
     ];
     let fields = CT_INVALID_WAYPOINT_DISTANCE..=CT_INVALID_DETECTOR_RATIO;
     let mut names = Vec::new();
@@ -141,8 +145,8 @@ fn every_status_has_a_name_and_unknown_ones_say_so() {
     }
     names.sort();
     names.dedup();
-    assert_eq!(names.len(), 13 + 33);
-    for unknown in [13, 99, 133, 1000, u32::MAX] {
+    assert_eq!(names.len(), 16 + 33);
+    for unknown in [16, 99, 133, 1000, u32::MAX] {
         assert_eq!(name(unknown), "unknown status");
     }
 }
@@ -507,6 +511,7 @@ fn a_refused_step_changes_nothing() {
         let frame = ct_frame {
             pose_at_image: pose(0.0, 7.5),
             tiles: [[0, 1, 0], [0, 1, 0], [0, 1, 0]],
+            ..ct_frame::default()
         };
         let bad_frame = ct_frame {
             pose_at_image: pose(f64::NAN, 7.5),
@@ -701,6 +706,7 @@ fn random_steps_return_a_known_status_and_write_only_on_success() {
             tiles: core::array::from_fn(|r| {
                 core::array::from_fn(|c| ((tiles >> (3 * r + c)) & 1) as u8 * 255)
             }),
+            ..ct_frame::default()
         };
         let with_frame = rng.next().is_multiple_of(3);
         let mut command = SENTINEL;
@@ -731,5 +737,186 @@ fn random_steps_return_a_known_status_and_write_only_on_success() {
     assert!(
         ok > rounds / 20 && refused > rounds / 20,
         "{ok} accepted, {refused} refused"
+    );
+}
+
+/// A line straight ahead, seen from `(north_m, 7.5)` at `image_time_s` (if any).
+fn line_frame(north_m: f64, image_time_s: Option<f64>) -> ct_frame {
+    ct_frame {
+        pose_at_image: pose(north_m, 7.5),
+        tiles: [[0, 1, 0], [0, 1, 0], [0, 1, 0]],
+        has_image_time: u8::from(image_time_s.is_some()),
+        image_time_s: image_time_s.unwrap_or(0.0),
+        ..ct_frame::default()
+    }
+}
+
+/// Steps `t` along the prior at 1 m/s from `north_m` for `steps` steps of 0.2 s from `time`,
+/// a frame every fifth step; returns the commands and reports.
+fn fly_steps(
+    t: *mut ct_tracker,
+    time: f64,
+    steps: u32,
+    frame_of: impl Fn(f64) -> ct_frame,
+    through_input: bool,
+) -> Vec<(ct_command, ct_report)> {
+    (0..steps)
+        .map(|k| {
+            let time_s = time + 0.2 * f64::from(k);
+            let p = pose(time_s, 7.5);
+            let frame = frame_of(time_s);
+            let frame_ptr = if k % 5 == 4 {
+                &frame as *const ct_frame
+            } else {
+                ptr::null()
+            };
+            let mut command = SENTINEL;
+            let mut report = ct_report::default();
+            // SAFETY: valid pointers.
+            unsafe {
+                let status = if through_input {
+                    let input = ct_step_input {
+                        time_s,
+                        pose: p,
+                        ..ct_step_input::default()
+                    };
+                    ct_tracker_step_input(t, &input, frame_ptr, &mut command)
+                } else {
+                    ct_tracker_step(t, time_s, &p, frame_ptr, &mut command)
+                };
+                assert_eq!(status, CT_OK, "{}", name(status));
+                assert_eq!(ct_tracker_last_report(t, &mut report), CT_OK);
+            }
+            (command, report)
+        })
+        .collect()
+}
+
+#[test]
+fn zero_initialised_new_fields_give_the_plain_step() {
+    let mut a = buffer(ct_tracker_storage_size(NODES, OBSERVATIONS));
+    let mut b = buffer(ct_tracker_storage_size(NODES, OBSERVATIONS));
+    let (plain, input) = (tracker(&mut a), tracker(&mut b));
+    // A zero-initialised frame with the pose and tiles set, through the plain step; a
+    // zero-initialised step input with the time and the pose set, through the new one.
+    let frame = |time_s: f64| ct_frame {
+        pose_at_image: pose(time_s - 0.2, 7.5),
+        tiles: [[0, 1, 0], [0, 1, 0], [0, 1, 0]],
+        ..ct_frame::default()
+    };
+    let x = fly_steps(plain, 0.0, 100, frame, false);
+    let y = fly_steps(input, 0.0, 100, frame, true);
+    assert_eq!(x, y);
+    assert!(x.iter().any(|(_, r)| r.filter == CT_FILTER_ACCEPTED));
+    for (c, r) in &x {
+        assert_eq!(c.speed, CT_SPEED_CRUISE);
+        assert_eq!((r.frame_refused, r.pose_held), (CT_FRAME_USED, 0));
+    }
+}
+
+#[test]
+fn image_times_covariances_resets_and_speed_cross_the_boundary() {
+    let mut storage = buffer(ct_tracker_storage_size(NODES, OBSERVATIONS));
+    let t = tracker(&mut storage);
+    fly_steps(
+        t,
+        0.0,
+        50,
+        |time_s| line_frame(time_s - 0.2, Some(time_s - 0.2)),
+        false,
+    );
+    let mut command = SENTINEL;
+    let mut report = ct_report::default();
+    // SAFETY: valid pointers throughout.
+    unsafe {
+        // The last frame used was taken at about 9.6 s (the last step's time, 9.8 s, less
+        // a step): again is a re-delivery, earlier is out of order.
+        let last_image = 0.2 * f64::from(49) - 0.2;
+        for (image_time, want) in [
+            (last_image, CT_FRAME_DUPLICATE),
+            (last_image - 0.6, CT_FRAME_OUT_OF_ORDER),
+        ] {
+            let f = line_frame(9.6, Some(image_time));
+            let status = ct_tracker_step(t, 10.0, &pose(10.0, 7.5), &f, &mut command);
+            assert_eq!(status, CT_OK);
+            assert_eq!(ct_tracker_last_report(t, &mut report), CT_OK);
+            assert_eq!(report.frame_refused, want);
+            assert_eq!(report.has_observation, 0);
+        }
+        // Bad covariances: the step is refused by name and nothing changes.
+        let last = report;
+        for (c, want) in [
+            ([[f64::NAN, 0.0], [0.0, 1.0]], CT_NAV_COVARIANCE_NON_FINITE),
+            ([[4.0, 1.0], [0.0, 4.0]], CT_NAV_COVARIANCE_ASYMMETRIC),
+            ([[1.0, 3.0], [3.0, 1.0]], CT_NAV_COVARIANCE_NOT_PSD),
+        ] {
+            let f = ct_frame {
+                has_nav_covariance: 1,
+                nav_covariance_m2: c,
+                ..line_frame(10.2, Some(10.2))
+            };
+            let mut out = SENTINEL;
+            let status = ct_tracker_step(t, 10.6, &pose(10.4, 7.5), &f, &mut out);
+            assert_eq!(status, want, "{}", name(status));
+            assert_eq!(out, SENTINEL);
+            assert_eq!(ct_tracker_last_report(t, &mut report), CT_OK);
+            assert_eq!(report, last);
+        }
+        // A good one is used.
+        let f = ct_frame {
+            has_nav_covariance: 1,
+            nav_covariance_m2: [[25.0, 0.0], [0.0, 4.0]],
+            ..line_frame(10.2, Some(10.2))
+        };
+        assert_eq!(
+            ct_tracker_step(t, 10.6, &pose(10.4, 7.5), &f, &mut command),
+            CT_OK
+        );
+        assert_eq!(ct_tracker_last_report(t, &mut report), CT_OK);
+        assert_eq!(
+            (report.frame_refused, report.has_observation),
+            (CT_FRAME_USED, 1)
+        );
+        // A jump of 200 m: held without the reset flag, trusted with it.
+        let jump = pose(10.6, 207.5);
+        assert_eq!(
+            ct_tracker_step(t, 10.8, &jump, ptr::null(), &mut command),
+            CT_OK
+        );
+        assert_eq!(ct_tracker_last_report(t, &mut report), CT_OK);
+        assert_eq!(report.pose_held, 1);
+        let input = ct_step_input {
+            time_s: 11.0,
+            pose: jump,
+            nav_reset: 1,
+        };
+        assert_eq!(
+            ct_tracker_step_input(t, &input, ptr::null(), &mut command),
+            CT_OK
+        );
+        assert_eq!(ct_tracker_last_report(t, &mut report), CT_OK);
+        assert_eq!(report.pose_held, 0);
+        assert_eq!(
+            ct_tracker_step_input(t, ptr::null(), ptr::null(), &mut command),
+            CT_NULL_POINTER
+        );
+    }
+}
+
+#[test]
+fn the_command_asks_to_hold_once_done() {
+    let mut storage = buffer(ct_tracker_storage_size(NODES, OBSERVATIONS));
+    let t = tracker(&mut storage);
+    // Past the end of the 22.8 m route and on for the done distance.
+    let steps = fly_steps(t, 0.0, 400, |_| line_frame(0.0, None), false);
+    let (done, _) = steps
+        .iter()
+        .find(|(c, _)| c.mode == CT_MODE_DONE)
+        .expect("the survey ends");
+    assert_eq!(done.speed, CT_SPEED_HOLD);
+    assert!(
+        steps
+            .iter()
+            .all(|(c, _)| c.mode == CT_MODE_DONE || c.speed != CT_SPEED_HOLD)
     );
 }

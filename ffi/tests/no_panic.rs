@@ -39,6 +39,7 @@ fn every_entry_point_links_without_panics() {
     let line = ct_frame {
         pose_at_image: ct_pose::default(),
         tiles: [[0, 1, 0], [0, 1, 0], [0, 1, 0]],
+        ..ct_frame::default()
     };
     let mut command = ct_command::default();
     let mut report = ct_report::default();
@@ -74,10 +75,17 @@ fn every_entry_point_links_without_panics() {
             } else {
                 ptr::null()
             };
-            assert_eq!(
-                ct_tracker_step(tracker, 10.0 * i as f64, &pose, frame_ptr, &mut command),
-                CT_OK
-            );
+            let status = if i % 2 == 0 {
+                ct_tracker_step(tracker, 10.0 * i as f64, &pose, frame_ptr, &mut command)
+            } else {
+                let input = ct_step_input {
+                    time_s: 10.0 * i as f64,
+                    pose,
+                    nav_reset: black_box(1),
+                };
+                ct_tracker_step_input(tracker, &input, frame_ptr, &mut command)
+            };
+            assert_eq!(status, CT_OK);
         }
         assert_eq!(ct_tracker_mode(tracker, &mut mode), CT_OK);
         assert_eq!(mode, CT_MODE_DONE);
