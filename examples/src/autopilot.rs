@@ -1,9 +1,10 @@
 //! The one interface the simulation loop drives: an [`Autopilot`] turns the estimated pose
-//! (and, now and then, a classifier result) into a commanded heading. The tracker and the
-//! lawnmower both implement it, so they fly the same vehicle through the same world.
+//! (and, now and then, a classifier result) into a commanded heading and speed. The tracker
+//! and the lawnmower both implement it, so they fly the same vehicle through the same world.
 
 use cable_detect_tiles::TileGrid;
 use cable_frame::Pose2;
+use cable_search::{FrameRefusal, SpeedRequest};
 use nalgebra::Point2;
 
 use crate::camera::N;
@@ -18,6 +19,9 @@ pub struct Frame {
     pub time_s: f64,
     /// Tiles marked as cable.
     pub tiles: TileGrid<N>,
+    /// The navigation's position covariance at the image time, m^2 (world north-east), when
+    /// the scenario has the navigation report it (`[navigation] report_covariance`).
+    pub nav_covariance_m2: Option<[[f64; 2]; 2]>,
 }
 
 /// One control step's input.
@@ -47,6 +51,11 @@ pub struct PilotOutput {
     pub observation: Option<Point2<f64>>,
     /// The route estimate was re-solved at this step.
     pub route_updated: bool,
+    /// The speed asked for: the vehicle flies it (`Vehicle::step`).
+    pub speed: SpeedRequest,
+    /// Why the pilot ignored this step's classifier result, if it did (the loop counts it
+    /// as a refusal).
+    pub frame_refused: Option<FrameRefusal>,
 }
 
 /// One node of a route estimate, cable frame.
@@ -119,6 +128,8 @@ impl Autopilot for LinePilot {
             mode: "line",
             observation: None,
             route_updated: false,
+            speed: SpeedRequest::Cruise,
+            frame_refused: None,
         })
     }
 }

@@ -114,6 +114,8 @@ impl Autopilot for LawnmowerPilot {
             mode: "lawnmower",
             observation: None,
             route_updated: false,
+            speed: cable_search::SpeedRequest::Cruise,
+            frame_refused: None,
         })
     }
 }

@@ -14,6 +14,7 @@
 //! command (its current heading before the first one) and the refusal is counted.
 
 use cable_frame::SurveyInterval;
+use cable_search::SpeedRequest;
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -154,7 +155,8 @@ pub struct SurveyOutcome {
     pub route: Option<Vec<RouteRow>>,
     /// The error that stopped the survey (a vehicle state that became non-finite).
     pub error: Option<String>,
-    /// Steps the pilot refused with an error (the survey went on).
+    /// Steps the pilot refused with an error or a held pose, and classifier results it
+    /// ignored (the survey went on).
     pub refused: usize,
     /// The first refusal's message.
     pub first_refusal: Option<String>,
@@ -233,6 +235,7 @@ pub fn fly(
     streams.faults.start_survey();
     let counts_before = streams.faults.counts;
     let mut last_heading: Option<f64> = None;
+    let mut last_speed = SpeedRequest::Cruise;
     let mut next_capture = t0_s;
     let mut next_log = t0_s;
     let mut latest: Option<(Frame, bool)> = None;
@@ -262,6 +265,10 @@ pub fn fly(
                     pose_at_image: est,
                     time_s: t,
                     tiles,
+                    nav_covariance_m2: sc.navigation.report_covariance.then(|| {
+                        let v = sc.navigation.position_sigma_m * sc.navigation.position_sigma_m;
+                        [[v, 0.0], [0.0, v]]
+                    }),
                 },
                 has_cable,
             ));
@@ -299,6 +306,13 @@ pub fn fly(
         let cmd = match pilot.step(&input) {
             Ok(c) => {
                 last_heading = Some(c.heading_rad);
+                last_speed = c.speed;
+                if let Some(r) = c.frame_refused {
+                    // The pilot ignored the classifier result: a refusal of a fault.
+                    out.refused += 1;
+                    out.first_refusal
+                        .get_or_insert_with(|| format!("tracker: frame ignored ({r:?})"));
+                }
                 c
             }
             Err(e) => {
@@ -310,6 +324,8 @@ pub fn fly(
                     mode: "refused",
                     observation: None,
                     route_updated: false,
+                    speed: last_speed,
+                    frame_refused: None,
                 }
             }
         };
@@ -341,8 +357,9 @@ pub fn fly(
             out.timed_out = true;
             break;
         }
-        vehicle.step(
+        vehicle.step_at(
             cmd.heading_rad,
+            cmd.speed,
             setup.world.current_m_s(t),
             dt,
             &mut streams.nav,

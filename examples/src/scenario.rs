@@ -302,8 +302,12 @@ pub struct CurrentConfig {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleConfig {
-    /// Surge speed through the water, m/s.
+    /// Surge speed through the water, m/s (the cruise speed).
     pub surge_m_s: f64,
+    /// Surge speed when the tracker asks to slow down, m/s (default half of `surge_m_s`;
+    /// above the current, at most `surge_m_s`).
+    #[serde(default)]
+    pub slow_surge_m_s: Option<f64>,
     /// Largest turn rate, degrees per second.
     pub max_turn_rate_deg_s: f64,
     /// Heading controller gain: commanded turn rate per radian of heading error, 1/s.
@@ -330,6 +334,20 @@ pub struct NavigationConfig {
     /// the shipped scenarios were measured.
     #[serde(default)]
     pub heading_bias_drives_drift: bool,
+    /// The navigation reports its position covariance with each image,
+    /// `position_sigma_m^2` per axis (the error model's stationary variance), which the
+    /// tracker then uses as the observation's uncertainty where it exceeds the configured
+    /// observation sigma. Default false: no covariance, as the shipped scenarios were
+    /// measured.
+    #[serde(default)]
+    pub report_covariance: bool,
+}
+
+impl VehicleConfig {
+    /// The slow surge speed, m/s: `slow_surge_m_s`, or half the cruise speed.
+    pub fn slow_surge_m_s(&self) -> f64 {
+        self.slow_surge_m_s.unwrap_or(0.5 * self.surge_m_s)
+    }
 }
 
 /// Camera geometry and timing.
@@ -838,6 +856,11 @@ impl Scenario {
         check(
             (cur.speed_m_s.abs() + cur.variation_m_s.abs()) < v.surge_m_s,
             "current: speed + variation must stay below vehicle.surge_m_s",
+        )?;
+        check(
+            v.slow_surge_m_s() <= v.surge_m_s
+                && (cur.speed_m_s.abs() + cur.variation_m_s.abs()) < v.slow_surge_m_s(),
+            "vehicle.slow_surge_m_s must exceed the current's speed + variation and not exceed surge_m_s",
         )?;
         check(pos(v.altitude_m), "vehicle.altitude_m must be > 0")?;
         let n = &self.navigation;

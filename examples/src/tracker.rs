@@ -142,7 +142,7 @@ impl<F: TrackFrame> Autopilot for TrackerPilot<'_, F> {
             time_s: input.time_s,
             pose: input.pose,
             frame: input.frame.map(|f| FrameResult {
-                nav_covariance_m2: None,
+                nav_covariance_m2: f.nav_covariance_m2,
                 image_time_s: Some(f.time_s),
                 pose_at_image: f.pose_at_image,
                 tiles: f.tiles,
@@ -167,6 +167,8 @@ impl<F: TrackFrame> Autopilot for TrackerPilot<'_, F> {
                 .observation
                 .and_then(|o| self.frame.track_to_world(&o.position()).ok()),
             route_updated: report.route_updated,
+            speed: report.command.speed,
+            frame_refused: report.frame_refused,
         })
     }
 

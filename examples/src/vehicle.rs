@@ -1,5 +1,11 @@
-//! The vehicle: kinematics at constant surge with a bounded turn rate, the current added to
-//! the ground velocity, and a navigation error model.
+//! The vehicle: kinematics at the surge speed the pilot asks for with a bounded turn rate,
+//! the current added to the ground velocity, and a navigation error model.
+//!
+//! Speed: [`SpeedRequest::Cruise`] is `vehicle.surge_m_s`, [`SpeedRequest::Slow`]
+//! `vehicle.slow_surge_m_s` (default half the surge), [`SpeedRequest::Hold`] station keeping
+//! (the vehicle stems the current: it does not move over ground, and turns as commanded). The
+//! speed changes at once: the simulator has no surge dynamics (an AUV at survey speed reaches
+//! a new speed within a few seconds, short against a classifier stall).
 //!
 //! Navigation: the estimated position is the true one plus an error `e` that follows a
 //! first-order Gauss-Markov process per axis,
@@ -27,6 +33,7 @@
 //! truth.
 
 use cable_frame::{Pose2, wrap_angle_rad};
+use cable_search::SpeedRequest;
 use rand::Rng;
 use rand_distr::StandardNormal;
 
@@ -89,17 +96,46 @@ impl Vehicle {
         )
     }
 
-    /// Advances by `dt` towards the commanded world heading (applied to the *estimated*
-    /// heading), in the given current.
+    /// Advances by `dt` towards the commanded world heading at cruise speed
+    /// ([`Self::step_at`] with [`SpeedRequest::Cruise`]).
     pub fn step(&mut self, heading_cmd_rad: f64, current: [f64; 2], dt_s: f64, rng: &mut impl Rng) {
+        self.step_at(heading_cmd_rad, SpeedRequest::Cruise, current, dt_s, rng);
+    }
+
+    /// The surge speed for a request, m/s (module docs; 0 when holding station).
+    pub fn surge_for_m_s(&self, speed: SpeedRequest) -> f64 {
+        match speed {
+            SpeedRequest::Slow => self.cfg.slow_surge_m_s(),
+            SpeedRequest::Hold => 0.0,
+            _ => self.cfg.surge_m_s,
+        }
+    }
+
+    /// Advances by `dt` towards the commanded world heading (applied to the *estimated*
+    /// heading) at the requested speed, in the given current.
+    pub fn step_at(
+        &mut self,
+        heading_cmd_rad: f64,
+        speed: SpeedRequest,
+        current: [f64; 2],
+        dt_s: f64,
+        rng: &mut impl Rng,
+    ) {
+        let surge = self.surge_for_m_s(speed);
+        // Holding station: the vehicle stems the current.
+        let current = if speed == SpeedRequest::Hold {
+            [0.0, 0.0]
+        } else {
+            current
+        };
         let est = self.heading_rad + self.nav.heading_bias_deg.to_radians();
         let err = wrap_angle_rad(heading_cmd_rad - est);
         let max_rate = self.cfg.max_turn_rate_deg_s.to_radians();
         let rate = (self.cfg.heading_gain_per_s * err).clamp(-max_rate, max_rate);
         // Midpoint heading over the step, so a turn at the rate limit is integrated well.
         let mid = self.heading_rad + 0.5 * rate * dt_s;
-        let vn = self.cfg.surge_m_s * mid.cos() + current[0];
-        let ve = self.cfg.surge_m_s * mid.sin() + current[1];
+        let vn = surge * mid.cos() + current[0];
+        let ve = surge * mid.sin() + current[1];
         self.north_m += vn * dt_s;
         self.east_m += ve * dt_s;
         self.distance_m += (vn * vn + ve * ve).sqrt() * dt_s;
@@ -138,6 +174,7 @@ mod tests {
         (
             VehicleConfig {
                 surge_m_s: 0.2,
+                slow_surge_m_s: None,
                 max_turn_rate_deg_s: 10.0,
                 heading_gain_per_s: 0.5,
                 altitude_m: 2.0,
@@ -147,6 +184,7 @@ mod tests {
                 correlation_time_s: 100.0,
                 heading_bias_deg: 0.0,
                 heading_bias_drives_drift: false,
+                report_covariance: false,
             },
         )
     }
@@ -216,5 +254,29 @@ mod tests {
         }
         let sd = (s2 / k).sqrt();
         assert!((sd - 0.5).abs() < 0.05, "sd {sd}");
+    }
+
+    #[test]
+    fn the_vehicle_flies_the_speed_asked_for() {
+        let (c, n) = cfgs(0.0);
+        for (speed, metres) in [
+            (SpeedRequest::Cruise, 20.0),
+            (SpeedRequest::Slow, 10.0),
+            (SpeedRequest::Hold, 0.0),
+        ] {
+            let mut rng = ChaCha8Rng::seed_from_u64(1);
+            let mut v = Vehicle::new(c, n, 0.0, 0.0, 0.0, &mut rng);
+            for _ in 0..500 {
+                v.step_at(0.0, speed, [0.05, 0.0], 0.2, &mut rng);
+            }
+            // Cruise and slow drift with the current (0.05 m/s for 100 s); hold stems it.
+            let drift = if speed == SpeedRequest::Hold {
+                0.0
+            } else {
+                5.0
+            };
+            let north = v.true_pose().unwrap().x_m();
+            assert!((north - metres - drift).abs() < 1e-9, "{speed:?}: {north}");
+        }
     }
 }

@@ -26,6 +26,7 @@ fn frame(id: usize) -> (Frame, bool) {
             pose_at_image: pose(id as f64),
             time_s: id as f64,
             tiles: TileGrid::empty(),
+            nav_covariance_m2: None,
         },
         false,
     )
