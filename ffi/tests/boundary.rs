@@ -793,6 +793,7 @@ fn fly_steps(
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // hundreds of steps: slow under Miri
 fn zero_initialised_new_fields_give_the_plain_step() {
     let mut a = buffer(ct_tracker_storage_size(NODES, OBSERVATIONS));
     let mut b = buffer(ct_tracker_storage_size(NODES, OBSERVATIONS));
@@ -904,6 +905,7 @@ fn image_times_covariances_resets_and_speed_cross_the_boundary() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // hundreds of steps: slow under Miri
 fn the_command_asks_to_hold_once_done() {
     let mut storage = buffer(ct_tracker_storage_size(NODES, OBSERVATIONS));
     let t = tracker(&mut storage);

@@ -1,13 +1,16 @@
 //! search's tracker from outside data: arbitrary camera, guidance settings, frame, prior and
 //! survey interval, then arbitrary sequences of steps and faults (any time, any pose: an
 //! outlier, a navigation reset flagged or not; any 3 x 3 tile grid seen from any pose, with
-//! or without an image time; a frame delivered again), follow-up and resume requests.
+//! or without an image time and with or without any 2 x 2 navigation covariance; a frame
+//! delivered again), follow-up and resume requests.
 //!
 //! Asserts: no panic; a refused step, follow-up or resume leaves the tracker as it was (its
 //! mode, segment, frame counts and route map at once; its whole state as `Debug` shows it,
 //! the route map's storage included, at the end of the input against a twin tracker that saw
 //! only the accepted operations, which also gives the same report for each); a step with
-//! finite, physical input and a time that does not go back never errors; every command is
+//! finite, physical input and a time that does not go back never errors (a covariance is
+//! physical when it is symmetric with a non-negative diagonal and determinant, checked here
+//! apart from the library's test); every command is
 //! finite and reports the tracker's mode; a held step (a pose beyond the speed bound)
 //! repeats the last command; `Done` is entered only from a trusted pose past the end of the
 //! interval (no stuck Done while poses are good) and holds until a follow-up or a resume;
@@ -71,6 +74,8 @@ enum Op {
         image_age: Option<u8>,
         /// The step says the navigation filter was reset.
         nav_reset: bool,
+        /// The navigation covariance at the image time, `[[a, b], [c, d]]` (`None`: none).
+        covariance: Option<(Real, Real, Real, Real)>,
     },
     /// The last frame result delivered again, at a later step at the same pose.
     Redeliver {
@@ -212,6 +217,7 @@ fuzz_target!(|input: Input| {
                 frame: seen,
                 image_age,
                 nav_reset,
+                covariance,
             } => {
                 let t = time_s + dt.get();
                 let Some((pose, pose_physical)) = pose_of(&tracker, pose) else {
@@ -237,7 +243,15 @@ fuzz_target!(|input: Input| {
                             Some(age) => result.with_image_time_s(t - 0.1 * f64::from(*age)),
                             None => result,
                         };
-                        (Some(result), physical_image)
+                        let (result, physical_covariance) = match covariance {
+                            Some((a, b, c, d)) => {
+                                let [a, b, c, d] = [a.get(), b.get(), c.get(), d.get()];
+                                let m = [[a, b], [c, d]];
+                                (result.with_nav_covariance_m2(m), physical_covariance(m))
+                            }
+                            None => (result, true),
+                        };
+                        (Some(result), physical_image && physical_covariance)
                     }
                 };
                 let step = StepInput::new(t, pose, frame_result).with_nav_reset(*nav_reset);
@@ -305,7 +319,8 @@ fuzz_target!(|input: Input| {
                 match e {
                     TrackerError::NonFinite
                     | TrackerError::OutOfRange
-                    | TrackerError::TimeReversed => {}
+                    | TrackerError::TimeReversed
+                    | TrackerError::NavCovariance(_) => {}
                     other => panic!("step: unexpected {other:?}"),
                 }
             }
@@ -429,4 +444,16 @@ fn pose_of<const N: usize, const E2: usize>(
             Some((pose, physical(x) && physical(y)))
         }
     }
+}
+
+/// A covariance no step may refuse: finite entries below 1e100, exactly symmetric, a
+/// non-negative diagonal and a determinant that is non-negative with a margin for rounding
+/// (independent of the library's eigenvalue test).
+fn physical_covariance(m: [[f64; 2]; 2]) -> bool {
+    let [[a, b], [c, d]] = m;
+    [a, b, c, d].iter().all(|v| v.abs() < 1e100)
+        && b == c
+        && a >= 0.0
+        && d >= 0.0
+        && a * d - b * b >= 1e-6 * (a * d)
 }
