@@ -319,7 +319,10 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// # Errors
     /// Those of [`Self::add_observation_with_sigma_m`] but
     /// [`RouteError::InvalidObservationSigma`]. On error the map is exactly as it was.
-    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+    ///
+    /// Its no-panic proof is that of [`Self::add_observation_with_sigma_m`], which it calls
+    /// inlined.
+    #[inline(always)]
     pub fn add_observation(
         &mut self,
         observation: CablePoint,
@@ -351,8 +354,6 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// route ends by more than one spacing), [`RouteError::TimeReversed`],
     /// [`RouteError::CapacityExhausted`]. On error the map is exactly as it was.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
-    // Inlined into `add_observation` for its proof (as `solve` is, below).
-    #[cfg_attr(feature = "no-panic", inline(always))]
     pub fn add_observation_with_sigma_m(
         &mut self,
         observation: CablePoint,
@@ -929,6 +930,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         self.storage.view().nodes.get(..self.grid.n).unwrap_or(&[])
     }
 
+    #[cfg_attr(feature = "no-panic", inline(always))]
     fn start_run(&mut self, slot: ObservationSlot) -> Result<FilterOutcome, RouteError> {
         let start = self.committed;
         let RouteStorage { observations, .. } = self.storage.view_mut();
@@ -950,6 +952,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         Ok(FilterOutcome::NewRun)
     }
 
+    #[cfg_attr(feature = "no-panic", inline(always))]
     fn extend_run(&mut self, run: Run, slot: ObservationSlot) -> Result<FilterOutcome, RouteError> {
         let RouteStorage { observations, .. } = self.storage.view_mut();
         let capacity = observations.len();
@@ -1016,6 +1019,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// the new observation's neighbours in the run, unless the run is, or was, shorter than a
     /// spacing and has one factor at its mean) and those whose shape factors can change
     /// (within the envelope's table length of the new observations).
+    #[cfg_attr(feature = "no-panic", inline(always))]
     fn record_evidence(
         &mut self,
         run: &Run,
@@ -1059,6 +1063,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     }
 
     /// Counts (and with `write`, writes) the observation factors of `run`.
+    #[cfg_attr(feature = "no-panic", inline(always))]
     fn associate_run(&mut self, run: &Run, write: bool) -> usize {
         let n = self.grid.n;
         let RouteStorage {
@@ -1084,6 +1089,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     }
 
     /// Removes the observation at `position` of the (extended) run's slots.
+    #[cfg_attr(feature = "no-panic", inline(always))]
     fn remove_slot(&mut self, run: &Run, position: usize) {
         // `rotate_left(1)` asserts `1 <= len`. The tail is never empty here (`position` is
         // inside the run), but the compiler cannot see that, so the check says it.
