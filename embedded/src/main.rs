@@ -92,9 +92,9 @@ const MAX_STEPS: u32 = 60 * NODES as u32;
 type SurveyTracker = OwnedTracker<TILES, ENVELOPE, NODES, OBS>;
 
 // The RAM split that README.md states, checked on this target: the route storage is
-// `464 NODES + 24 OBS` bytes (cable-graph's storage docs) and the envelope table `8 ENVELOPE`.
+// `480 NODES + 32 OBS` bytes (cable-graph's storage docs) and the envelope table `8 ENVELOPE`.
 const _: () = {
-    assert!(size_of::<RouteBuffers<NODES, OBS>>() == 464 * NODES + 24 * OBS);
+    assert!(size_of::<RouteBuffers<NODES, OBS>>() == 480 * NODES + 32 * OBS);
     assert!(size_of::<SurveyTracker>() > size_of::<RouteBuffers<NODES, OBS>>() + 8 * ENVELOPE);
 };
 
@@ -233,6 +233,7 @@ fn survey(
         let frame = if step % STEPS_PER_IMAGE == 0 {
             let arrived = pending.take();
             pending = Some(FrameResult {
+                nav_covariance_m2: None,
                 image_time_s: None,
                 pose_at_image: pose,
                 tiles: classify(&camera, &pose),

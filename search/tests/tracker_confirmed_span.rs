@@ -46,16 +46,11 @@ fn first_search_after_acceptance(improvements: ImprovementSet, lines: &[usize]) 
             TileGrid::<3>::empty()
         };
         let report = tracker
-            .step(&StepInput {
-                nav_reset: false,
-                time_s: k as f64 * DT_S,
+            .step(&StepInput::new(
+                k as f64 * DT_S,
                 pose,
-                frame: Some(FrameResult {
-                    image_time_s: None,
-                    pose_at_image: pose,
-                    tiles,
-                }),
-            })
+                Some(FrameResult::new(pose, tiles)),
+            ))
             .unwrap();
         accepted |= report.filter.is_some_and(|f| f.is_accepted());
         let c = report.command;

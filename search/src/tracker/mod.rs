@@ -228,8 +228,9 @@
 //! the end, and [`Tracker::resume`] leaves Done to carry the same survey on.
 //!
 //! A frame result is then checked against the last [`POSE_HISTORY`] trusted poses: one
-//! re-delivered (the same [`FrameResult::image_time_s`] as the last) or taken at a pose the
-//! vehicle was not near at that time is ignored, reported in [`StepReport::frame_refused`]
+//! re-delivered (the same [`FrameResult::image_time_s`] as the last used), out of order (an
+//! earlier one: a newer image's result came first) or taken at a pose the vehicle was not
+//! near at that time is ignored, reported in [`StepReport::frame_refused`]
 //! and counted ([`Tracker::frame_counts`]). A line observed beyond the envelope by more than
 //! the return threshold never steers, in any mode (item 5): it reaches the route map's
 //! filter only.
@@ -244,7 +245,8 @@
 //!
 //! Settings are validated once ([`TrackerSettings::build`] into a [`TrackerConfig`], naming
 //! the bad field; then [`Tracker::try_new`]). A step checks
-//! its input first (non-finite or reversed time, a pose or observation that overflows) and
+//! its input first (non-finite or reversed time, a pose or observation that overflows, a
+//! frame's navigation covariance that is not a covariance: module `nav_covariance`) and
 //! changes nothing on error; after that nothing fails: a route map refusal (an observation
 //! beyond the route ends, full storage) is reported in [`StepReport::route_error`] and
 //! guidance goes on. A step never panics and never allocates: with the `no-panic` feature,
@@ -259,6 +261,7 @@ mod frame_guard;
 mod improvement;
 mod local;
 mod machine;
+mod nav_covariance;
 mod nav_guard;
 mod owned;
 mod phase;
@@ -274,6 +277,7 @@ pub use error::{Field, TrackerError};
 pub use frame_guard::{FrameCounts, FrameRefusal, POSE_HISTORY};
 pub use improvement::{Improvement, ImprovementSet};
 pub use machine::{MAX_RANGE_M, Tracker};
+pub use nav_covariance::{CovarianceFault, EIGEN_TOLERANCE, SYMMETRY_TOLERANCE};
 pub use nav_guard::{NavigationSettings, PoseCheck};
 pub use owned::OwnedTracker;
 pub use route_corridor::RouteCorridor;
