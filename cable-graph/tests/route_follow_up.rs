@@ -5,8 +5,8 @@ mod route_common;
 
 use cable_frame::CablePoint;
 use cable_graph::route::{Capacity, RouteMapSettings};
-use cable_graph::{RouteError, RouteMap, RouteMapConfig, RouteNode};
-use route_common::{E, Host, envelope};
+use cable_graph::{RouteError, RouteMap, RouteNode};
+use route_common::{E, Host, envelope, paper_map};
 
 fn straight(n: usize, spacing: f64, y: f64) -> Vec<CablePoint> {
     (0..n)
@@ -45,13 +45,7 @@ fn feed_run(
 fn the_graph_is_continued_as_it_was() {
     let prior = straight(100, 1.2, 7.5);
     let mut host = Host::new(100, 200, 64);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     feed_run(&mut map, 30.0, 0.9, 0.0, 5, 0.0).unwrap();
     // A pending run, which the follow-up drops.
     map.add_observation(CablePoint::new(80.0, 0.0), 10.0)
@@ -113,13 +107,7 @@ fn a_confirmed_section_is_refined_not_erased() {
 fn full_factor_storage_refuses_the_new_run_and_keeps_the_old() {
     let prior = straight(100, 1.2, 7.5);
     let mut host = Host::new(100, 4, 64);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     // 3.6 m at 1.2 m spacing: the factors of nodes 25 to 28.
     assert_eq!(feed_run(&mut map, 30.0, 0.9, 0.0, 5, 0.0).unwrap(), 4);
     map.continue_follow_up().unwrap();
@@ -143,13 +131,7 @@ fn full_factor_storage_refuses_the_new_run_and_keeps_the_old() {
 fn an_idle_map_refuses() {
     let mut host = Host::new(10, 10, 8);
     let prior = straight(10, 1.0, 0.0);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     assert_eq!(map.continue_follow_up(), Ok(()));
     let mut idle = Box::new(cable_graph::OwnedRouteMap::<64, 10, 8>::idle(
         cable_graph::RouteBuffers::new(),

@@ -11,7 +11,7 @@ use cable_graph::{
 };
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
-use route_common::{E, Host, envelope};
+use route_common::{E, Host, envelope, paper_map};
 
 fn straight(n: usize, spacing: f64, start: f64, y: f64) -> Vec<CablePoint> {
     (0..n)
@@ -36,13 +36,7 @@ fn feed_run(map: &mut RouteMap<'_, E>, x0: f64, step: f64, y: f64, count: usize,
 fn outcomes_of_a_clean_run() {
     let prior = straight(50, 1.0, 0.0, 0.0);
     let mut host = Host::new(50, 50, 32);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     let o = |map: &mut RouteMap<'_, E>, x: f64, t: f64| {
         map.add_observation(CablePoint::new(x, 1.0), t).unwrap()
     };
@@ -78,13 +72,7 @@ fn outcomes_of_a_clean_run() {
 fn a_detection_exactly_d_obs_away_continues_the_run() {
     let prior = straight(50, 1.0, 0.0, 0.0);
     let mut host = Host::new(50, 50, 32);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     map.add_observation(CablePoint::new(10.0, 0.0), 0.0)
         .unwrap();
     let next = map
@@ -321,13 +309,7 @@ fn one_run_pulls_the_route_smoothly() {
     let n = 100;
     let prior = straight(n, 1.2, 0.0, 7.5);
     let mut host = Host::new(n, n, 32);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     feed_run(&mut map, 60.0, 0.9, 0.0, 4, 0.0);
     let nodes = snapshot(&map);
     let shift: Vec<f64> = nodes
@@ -384,13 +366,7 @@ fn bad_input_leaves_the_map_exactly_as_it_was() {
     let prior = straight(30, 1.0, 0.0, 2.0);
     // Room for 6 observations and 3 factors.
     let mut host = Host::new(30, 3, 6);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     feed_run(&mut map, 10.0, 0.5, 0.0, 3, 0.0); // spans 1 m: nodes 10 and 11
     let before = snapshot(&map);
     let state = (map.accepted_count(), map.current_run());
@@ -568,13 +544,7 @@ fn static_buffers_give_the_same_map_as_vectors() {
     let prior = straight(100, 1.2, 0.0, 7.5);
     let mut host = Host::new(100, 200, 64);
     let mut buffers = Box::new(RouteBuffers::<100, 64>::new());
-    let mut a = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut a = paper_map(&prior, &mut host);
     let mut b = RouteMap::try_new(
         RouteMapConfig::paper_trial(),
         envelope(),
@@ -592,13 +562,7 @@ fn static_buffers_give_the_same_map_as_vectors() {
 fn follow_up_keeps_route_and_envelope_and_resets_the_filter() {
     let prior = straight(100, 1.2, 0.0, 7.5);
     let mut host = Host::new(100, 100, 64);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     feed_run(&mut map, 30.0, 0.9, 0.0, 4, 0.0);
     map.add_observation(CablePoint::new(80.0, 0.0), 10.0)
         .unwrap(); // pending
@@ -627,13 +591,7 @@ fn follow_up_keeps_route_and_envelope_and_resets_the_filter() {
 fn queries_outside_the_route_and_nan() {
     let prior = straight(10, 1.0, 5.0, 1.0);
     let mut host = Host::new(10, 10, 8);
-    let map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let map = paper_map(&prior, &mut host);
     assert_eq!(map.lateral_m(4.999), None);
     assert_eq!(map.lateral_m(14.001), None);
     assert_eq!(map.lateral_m(f64::NAN), None);
@@ -657,13 +615,7 @@ fn a_hundred_thousand_nodes() {
     let n = 100_000;
     let prior = straight(n, 1.0, 0.0, 0.0);
     let mut host = Host::new(n, 1000, 1000);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     feed_run(&mut map, 50_000.0, 0.9, 5.0, 4, 0.0);
     let y = map.lateral_m(50_001.0).unwrap();
     assert!(y > 4.0 && y < 5.0 + 1e-9, "{y}");

@@ -6,8 +6,8 @@
 mod route_common;
 
 use cable_frame::CablePoint;
-use cable_graph::{FilterOutcome, RouteMap, RouteMapConfig, SolveReport};
-use route_common::{Host, envelope};
+use cable_graph::{FilterOutcome, SolveReport};
+use route_common::{Host, paper_map};
 
 /// A 60-node route 1 m apart, 3 m off a straight cable at `y_c = 0`, and one run of
 /// observations of the cable over its middle: the reports of its accepted observations and
@@ -16,13 +16,7 @@ fn survey() -> (Vec<SolveReport>, SolveReport, Vec<(f64, f64)>) {
     let n = 60;
     let prior: Vec<CablePoint> = (0..n).map(|i| CablePoint::new(i as f64, 3.0)).collect();
     let mut host = Host::new(n, 4 * n, 64);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     let mut reports = Vec::new();
     for j in 0..40 {
         let seen = CablePoint::new(10.0 + 0.5 * f64::from(j), 0.0);

@@ -6,7 +6,7 @@ mod route_common;
 use cable_frame::CablePoint;
 use cable_graph::{RouteError, RouteMap, RouteMapConfig, RouteNode};
 use proptest::prelude::*;
-use route_common::{E, Host, envelope};
+use route_common::{E, Host, envelope, paper_map};
 
 /// The prior: 60 nodes 1 m apart at `y_c = 0`.
 fn prior() -> Vec<CablePoint> {
@@ -42,13 +42,7 @@ fn nodes(map: &RouteMap<'_, E>) -> Vec<RouteNode> {
 fn lateral_after_run(s: f64, x: f64) -> f64 {
     let prior = prior();
     let mut host = Host::new(60, 120, 64);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     feed(&mut map, 20.0, 2.0, 8, 0.0, |_| Some(s));
     map.lateral_m(x).unwrap()
 }
@@ -127,13 +121,7 @@ fn observations_keep_their_weight() {
 fn bad_sigmas_are_refused_and_change_nothing() {
     let prior = prior();
     let mut a = Host::new(60, 120, 64);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        a.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut a);
     feed(&mut map, 20.0, 1.0, 4, 0.0, |_| None);
     let before = (nodes(&map), map.current_run(), map.accepted_count());
     for s in [f64::NAN, f64::INFINITY, -1.0, 0.0, -0.0, f64::NEG_INFINITY] {

@@ -9,7 +9,7 @@ use cable_graph::{
     FilterOutcome, Kernel, RouteError, RouteMap, RouteMapConfig, SolveReport, SolverConfig,
 };
 use proptest::prelude::*;
-use route_common::{Host, envelope};
+use route_common::{Host, envelope, paper_map};
 
 const TOLERANCE_M: f64 = 1e-3;
 
@@ -207,13 +207,7 @@ fn short_routes_are_solved_whole() {
             .map(|i| CablePoint::new(1.2 * i as f64, 7.5))
             .collect();
         let mut host = Host::new(n, 64, 16);
-        let mut map = RouteMap::try_new(
-            RouteMapConfig::paper_trial(),
-            envelope(),
-            &prior,
-            host.storage(),
-        )
-        .unwrap();
+        let mut map = paper_map(&prior, &mut host);
         let last_m = 1.2 * (n - 1) as f64;
         let mut reports: Vec<SolveReport> = Vec::new();
         for j in 0..runs[0].len {
@@ -249,13 +243,7 @@ fn window_tolerance_is_validated() {
     assert_eq!(SolverConfig::default().window_tolerance_m, 1e-3);
     let prior: Vec<CablePoint> = (0..10).map(|i| CablePoint::new(i as f64, 0.0)).collect();
     let mut host = Host::new(10, 8, 8);
-    let mut map = RouteMap::try_new(
-        RouteMapConfig::paper_trial(),
-        envelope(),
-        &prior,
-        host.storage(),
-    )
-    .unwrap();
+    let mut map = paper_map(&prior, &mut host);
     assert_eq!(
         map.set_window_tolerance_m(-1.0),
         Err(RouteError::Solver(cable_graph::Error::InvalidConfig))

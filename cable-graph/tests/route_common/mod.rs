@@ -1,10 +1,14 @@
-//! Shared helpers for the route-map tests: Vec-backed storage, as a host would hold it, and
-//! the paper trial's envelope.
+//! Shared helpers for the route-map tests: Vec-backed storage, as a host would hold it, the
+//! paper trial's envelope, and a map of the paper trial's configuration over them.
 #![allow(dead_code)]
 
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
+use cable_frame::CablePoint;
 use cable_graph::route::{BETWEEN_ZERO, UNARY_ZERO};
-use cable_graph::{FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices, RouteStorage};
+use cable_graph::{
+    FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteMap, RouteMapConfig, RouteSlices,
+    RouteStorage,
+};
 use nalgebra::{Matrix2, Vector2};
 
 /// Envelope table capacity of the tests' route maps.
@@ -13,6 +17,17 @@ pub const E: usize = 2048;
 /// The paper trial's envelope at a 0.1 m step.
 pub fn envelope() -> Envelope<E> {
     Envelope::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1).unwrap()
+}
+
+/// A route map of the paper trial's configuration and envelope over `prior`, in `host`.
+pub fn paper_map<'a>(prior: &[CablePoint], host: &'a mut Host) -> RouteMap<'a, E> {
+    RouteMap::try_new(
+        RouteMapConfig::paper_trial(),
+        envelope(),
+        prior,
+        host.storage(),
+    )
+    .unwrap()
 }
 
 /// Vec-backed storage, as a host would hold it.
