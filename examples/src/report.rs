@@ -110,8 +110,9 @@ pub struct Summary {
     /// Faults injected into the tracker's surveys (initial and follow-up), per kind, summed
     /// over the runs (the lawnmower's are in its [`crate::run::SurveyOutcome::faults`]).
     pub faults_injected: FaultCounts,
-    /// Steps the tracker refused with an error, summed over its surveys of every run (the
-    /// surveys went on).
+    /// Steps the tracker refused (an error, or a pose it held) and results it ignored (a
+    /// re-delivered or out-of-order frame), summed over its surveys of every run (the surveys
+    /// went on).
     pub faults_refused: usize,
     /// The first message of a step the tracker refused.
     #[serde(skip)]
@@ -406,7 +407,7 @@ fn notes(setup: &Setup, s: &Summary) -> String {
         let f = &s.faults_injected;
         let _ = writeln!(
             out,
-            "Faults injected into the tracker's surveys: {} navigation outlier(s), {} navigation reset(s), {} classifier stall(s), {} duplicated and {} out-of-order result(s); {} step(s) refused by the tracker.",
+            "Faults injected into the tracker's surveys: {} navigation outlier(s), {} navigation reset(s), {} classifier stall(s), {} duplicated and {} out-of-order result(s); {} step(s) or result(s) the tracker refused or ignored.",
             f.nav_outlier,
             f.nav_reset,
             f.classifier_stall,
