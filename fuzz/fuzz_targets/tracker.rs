@@ -448,12 +448,18 @@ fn pose_of<const N: usize, const E2: usize>(
 
 /// A covariance no step may refuse: finite entries below 1e100, exactly symmetric, a
 /// non-negative diagonal and a determinant that is non-negative with a margin for rounding
-/// (independent of the library's eigenvalue test).
+/// (independent of the library's eigenvalue test). The determinant is taken of the matrix
+/// scaled to a largest entry of 1, so that tiny entries cannot underflow it to zero and pass
+/// an indefinite matrix.
 fn physical_covariance(m: [[f64; 2]; 2]) -> bool {
     let [[a, b], [c, d]] = m;
-    [a, b, c, d].iter().all(|v| v.abs() < 1e100)
-        && b == c
-        && a >= 0.0
-        && d >= 0.0
-        && a * d - b * b >= 1e-6 * (a * d)
+    if !([a, b, c, d].iter().all(|v| v.abs() < 1e100) && b == c && a >= 0.0 && d >= 0.0) {
+        return false;
+    }
+    let scale = a.max(d).max(b.abs());
+    if scale == 0.0 {
+        return true;
+    }
+    let (a, b, d) = (a / scale, b / scale, d / scale);
+    a * d - b * b >= 1e-6 * (a * d)
 }
