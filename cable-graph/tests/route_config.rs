@@ -100,3 +100,19 @@ fn refinements_refuse_bad_values() {
     );
     assert!(config.with_along_sigma_m(0.1).is_ok());
 }
+
+#[test]
+fn an_observation_sigma_below_a_micrometre_is_refused() {
+    use cable_graph::route::{MIN_OBSERVATION_SIGMA_M, RouteMapSettings};
+    let mut settings = RouteMapSettings::paper_trial();
+    settings.observation_sigma_m = MIN_OBSERVATION_SIGMA_M;
+    assert!(settings.build().is_ok());
+    for sigma in [MIN_OBSERVATION_SIGMA_M / 2.0, 2e-92, 0.0, -1.0, f64::NAN] {
+        settings.observation_sigma_m = sigma;
+        assert_eq!(
+            settings.build(),
+            Err(RouteError::InvalidConfig(ConfigField::ObservationSigma)),
+            "sigma {sigma}"
+        );
+    }
+}

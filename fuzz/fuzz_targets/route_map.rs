@@ -14,7 +14,7 @@
 use arbitrary::Arbitrary;
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
-use cable_graph::route::ConfigField;
+use cable_graph::route::{ConfigField, MIN_OBSERVATION_SIGMA_M};
 use cable_graph::{
     AnchorCorrelation, FilterOutcome, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig,
 };
@@ -263,7 +263,7 @@ fn config(choice: &ConfigChoice) -> Option<(RouteMapConfig, SigmaLimits)> {
     let (sigma, d) = (observation_sigma.get(), d_obs.get());
     let result = RouteMapConfig::try_new(sigma, d, usize::from(*n_obs));
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    let valid = positive(sigma) && positive(d) && *n_obs >= 2;
+    let valid = sigma.is_finite() && sigma >= MIN_OBSERVATION_SIGMA_M && positive(d) && *n_obs >= 2;
     assert_eq!(result.is_ok(), valid, "RouteMapConfig::try_new: {result:?}");
     let mut config = result.ok()?;
     let kernel = match kernel {

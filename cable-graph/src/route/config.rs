@@ -28,6 +28,11 @@ pub enum AnchorCorrelation {
     CatenaryLength,
 }
 
+/// The smallest observation standard deviation a configuration may give, m (a micrometre:
+/// far below any detector's accuracy, and large enough that the information `1 / sigma^2`
+/// and the solver's products of it cannot overflow).
+pub const MIN_OBSERVATION_SIGMA_M: f64 = 1e-6;
+
 /// The route map's settings as plain fields, built into a [`RouteMapConfig`] in one step
 /// ([`RouteMapSettings::build`], or `RouteMapConfig::try_from`), which checks every field
 /// and names the first bad one ([`RouteError::InvalidConfig`] with a [`ConfigField`]).
@@ -45,7 +50,8 @@ pub enum AnchorCorrelation {
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct RouteMapSettings {
-    /// Observation position standard deviation (both axes), m (finite, positive).
+    /// Observation position standard deviation (both axes), m (finite, at least
+    /// [`MIN_OBSERVATION_SIGMA_M`]).
     pub observation_sigma_m: f64,
     /// `d_obs`: the largest distance between consecutive observations of one run, m
     /// (finite, positive).
@@ -159,7 +165,13 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
     type Error = RouteError;
 
     fn try_from(s: RouteMapSettings) -> Result<Self, RouteError> {
-        positive(s.observation_sigma_m, ConfigField::ObservationSigma)?;
+        // Finite and at least a micrometre: the information 1 / sigma^2 and the solver's
+        // products of it stay finite (a smaller sigma would overflow them only once an
+        // observation is accepted, and a refused observation must not be where that is found).
+        if !(s.observation_sigma_m.is_finite() && s.observation_sigma_m >= MIN_OBSERVATION_SIGMA_M)
+        {
+            return Err(RouteError::InvalidConfig(ConfigField::ObservationSigma));
+        }
         positive(s.d_obs_m, ConfigField::DObs)?;
         if s.n_obs < 2 {
             return Err(RouteError::InvalidConfig(ConfigField::NObs));

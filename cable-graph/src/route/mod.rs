@@ -95,7 +95,7 @@ mod storage;
 mod store;
 mod window;
 
-pub use config::{AnchorCorrelation, RouteMapConfig, RouteMapSettings};
+pub use config::{AnchorCorrelation, MIN_OBSERVATION_SIGMA_M, RouteMapConfig, RouteMapSettings};
 pub use error::{Capacity, ConfigField, RouteError};
 pub use map::{OwnedRouteMap, RouteMap};
 pub use outcome::{FilterOutcome, RouteNode, SolveReport};
