@@ -133,6 +133,22 @@ pub(crate) fn check_information(m: &Matrix2<f64>) -> Result<Sym2, InformationFau
     if !(m.m11.is_finite() && m.m12.is_finite() && m.m21.is_finite() && m.m22.is_finite()) {
         return Err(InformationFault::NonFinite);
     }
+    if is_zero(m.m12) && is_zero(m.m21) {
+        // Diagonal (the route map's factors, isotropic ones): symmetric, and by Sylvester's
+        // criterion positive definite iff `m11 > 0` and `det = m11 m22 > 0` is finite, the
+        // general test below with `b = 0`, without its other arithmetic (on a part without
+        // a double-precision FPU every operation is a call).
+        let det = m.m11 * m.m22;
+        return if m.m11 > 0.0 && det > 0.0 && det.is_finite() {
+            Ok(Sym2 {
+                a: m.m11,
+                b: m.m12,
+                c: m.m22,
+            })
+        } else {
+            Err(InformationFault::NotPositiveDefinite)
+        };
+    }
     let scale = m.m11.abs() + m.m22.abs();
     if (m.m12 - m.m21).abs() > SYMMETRY_TOLERANCE * scale {
         return Err(InformationFault::NotPositiveDefinite);
@@ -143,6 +159,12 @@ pub(crate) fn check_information(m: &Matrix2<f64>) -> Result<Sym2, InformationFau
     } else {
         Err(InformationFault::NotPositiveDefinite)
     }
+}
+
+/// Whether `v` is `+0.0` or `−0.0`, by its bits (no floating-point comparison).
+#[inline(always)]
+fn is_zero(v: f64) -> bool {
+    v.to_bits() << 1 == 0
 }
 
 /// Whether both components are finite.

@@ -113,9 +113,11 @@ impl Kernel {
     }
 
     /// `(ρ(s), ρ'(s), 2 ρ''(s))`: the last is the coefficient of the second-order term
-    /// `2 ρ'' (W e)(W e)ᵀ` of [`RobustHessian::Newton`].
+    /// `2 ρ'' (W e)(W e)ᵀ` of [`RobustHessian::Newton`]. The Cauchy kernel's `ρ` is not
+    /// returned but added to `log` (its first element is then 0): the sweeps sum it there, with
+    /// one logarithm per sweep instead of one per factor ([`LogSum`]).
     #[inline]
-    pub(crate) fn rho_weight_curvature(&self, s: f64) -> (f64, f64, f64) {
+    pub(crate) fn rho_weight_curvature(&self, s: f64, log: &mut LogSum) -> (f64, f64, f64) {
         match *self {
             Kernel::Quadratic => (s, 1.0, 0.0),
             Kernel::Huber { c } => {
@@ -134,7 +136,9 @@ impl Kernel {
                 // ρ'' = −w²/c²; the radial curvature ρ' + 2sρ'' = w(1 − s/c²)/(1 + s/c²) is
                 // negative beyond s = c²; the factorisation decides if the total survives it.
                 let beta = -2.0 * w * w / c2;
-                (c2 * libm::log1p(s / c2), w, beta)
+                // ρ = c² ln(1 + s/c²)
+                log.push(c2, s / c2);
+                (0.0, w, beta)
             }
         }
     }
@@ -166,9 +170,10 @@ impl Kernel {
 
     /// `ρ(s_old + ds) − ρ(s_old)`, computed without the cancellation of subtracting two nearly
     /// equal costs: near convergence the cost changes by less than its own rounding error, and
-    /// the step acceptance test must still see the sign right.
+    /// the step acceptance test must still see the sign right. The Cauchy kernel's change,
+    /// `c² ln(1 + ds / (c² + s_old))`, is not returned (0) but added to `log` ([`LogSum`]).
     #[inline]
-    pub(crate) fn rho_difference(&self, s_old: f64, ds: f64, s_new: f64) -> f64 {
+    pub(crate) fn rho_difference(&self, s_old: f64, ds: f64, s_new: f64, log: &mut LogSum) -> f64 {
         match *self {
             Kernel::Quadratic => ds,
             Kernel::Huber { c } => {
@@ -185,7 +190,8 @@ impl Kernel {
             }
             Kernel::Cauchy { c } => {
                 let c2 = c * c;
-                c2 * libm::log1p(ds / (c2 + s_old))
+                log.push(c2, ds / (c2 + s_old));
+                0.0
             }
         }
     }
@@ -212,6 +218,82 @@ impl Kernel {
     }
 }
 
+/// A sum `Σₖ c²ₖ ln(1 + aₖ)`, the Cauchy kernel's part of a sweep's `Σ ρ` (`aₖ = sₖ / c²`) or
+/// of its `Σ Δρ` (`aₖ = Δsₖ / (c² + sₖ)`), with one logarithm per run of terms of equal `c²`
+/// instead of one per term (on a microcontroller without a double-precision FPU, `log1p` is
+/// the most expensive operation of a robust factor):
+///
+/// ```text
+/// ln(1 + a) + ln(1 + b) = ln(1 + p),   p = a + b + a b   ((1 + a)(1 + b) = 1 + p)
+/// ```
+///
+/// `p` is accumulated term by term and its `ln(1 + p)` taken (by `log1p`, exact for small `p`)
+/// when `c²` changes and at the end. For small terms `p` is their sum to first order, with the
+/// rounding of a plain sum, so the cost change near convergence, whose sign the step test
+/// needs, is as accurate as the sum of one `log1p` per term (not bit for bit the same). `1 + p`
+/// is kept within `[½, 2¹⁰⁰]` (beyond, the product so far is taken and a new one started), so
+/// that the product can neither overflow nor lose its significance towards 0; a term beyond
+/// `2¹⁰⁰`, an infinite or a NaN one is taken on its own, so non-finite sums stay non-finite.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LogSum {
+    /// `c²` of the terms in `product`.
+    scale: f64,
+    /// `p = Π (1 + aₖ) − 1` of the current run.
+    product: f64,
+    /// The runs taken so far.
+    total: f64,
+}
+
+/// The largest `1 + p` (and term) a [`LogSum`] keeps in its product.
+const LOG_SUM_LIMIT: f64 = 1.2676506002282294e30; // 2^100
+
+impl LogSum {
+    /// No term.
+    pub(crate) const ZERO: Self = LogSum {
+        scale: 0.0,
+        product: 0.0,
+        total: 0.0,
+    };
+
+    /// Adds `scale · ln(1 + a)`, for `a > −1`.
+    #[inline(always)]
+    pub(crate) fn push(&mut self, scale: f64, a: f64) {
+        if scale != self.scale {
+            self.take();
+            self.scale = scale;
+        }
+        if !(libm::fabs(a) < LOG_SUM_LIMIT) {
+            // Huge, infinite or NaN: on its own.
+            self.total += scale * libm::log1p(a);
+            return;
+        }
+        // (1 + p)(1 + a) = 1 + (p + a + p a)
+        let p = self.product + a + self.product * a;
+        if p >= -0.5 && p < LOG_SUM_LIMIT {
+            self.product = p;
+        } else {
+            self.take();
+            self.product = a;
+        }
+    }
+
+    /// Moves the current run into the total.
+    #[inline(always)]
+    fn take(&mut self) {
+        if self.product != 0.0 {
+            self.total += self.scale * libm::log1p(self.product);
+            self.product = 0.0;
+        }
+    }
+
+    /// The sum.
+    #[inline(always)]
+    pub(crate) fn get(mut self) -> f64 {
+        self.take();
+        self.total
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,11 +307,60 @@ mod tests {
         ];
         for k in kernels {
             for s in [0.0, 0.01, 0.5, 1.69, 2.0, 30.0, 1e6] {
-                let (_, w, beta) = k.rho_weight_curvature(s);
+                let (_, w, beta) = k.rho_weight_curvature(s, &mut LogSum::ZERO);
                 assert_eq!(k.weight_curvature(s, true), (w, beta), "{k:?} {s}");
                 assert_eq!(k.weight_curvature(s, false), (w, 0.0), "{k:?} {s}");
                 assert_eq!(k.weight(s), w);
             }
         }
+    }
+
+    /// One logarithm per run of equal scales gives the sum of one `log1p` per term, to
+    /// rounding, for terms of both signs and of every size (with restarts beyond the limits).
+    #[test]
+    fn log_sum_matches_the_sum_of_logarithms() {
+        let terms: [(f64, f64); 12] = [
+            (1.0, 1e-12),
+            (1.0, -3e-13),
+            (1.0, 0.25),
+            (1.0, -0.4),
+            (1.0, 1e20),
+            (1.0, 1e25),
+            (4.0, 1e-3),
+            (4.0, -0.9),
+            (4.0, -0.9),
+            (4.0, 7.0),
+            (1.0, 1e35),
+            (1.0, 2e-16),
+        ];
+        let mut sum = LogSum::ZERO;
+        let mut reference = 0.0;
+        let mut magnitude = 0.0;
+        for (scale, a) in terms {
+            sum.push(scale, a);
+            let term = scale * libm::log1p(a);
+            reference += term;
+            magnitude += libm::fabs(term);
+        }
+        let got = sum.get();
+        assert!(
+            libm::fabs(got - reference) <= 1e-14 * magnitude,
+            "{got} against {reference}"
+        );
+        // Tiny terms alone: relative accuracy, not only absolute.
+        let mut small = LogSum::ZERO;
+        small.push(1.0, 1e-14);
+        small.push(1.0, -4e-15);
+        let expected = libm::log1p(1e-14) + libm::log1p(-4e-15);
+        assert!(libm::fabs(small.get() - expected) <= 1e-15 * 1e-14);
+        // Non-finite terms stay non-finite.
+        let mut bad = LogSum::ZERO;
+        bad.push(1.0, 0.5);
+        bad.push(1.0, f64::NAN);
+        assert!(bad.get().is_nan());
+        let mut inf = LogSum::ZERO;
+        inf.push(1.0, f64::INFINITY);
+        assert_eq!(inf.get(), f64::INFINITY);
+        assert_eq!(LogSum::ZERO.get(), 0.0);
     }
 }

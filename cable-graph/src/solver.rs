@@ -54,7 +54,7 @@ use crate::problem::ChainProblem;
 use crate::report::{Criterion, Report, Termination};
 use crate::sweep::diag::Diag2;
 use crate::sweep::full::Full2;
-use crate::sweep::{Block, Elimination, back_sweep, eliminate_sweep, restore};
+use crate::sweep::{Block, Elimination, back_sweep, eliminate_sweep, predicted_step, restore};
 use crate::workspace::{NodeScratch, Workspace};
 
 /// The optimisation method.
@@ -124,6 +124,13 @@ impl SolverConfig {
     };
 }
 
+/// The step tolerance of a windowed re-solve, as a fraction of the window tolerance
+/// ([`Solver::windowed`]). The step is then not taken (module docs): the estimate stops short
+/// of the solve's fixed point by about the remaining steps, `δ / (1 − r)` for a step `δ`
+/// and a rate of convergence `r`, which keeps it within a tenth of the window tolerance
+/// unless the iteration converges more slowly than `r = 0.9`.
+pub(crate) const WINDOW_STEP_FRACTION: f64 = 0.01;
+
 /// A validated solver. Cheap to copy; holds no state between solves.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Solver {
@@ -169,6 +176,20 @@ impl Solver {
     /// The settings.
     pub fn config(&self) -> &SolverConfig {
         &self.config
+    }
+
+    /// The solver of a windowed re-solve ([`RouteMap::solve`](crate::RouteMap::solve)), whose
+    /// estimate needs to be within `window_tolerance_m` of the exact solve, not within
+    /// `step_tolerance_m`: it stops once a step is below [`WINDOW_STEP_FRACTION`] of the window
+    /// tolerance (or below `step_tolerance_m`, if that is larger).
+    pub(crate) fn windowed(&self) -> Self {
+        let step = WINDOW_STEP_FRACTION * self.config.window_tolerance_m;
+        Solver {
+            config: SolverConfig {
+                step_tolerance_m: self.config.step_tolerance_m.max(step),
+                ..self.config
+            },
+        }
     }
 
     /// Minimise the problem's cost starting from `nodes`, and write the result back to `nodes`.
@@ -309,6 +330,9 @@ impl Solver {
             termination: Termination::NumericalFailure,
         };
 
+        // An accepted step has been taken: from then on a step below the tolerance is not
+        // taken (module docs).
+        let mut stepped = false;
         let termination = loop {
             // Sweep 1 at the current estimate: cost, gradient, and the factorisation.
             let lin = eliminate_sweep::<B, false, ROBUST>(problem, nodes, ws, &elimination);
@@ -358,6 +382,11 @@ impl Solver {
                 }
             }
 
+            // After an accepted step, a step below the tolerance is not worth sweep 2, whose
+            // evaluation of the trial point is most of an iteration's work.
+            if stepped && predicted_step::<B>(ws) < cfg.step_tolerance_m {
+                break Termination::Converged(Criterion::Step);
+            }
             // Sweep 2: the step, x moved to the trial point, its cost and gradient there.
             let trial = back_sweep::<B, ROBUST>(problem, nodes, ws, preferred, report.final_cost);
             if !trial.max_step.is_finite() {
@@ -374,6 +403,7 @@ impl Solver {
                 && (!robust || trial.delta <= 0.0);
             if accept {
                 // The sweep has already moved x to the trial point.
+                stepped = true;
                 elimination.hessian = preferred;
                 // With robust kernels, sweep 2 parked the unary terms at the accepted point,
                 // with this Hessian.

@@ -475,6 +475,13 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         }
         let tolerance = self.solver.config().window_tolerance_m;
         let tau = 0.5 * tolerance;
+        // Within the window tolerance, not the exact fixed point: the windowed solve stops at
+        // a step of a fraction of that tolerance, whatever window it takes.
+        let solver = if windowed {
+            self.solver.windowed()
+        } else {
+            self.solver
+        };
         // Evidence that already spans half the chain with the first margins gets the full
         // solve at once (a short route, or one the envelope covers).
         let evidence = self
@@ -504,7 +511,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
                 }
             };
             let before = (self.estimate_at(lo), self.estimate_at(hi));
-            let report = self.solve_range(lo, hi)?;
+            let report = self.solve_range(lo, hi, &solver)?;
             if window.is_none() {
                 return Ok(report);
             }
@@ -695,10 +702,15 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         r.map(|v| if v.is_nan() { f64::INFINITY } else { v })
     }
 
-    /// Solves nodes `lo..=hi` (`lo < hi`), their outside neighbours held at their estimates;
-    /// `0..=n-1` is the full solve. O(hi - lo) per iteration plus O(F).
+    /// Solves nodes `lo..=hi` (`lo < hi`) with `solver`, their outside neighbours held at
+    /// their estimates; `0..=n-1` is the full solve. O(hi - lo) per iteration plus O(F).
     #[cfg_attr(feature = "no-panic", inline(always))]
-    fn solve_range(&mut self, lo: usize, hi: usize) -> Result<SolveReport, RouteError> {
+    fn solve_range(
+        &mut self,
+        lo: usize,
+        hi: usize,
+        solver: &Solver,
+    ) -> Result<SolveReport, RouteError> {
         let n = self.grid.n;
         let w = hi.saturating_sub(lo) + 1;
         let along_information = self.along_information();
@@ -760,9 +772,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let problem = ChainProblem::try_new(w, window_between, unary)?;
         let estimate = estimate.get_mut(lo..=hi).ok_or(too_small(n))?;
         let workspace = workspace.get_mut(..w).ok_or(too_small(n))?;
-        let report =
-            self.solver
-                .solve_decoupled(&problem, estimate, &mut Workspace::new(workspace))?;
+        let report = solver.solve_decoupled(&problem, estimate, &mut Workspace::new(workspace))?;
         let covariance = covariance.get_mut(lo..=hi).ok_or(too_small(n))?;
         #[cfg(feature = "marginals")]
         let marginals = marginal_covariances(

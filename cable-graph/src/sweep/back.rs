@@ -23,7 +23,7 @@ use super::unsorted::scatter_after_back_sweep;
 use super::{Trial, halves, node_unary, save_estimate};
 use crate::algebra::{AbsMax, V2};
 use crate::factors::{Between, Unary};
-use crate::kernel::RobustHessian;
+use crate::kernel::{LogSum, RobustHessian};
 use crate::problem::ChainProblem;
 use crate::workspace::NodeScratch;
 
@@ -32,8 +32,10 @@ use crate::workspace::NodeScratch;
 struct BTotals {
     /// `Σ eᵀWe` (twice the cost; without `ROBUST` only), in lanes.
     sum: V2,
-    /// Twice the cost change (with `ROBUST` only), in lanes.
+    /// Twice the cost change (with `ROBUST` only), in lanes, but for the Cauchy kernels' part.
     delta: V2,
+    /// The Cauchy kernels' part of twice the cost change.
+    log: LogSum,
     gradient: AbsMax,
     step: AbsMax,
 }
@@ -104,6 +106,7 @@ fn b_step<B: Block, const LOWER: bool, const ROBUST: bool>(
     save_estimate(node, x);
     let t = node_unary::<B, ROBUST, ROBUST, ROBUST>(
         &mut side.unary,
+        &mut totals.log,
         !LOWER,
         side.index,
         p,
@@ -186,6 +189,7 @@ pub(crate) fn back_sweep<B: Block, const ROBUST: bool>(
     let mut totals = BTotals {
         sum: V2::ZERO,
         delta: V2::ZERO,
+        log: LogSum::ZERO,
         gradient: AbsMax::ZERO,
         step: AbsMax::ZERO,
     };
@@ -200,6 +204,7 @@ pub(crate) fn back_sweep<B: Block, const ROBUST: bool>(
     let mut cursor = h.middle_unary;
     let t = node_unary::<B, ROBUST, ROBUST, ROBUST>(
         &mut cursor,
+        &mut totals.log,
         true,
         h.m,
         p_mid,
@@ -267,20 +272,50 @@ pub(crate) fn back_sweep<B: Block, const ROBUST: bool>(
     totals.gradient.push(g_mid);
     let mut max_gradient = totals.gradient.get();
     if scattered {
-        let (sum, delta, g) = scatter_after_back_sweep::<B, ROBUST>(problem, x, ws, cfg.newton);
+        let (sum, delta, g) =
+            scatter_after_back_sweep::<B, ROBUST>(problem, x, ws, cfg.newton, &mut totals.log);
         totals.sum = totals.sum.add(sum);
         totals.delta = totals.delta.add(delta);
         max_gradient = g;
     }
-    let delta = 0.5 * totals.delta.total();
+    let log = totals.log.get();
+    let delta = 0.5 * (totals.delta.total() + log);
     Trial {
         cost: if ROBUST {
             cost + delta
         } else {
-            0.5 * totals.sum.total()
+            0.5 * (totals.sum.total() + log)
         },
         delta,
         max_gradient,
         max_step: totals.step.get(),
     }
+}
+
+/// The largest component of the step that the elimination left in `ws` gives (the back
+/// substitution `Δx_m = u_m`, `Δxᵢ = uᵢ + Gᵢ Δx_{i±1}` of the module docs), without taking the
+/// step or evaluating anything: a pass of one multiply-add per node and lane, for the solver's
+/// test of whether the step is worth the evaluating sweep. NaN if any component is NaN or
+/// infinite, or if `ws` is empty.
+pub(crate) fn predicted_step<B: Block>(ws: &[NodeScratch]) -> f64 {
+    let m = ws.len() / 2;
+    let (Some(lower), Some((mid, upper))) =
+        (ws.get(..m), ws.get(m..).and_then(|r| r.split_first()))
+    else {
+        return f64::NAN;
+    };
+    let dx_mid = V2::from_vector(&mid.u);
+    let mut step = AbsMax::ZERO;
+    step.push(dx_mid);
+    let mut dx = dx_mid;
+    for node in lower.iter().rev() {
+        dx = B::back_step(node, dx);
+        step.push(dx);
+    }
+    dx = dx_mid;
+    for node in upper {
+        dx = B::back_step(node, dx);
+        step.push(dx);
+    }
+    step.get()
 }

@@ -20,6 +20,7 @@ use nalgebra::Matrix2;
 
 use crate::algebra::{Sym2, V2};
 use crate::factors::Unary;
+use crate::kernel::LogSum;
 use crate::workspace::NodeScratch;
 
 /// Sums over a node's unary factors: gradient, Hessian block, `ρ` and `Δρ`. The two scalar
@@ -79,9 +80,11 @@ pub(crate) trait Block {
     /// Add one unary factor at `p` to `t`: gradient `ρ' W e`, Hessian `K` (if `HESSIAN`,
     /// module [`problem`](crate::problem)), `ρ(s)` (unless `ROBUST && DELTA`, whose sweep
     /// takes the cost from the cost change) and (if `DELTA`) `ρ(s') − ρ(s)` for the step `dx`
-    /// from `x_old`. Without `ROBUST` the kernel is known to be quadratic.
+    /// from `x_old`. Without `ROBUST` the kernel is known to be quadratic. The Cauchy
+    /// kernel's `ρ(s)` or `ρ(s') − ρ(s)` goes into `log` instead of `t` ([`LogSum`]).
     fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
         t: &mut Terms<Self::Sym>,
+        log: &mut LogSum,
         f: &Unary,
         p: V2,
         x_old: V2,

@@ -60,7 +60,7 @@ use nalgebra::Matrix2;
 use super::block::{Block, Terms};
 use crate::algebra::{Sym2, V2};
 use crate::factors::Unary;
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, LogSum};
 use crate::workspace::NodeScratch;
 
 /// Diagonal blocks as two lanes (module docs).
@@ -163,6 +163,7 @@ impl Block for Diag2 {
     #[inline(always)]
     fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
         t: &mut Terms<V2>,
+        log: &mut LogSum,
         f: &Unary,
         p: V2,
         x_old: V2,
@@ -190,7 +191,7 @@ impl Block for Diag2 {
             }
             return;
         }
-        robust_unary::<HESSIAN, DELTA>(t, f, e, x_old.sub(z), dx, newton);
+        robust_unary::<HESSIAN, DELTA>(t, log, f, e, x_old.sub(z), dx, newton);
     }
 
     #[inline(always)]
@@ -234,6 +235,7 @@ impl Block for Diag2 {
 #[inline(always)]
 fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     t: &mut Terms<V2>,
+    log: &mut LogSum,
     f: &Unary,
     e: V2,
     e_old: V2,
@@ -247,7 +249,7 @@ fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
         // The back substitution needs no ρ: no logarithm here.
         f.kernel.weight_curvature(s, newton)
     } else {
-        let (rho, weight, beta) = f.kernel.rho_weight_curvature(s);
+        let (rho, weight, beta) = f.kernel.rho_weight_curvature(s, log);
         t.rho = t.rho.add(V2::in_x(rho));
         (weight, if newton { beta } else { 0.0 })
     };
@@ -259,7 +261,7 @@ fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     if DELTA {
         // s' − s = Δxᵀ W (2 e_old + Δx), without cancellation.
         let ds = dx.dot(w.mul(e_old.add(e_old).add(dx)));
-        let d_rho = f.kernel.rho_difference(e_old.dot(w.mul(e_old)), ds, s);
+        let d_rho = f.kernel.rho_difference(e_old.dot(w.mul(e_old)), ds, s, log);
         t.delta = t.delta.add(V2::in_x(d_rho));
     }
 }

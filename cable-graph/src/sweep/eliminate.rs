@@ -38,7 +38,7 @@ use super::unsorted::scatter_for_elimination;
 use super::{Elimination, Linearised, NotPositiveDefinite, halves, node_unary};
 use crate::algebra::{AbsMax, Sym2, V2};
 use crate::factors::{Between, Unary};
-use crate::kernel::RobustHessian;
+use crate::kernel::{LogSum, RobustHessian};
 use crate::problem::ChainProblem;
 use crate::workspace::NodeScratch;
 
@@ -77,8 +77,10 @@ impl<B: Block> Carry<B> {
 
 /// Running totals of an elimination, shared by both chain ends (module docs).
 struct Totals<B: Block> {
-    /// `Σ eᵀWe` (twice the cost), in lanes (see [`Terms`]).
+    /// `Σ eᵀWe` (twice the cost), in lanes (see [`Terms`]), but for the Cauchy kernels' part.
     sum: V2,
+    /// The Cauchy kernels' part of twice the cost.
+    log: LogSum,
     gradient: AbsMax,
     pivots: B::Pivots,
 }
@@ -189,6 +191,7 @@ fn end_step<
     } else {
         node_unary::<B, ROBUST, true, false>(
             &mut cursor.unary,
+            &mut totals.log,
             LOWER,
             cursor.index,
             end.p,
@@ -260,7 +263,7 @@ fn eliminate<B: Block, const MARGINALS: bool, const ROBUST: bool, const EVALUATE
         factorised: Err(NotPositiveDefinite),
     };
     let scattered = B::UNSORTED && !problem.is_sorted();
-    let mut rho_scattered = V2::ZERO;
+    let mut rho_scattered = (V2::ZERO, 0.0);
     if scattered {
         rho_scattered = scatter_for_elimination::<B, ROBUST>(problem, x, ws, cfg);
     }
@@ -306,6 +309,7 @@ fn eliminate<B: Block, const MARGINALS: bool, const ROBUST: bool, const EVALUATE
     };
     let mut totals = Totals::<B> {
         sum: V2::ZERO,
+        log: LogSum::ZERO,
         gradient: AbsMax::ZERO,
         pivots: B::PIVOTS,
     };
@@ -342,11 +346,12 @@ fn eliminate<B: Block, const MARGINALS: bool, const ROBUST: bool, const EVALUATE
     } else {
         let mut cursor = h.middle_unary;
         let p = V2::from_vector(p_mid);
-        node_unary::<B, ROBUST, true, false>(&mut cursor, true, m, p, p, V2::ZERO, newton)
+        let log = &mut totals.log;
+        node_unary::<B, ROBUST, true, false>(&mut cursor, log, true, m, p, p, V2::ZERO, newton)
     };
     let mut sum = totals.sum.add(t.rho);
     if scattered {
-        sum = sum.add(rho_scattered);
+        sum = sum.add(rho_scattered.0);
     }
     let g = t.g.add(lo_carry.wr).add(hi_carry.wr);
     totals.gradient.push(g);
@@ -370,7 +375,12 @@ fn eliminate<B: Block, const MARGINALS: bool, const ROBUST: bool, const EVALUATE
     }
     Linearised {
         cost: if EVALUATE {
-            0.5 * sum.total()
+            let log = if scattered {
+                totals.log.get() + rho_scattered.1
+            } else {
+                totals.log.get()
+            };
+            0.5 * (sum.total() + log)
         } else {
             f64::NAN
         },

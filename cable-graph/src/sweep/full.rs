@@ -37,7 +37,7 @@ use nalgebra::Matrix2;
 use super::block::{Block, Terms};
 use crate::algebra::{Sym2, V2};
 use crate::factors::Unary;
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, LogSum};
 use crate::workspace::NodeScratch;
 
 /// Symmetric 2×2 blocks (module docs).
@@ -143,6 +143,7 @@ impl Block for Full2 {
     #[inline(always)]
     fn add_unary<const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
         t: &mut Terms<Sym2>,
+        log: &mut LogSum,
         f: &Unary,
         p: V2,
         x_old: V2,
@@ -170,7 +171,7 @@ impl Block for Full2 {
             }
             return;
         }
-        robust_unary::<HESSIAN, DELTA>(t, f, e, x_old.sub(z), dx, newton);
+        robust_unary::<HESSIAN, DELTA>(t, log, f, e, x_old.sub(z), dx, newton);
     }
 
     #[inline(always)]
@@ -213,6 +214,7 @@ impl Block for Full2 {
 #[inline(always)]
 fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     t: &mut Terms<Sym2>,
+    log: &mut LogSum,
     f: &Unary,
     e: V2,
     e_old: V2,
@@ -225,14 +227,10 @@ fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     let (weight, beta) = if DELTA {
         // The back substitution needs no ρ: no logarithm here.
         f.kernel.weight_curvature(s, newton)
-    } else if newton {
-        let (rho, weight, beta) = f.kernel.rho_weight_curvature(s);
-        t.rho = t.rho.add(V2::in_x(rho));
-        (weight, beta)
     } else {
-        let (rho, weight) = f.kernel.rho_and_weight(s);
+        let (rho, weight, beta) = f.kernel.rho_weight_curvature(s, log);
         t.rho = t.rho.add(V2::in_x(rho));
-        (weight, 0.0)
+        (weight, if newton { beta } else { 0.0 })
     };
     t.g = t.g.add(we.scale(weight));
     if HESSIAN {
@@ -244,7 +242,9 @@ fn robust_unary<const HESSIAN: bool, const DELTA: bool>(
     if DELTA {
         // s' − s = Δxᵀ W (2 e_old + Δx), without cancellation.
         let ds = dx.dot(w.mul_vec(e_old.add(e_old).add(dx)));
-        let d_rho = f.kernel.rho_difference(e_old.dot(w.mul_vec(e_old)), ds, s);
+        let d_rho = f
+            .kernel
+            .rho_difference(e_old.dot(w.mul_vec(e_old)), ds, s, log);
         t.delta = t.delta.add(V2::in_x(d_rho));
     }
 }

@@ -62,13 +62,13 @@ mod unsorted;
 
 use nalgebra::Vector2;
 
-pub(crate) use back::back_sweep;
+pub(crate) use back::{back_sweep, predicted_step};
 pub(crate) use block::Block;
 pub(crate) use eliminate::{eliminate_sweep, stored_inverse};
 
 use crate::algebra::V2;
 use crate::factors::{Between, Unary};
-use crate::kernel::RobustHessian;
+use crate::kernel::{LogSum, RobustHessian};
 use crate::problem::ChainProblem;
 use crate::workspace::NodeScratch;
 use block::Terms;
@@ -162,11 +162,13 @@ pub(crate) fn halves<'w, 'p>(
 }
 
 /// The unary terms of `node`, whose factors are next at the front (`front`) or back of the
-/// sorted cursor; advances the cursor past them.
+/// sorted cursor; advances the cursor past them. Their Cauchy kernels' `ρ` (or `Δρ`) go into
+/// `log`, the sweep's running [`LogSum`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // an inlined part of one loop, not an API
 pub(crate) fn node_unary<B: Block, const ROBUST: bool, const HESSIAN: bool, const DELTA: bool>(
     cursor: &mut &[Unary],
+    log: &mut LogSum,
     front: bool,
     node: usize,
     p: V2,
@@ -191,7 +193,7 @@ pub(crate) fn node_unary<B: Block, const ROBUST: bool, const HESSIAN: bool, cons
             break;
         }
         *cursor = rest;
-        B::add_unary::<ROBUST, HESSIAN, DELTA>(&mut t, f, p, x_old, dx, newton);
+        B::add_unary::<ROBUST, HESSIAN, DELTA>(&mut t, log, f, p, x_old, dx, newton);
     }
     t
 }
