@@ -199,46 +199,39 @@ impl Sym2 {
     }
 }
 
-/// Running `max(|vₖ|)` over the components of many vectors, NaN-sticky (so
-/// that a NaN never passes a convergence test), in straight-line code: `f64::max` would
-/// silently drop a NaN, and a branch per component costs more than the probe `Σ 0·vₖ`, which
-/// stays exactly 0 for finite components and turns NaN for any NaN or infinity.
+/// Running `max(|vₖ|)` over the components of many vectors, NaN-sticky (so that a NaN never
+/// passes a convergence test), on the bits: the bits of `|v|` (sign cleared), read as an
+/// unsigned integer, are ordered as `|v|` is, with every infinity above every finite value
+/// and every NaN above the infinities. So the largest bits are the largest `|vₖ|` if all are
+/// finite, an infinity if the largest is one and no component is NaN, and a NaN if any is. An
+/// integer maximum costs a few instructions where a part without a double-precision FPU
+/// makes every floating-point comparison a call.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct AbsMax {
-    max: V2,
-    probe: V2,
+    /// The largest bits of `|vₖ|` per lane.
+    x: u64,
+    y: u64,
 }
 
-/// `if x > m { x } else { m }`: one `maxpd` per lane pair; a NaN `x` leaves `m` (the probe
-/// catches it instead).
+/// The bits of `|v|`.
 #[inline(always)]
-fn max_with(m: f64, x: f64) -> f64 {
-    if x > m { x } else { m }
+fn abs_bits(v: f64) -> u64 {
+    v.to_bits() & !(1 << 63)
 }
 
 impl AbsMax {
-    pub const ZERO: AbsMax = AbsMax {
-        max: V2::ZERO,
-        probe: V2::ZERO,
-    };
+    pub const ZERO: AbsMax = AbsMax { x: 0, y: 0 };
 
     #[inline(always)]
     pub fn push(&mut self, v: V2) {
-        self.max.x = max_with(self.max.x, v.x.abs());
-        self.max.y = max_with(self.max.y, v.y.abs());
-        self.probe = self.probe.add(v.scale(0.0));
+        self.x = self.x.max(abs_bits(v.x));
+        self.y = self.y.max(abs_bits(v.y));
     }
 
-    /// The maximum, NaN if any component was NaN or infinite (infinity if that was the
-    /// largest).
+    /// The maximum; NaN if any component was NaN, else infinity if one was infinite.
     #[inline]
     pub fn get(&self) -> f64 {
-        let m = max_with(self.max.x, self.max.y);
-        if (self.probe.x + self.probe.y).is_nan() && m.is_finite() {
-            f64::NAN
-        } else {
-            m
-        }
+        f64::from_bits(self.x.max(self.y))
     }
 }
 
@@ -298,6 +291,8 @@ mod tests {
             y: 0.0,
         });
         assert!(m.get().is_nan());
+        m.push(V2 { x: 5.0, y: -0.0 });
+        assert!(m.get().is_nan(), "a NaN stays");
         let mut inf = AbsMax::ZERO;
         inf.push(V2 {
             x: 1.0,

@@ -23,6 +23,15 @@
 //! largest step component is below `step_tolerance_m`, after `max_iterations` linear solves,
 //! or when the damped Hessian cannot be factorised with `λ ≤ lambda_max`.
 //!
+//! Once a step has been accepted, the step of each further iteration is first computed
+//! alone, by a back substitution that neither moves nor evaluates anything
+//! (`Δx_m = u_m`, `Δxᵢ = uᵢ + Gᵢ Δx_{i±1}`, one multiply-add per node and lane); if its
+//! largest component is below `step_tolerance_m` the solve stops there, with
+//! [`Criterion::Step`], without taking it: sweep 2's evaluation of the trial point (the
+//! robust factors' kernels above all) is most of an iteration's work, and a step that small
+//! would only have been followed by the same stop. The estimate is then the accepted one,
+//! with its cost and gradient in the report, short of the step by less than the tolerance.
+//!
 //! The iteration is written once, over the block arithmetic of the sweeps: problems whose
 //! information matrices are all diagonal (and whose unary factors are sorted) run it with
 //! diagonal blocks, `x` and `y` as two decoupled lanes ([`ChainProblem::is_diagonal`]), all
@@ -82,6 +91,7 @@ pub struct SolverConfig {
     /// Converged when `max |∂F/∂x| <` this (cost units per metre); ≥ 0. Default `1e-9`.
     pub gradient_tolerance: f64,
     /// Converged when the largest step component is `<` this, metres; ≥ 0. Default `1e-10`.
+    /// After the first accepted step, a step below it is not taken (module docs).
     pub step_tolerance_m: f64,
     /// Initial damping `λ` (Levenberg-Marquardt only); ≥ 0. Default 0: start as Gauss-Newton.
     pub initial_lambda: f64,
@@ -98,7 +108,9 @@ pub struct SolverConfig {
     /// How far, metres, a windowed re-solve of the route map may leave any node from the
     /// exact solve of the whole chain (the route map's
     /// [`solve`](crate::RouteMap::solve); the chain solve itself does not use it); finite and
-    /// > 0. Default `1e-3` (1 mm).
+    /// > 0. Default `1e-3` (1 mm). The windowed re-solve stops at a step below a hundredth of
+    /// it (or below `step_tolerance_m` if that is larger); the exact solve
+    /// ([`solve_full`](crate::RouteMap::solve_full)) at `step_tolerance_m`.
     pub window_tolerance_m: f64,
 }
 

@@ -57,6 +57,13 @@
 //! an outlier in or out is not covered by point 3), the window doubles on that side and is
 //! solved again. A window wider than half the chain is replaced by the full solve.
 //!
+//! The windowed solve (and the full solve it falls back to) is itself only converged to the
+//! window tolerance's scale: it stops once a step is below a hundredth of the tolerance, not
+//! taking that step ([`Solver`](crate::Solver)'s module docs), which leaves the estimate about
+//! a step's length from the solve's fixed point, within the half of the tolerance that `τ`
+//! does not use. The exact solve ([`RouteMap::solve_full`](crate::RouteMap::solve_full)) stops
+//! at the solver's own step tolerance.
+//!
 //! **Limit.** With a robust kernel, a run many observation sigmas from the estimate is an
 //! outlier at `x`, and the cost has several minima: the full solve may move a long stretch
 //! of route onto the run where the window, whose held ends keep the rest where it was, lets

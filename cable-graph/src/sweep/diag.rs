@@ -29,9 +29,13 @@
 //! factorisation failures are reported. A 2×2 inverse and three 2×2 products per node become
 //! two reciprocals and four lane-wise products.
 //!
-//! The pivot check keeps the lane-wise smallest pivot and the probe `Σ (d − d)` (0, or NaN
-//! once a pivot was NaN or infinite, which the minimum alone would not keep): every pivot
-//! must be finite and at least `f64::MIN_POSITIVE` (a finite reciprocal).
+//! The pivot check: every pivot must be finite and at least `f64::MIN_POSITIVE` (a finite
+//! reciprocal). It is made on the bits, read as a signed integer, which are ordered as the
+//! values are for positive ones and negative for every negative value (`−0.0` and negative
+//! NaNs included), while positive infinity and NaNs lie above every finite value: the pivots
+//! pass if and only if the smallest bits are at least those of `f64::MIN_POSITIVE` and the
+//! largest below those of infinity. Integer comparisons, where a part without a
+//! double-precision FPU makes every floating-point comparison a call.
 //!
 //! # Robust kernels
 //!
@@ -66,13 +70,18 @@ use crate::workspace::NodeScratch;
 /// Diagonal blocks as two lanes (module docs).
 pub(crate) enum Diag2 {}
 
-/// The pivot checks of a sweep (module docs).
+/// The pivot checks of a sweep (module docs), over both lanes.
 #[derive(Clone, Copy)]
 pub(crate) struct Pivots {
-    /// Lane-wise smallest pivot so far.
-    min: V2,
-    /// `Σ (d − d)` over the pivots.
-    probe: V2,
+    /// The smallest and the largest bits of a pivot so far, as signed integers.
+    min: i64,
+    max: i64,
+}
+
+/// The bits of `v` as a signed integer (module docs).
+#[inline(always)]
+fn signed_bits(v: f64) -> i64 {
+    v.to_bits().cast_signed()
 }
 
 impl Block for Diag2 {
@@ -86,11 +95,8 @@ impl Block for Diag2 {
     const ZERO: V2 = V2::ZERO;
     const ZERO_GAIN: V2 = V2::ZERO;
     const PIVOTS: Pivots = Pivots {
-        min: V2 {
-            x: f64::INFINITY,
-            y: f64::INFINITY,
-        },
-        probe: V2::ZERO,
+        min: i64::MAX,
+        max: i64::MIN,
     };
 
     #[inline(always)]
@@ -115,16 +121,13 @@ impl Block for Diag2 {
     }
     #[inline(always)]
     fn push_pivot(p: &mut Pivots, d: V2) {
-        let m = p.min;
-        p.min = V2 {
-            x: if d.x < m.x { d.x } else { m.x },
-            y: if d.y < m.y { d.y } else { m.y },
-        };
-        p.probe = p.probe.add(d.sub(d));
+        let (x, y) = (signed_bits(d.x), signed_bits(d.y));
+        p.min = p.min.min(x).min(y);
+        p.max = p.max.max(x).max(y);
     }
     #[inline(always)]
     fn pivots_ok(p: &Pivots) -> bool {
-        p.min.x >= f64::MIN_POSITIVE && p.min.y >= f64::MIN_POSITIVE && p.probe.total() == 0.0
+        p.min >= signed_bits(f64::MIN_POSITIVE) && p.max < signed_bits(f64::INFINITY)
     }
     #[inline(always)]
     fn factor(d: V2) -> V2 {

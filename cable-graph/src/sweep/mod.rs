@@ -25,11 +25,16 @@
 //!
 //! With robust kernels the back substitution sums only the cost change `ΔF`, factor by
 //! factor, not the cost itself: the trial cost is `F(x + Δx) = F(x) + ΔF` with `F(x)` the
-//! cost of the accepted estimate, which saves the logarithm of `ρ(s)` per robust factor. `ΔF`
-//! is summed factor by factor, so this is as accurate as summing `F` itself (and non-finite
-//! whenever that would be); it is also what the step test needs, accurate where
-//! `F(x + Δx) − F(x)` would be rounding noise. Without robust kernels the cost is a sum of
-//! squares that the sweep has at hand, and is summed directly.
+//! cost of the accepted estimate. `ΔF` is summed factor by factor, so this is as accurate as
+//! summing `F` itself (and non-finite whenever that would be); it is also what the step test
+//! needs, accurate where `F(x + Δx) − F(x)` would be rounding noise. Without robust kernels the
+//! cost is a sum of squares that the sweep has at hand, and is summed directly.
+//!
+//! The Cauchy kernel's terms, `c² ln(1 + s/c²)` in the elimination's `F` and
+//! `c² ln(1 + Δs/(c² + s))` in the back substitution's `ΔF`, are summed as the logarithm of a
+//! product, `Σ c² ln(1 + aₖ) = c² ln(Π (1 + aₖ))`, with one `log1p` per sweep rather than one
+//! per factor ([`LogSum`](crate::kernel::LogSum), which keeps small terms as accurate as a
+//! plain sum).
 //!
 //! # One sweep, two block types
 //!
