@@ -215,8 +215,26 @@ pub(crate) struct AbsMax {
 
 /// The bits of `|v|`.
 #[inline(always)]
-fn abs_bits(v: f64) -> u64 {
+pub(crate) fn abs_bits(v: f64) -> u64 {
     v.to_bits() & !(1 << 63)
+}
+
+/// The bits of positive infinity, above those of `|v|` for every finite `v`.
+pub(crate) const INFINITY_BITS: u64 = 0x7ff0_0000_0000_0000;
+
+/// `v.is_finite()`, on the bits: `core`'s is a floating-point comparison, a call on a part
+/// without a double-precision FPU.
+#[inline(always)]
+pub(crate) fn is_finite_bits(v: f64) -> bool {
+    abs_bits(v) < INFINITY_BITS
+}
+
+/// `v > 0.0 && v.is_finite()`, on the bits (read as a signed integer: positive for positive
+/// values, subnormals included, and every NaN with its sign bit clear above infinity).
+#[inline(always)]
+pub(crate) fn is_positive_finite_bits(v: f64) -> bool {
+    let b = v.to_bits().cast_signed();
+    b > 0 && b < INFINITY_BITS.cast_signed()
 }
 
 impl AbsMax {

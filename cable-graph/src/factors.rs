@@ -15,7 +15,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::algebra::Sym2;
+use crate::algebra::{Sym2, is_finite_bits, is_positive_finite_bits};
 use crate::kernel::Kernel;
 
 /// A quadratic relative ("shape") factor between consecutive nodes `i` and `i + 1`.
@@ -130,7 +130,8 @@ pub(crate) enum InformationFault {
 
 /// Validate an information matrix and return its upper triangle.
 pub(crate) fn check_information(m: &Matrix2<f64>) -> Result<Sym2, InformationFault> {
-    if !(m.m11.is_finite() && m.m12.is_finite() && m.m21.is_finite() && m.m22.is_finite()) {
+    let finite = |v: f64| is_finite_bits(v);
+    if !(finite(m.m11) && finite(m.m12) && finite(m.m21) && finite(m.m22)) {
         return Err(InformationFault::NonFinite);
     }
     if is_zero(m.m12) && is_zero(m.m21) {
@@ -139,7 +140,7 @@ pub(crate) fn check_information(m: &Matrix2<f64>) -> Result<Sym2, InformationFau
         // general test below with `b = 0`, without its other arithmetic (on a part without
         // a double-precision FPU every operation is a call).
         let det = m.m11 * m.m22;
-        return if m.m11 > 0.0 && det > 0.0 && det.is_finite() {
+        return if is_positive_finite_bits(m.m11) && is_positive_finite_bits(det) {
             Ok(Sym2 {
                 a: m.m11,
                 b: m.m12,
@@ -170,5 +171,5 @@ fn is_zero(v: f64) -> bool {
 /// Whether both components are finite.
 #[inline]
 pub(crate) fn is_finite_vec(v: &Vector2<f64>) -> bool {
-    v.x.is_finite() && v.y.is_finite()
+    is_finite_bits(v.x) && is_finite_bits(v.y)
 }

@@ -49,6 +49,8 @@
 //!
 //! Shape factors stay quadratic; only unary factors carry a kernel.
 
+use crate::algebra::{abs_bits, is_positive_finite_bits};
+
 /// Which Hessian approximation the solver uses for robust unary factors (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -89,7 +91,7 @@ impl Kernel {
     pub fn is_valid(&self) -> bool {
         match *self {
             Kernel::Quadratic => true,
-            Kernel::Huber { c } | Kernel::Cauchy { c } => c.is_finite() && c > 0.0,
+            Kernel::Huber { c } | Kernel::Cauchy { c } => is_positive_finite_bits(c),
         }
     }
 
@@ -244,8 +246,20 @@ pub(crate) struct LogSum {
     total: f64,
 }
 
-/// The largest `1 + p` (and term) a [`LogSum`] keeps in its product.
-const LOG_SUM_LIMIT: f64 = 1.2676506002282294e30; // 2^100
+/// The bits of the largest `p` (and `|a|`) a [`LogSum`] keeps in its product, 2¹⁰⁰, and of the
+/// most negative `p`, −½ (as `|p|`).
+const LOG_SUM_LIMIT_BITS: u64 = 0x4630_0000_0000_0000;
+const LOG_SUM_HALF_BITS: u64 = 0x3fe0_0000_0000_0000;
+
+/// `−½ ≤ p < 2¹⁰⁰` (false for NaN), on the bits.
+#[inline(always)]
+fn in_product_range(p: f64) -> bool {
+    if p.is_sign_negative() {
+        abs_bits(p) <= LOG_SUM_HALF_BITS
+    } else {
+        p.to_bits() < LOG_SUM_LIMIT_BITS
+    }
+}
 
 impl LogSum {
     /// No term.
@@ -255,21 +269,22 @@ impl LogSum {
         total: 0.0,
     };
 
-    /// Adds `scale · ln(1 + a)`, for `a > −1`.
+    /// Adds `scale · ln(1 + a)`, for `a > −1`. The tests are on the bits (integer
+    /// comparisons: on a part without a double-precision FPU a floating-point one is a call).
     #[inline(always)]
     pub(crate) fn push(&mut self, scale: f64, a: f64) {
-        if scale != self.scale {
+        if scale.to_bits() != self.scale.to_bits() {
             self.take();
             self.scale = scale;
         }
-        if !(libm::fabs(a) < LOG_SUM_LIMIT) {
+        if abs_bits(a) >= LOG_SUM_LIMIT_BITS {
             // Huge, infinite or NaN: on its own.
             self.total += scale * libm::log1p(a);
             return;
         }
         // (1 + p)(1 + a) = 1 + (p + a + p a)
         let p = self.product + a + self.product * a;
-        if p >= -0.5 && p < LOG_SUM_LIMIT {
+        if in_product_range(p) {
             self.product = p;
         } else {
             self.take();
@@ -280,7 +295,7 @@ impl LogSum {
     /// Moves the current run into the total.
     #[inline(always)]
     fn take(&mut self) {
-        if self.product != 0.0 {
+        if abs_bits(self.product) != 0 {
             self.total += self.scale * libm::log1p(self.product);
             self.product = 0.0;
         }
