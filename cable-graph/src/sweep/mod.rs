@@ -33,8 +33,8 @@
 //! The Cauchy kernel's terms, `c² ln(1 + s/c²)` in the elimination's `F` and
 //! `c² ln(1 + Δs/(c² + s))` in the back substitution's `ΔF`, are summed as the logarithm of a
 //! product, `Σ c² ln(1 + aₖ) = c² ln(Π (1 + aₖ))`, with one `log1p` per sweep rather than one
-//! per factor ([`LogSum`](crate::kernel::LogSum), which keeps small terms as accurate as a
-//! plain sum).
+//! per factor (the kernel module's `LogSum`, which keeps small terms as accurate as a plain
+//! sum).
 //!
 //! # One sweep, two block types
 //!
