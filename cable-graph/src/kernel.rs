@@ -322,7 +322,9 @@ mod tests {
         ];
         for k in kernels {
             for s in [0.0, 0.01, 0.5, 1.69, 2.0, 30.0, 1e6] {
-                let (_, w, beta) = k.rho_weight_curvature(s, &mut LogSum::ZERO);
+                let mut log = LogSum::ZERO;
+                let (rho, w, beta) = k.rho_weight_curvature(s, &mut log);
+                assert_eq!(rho + log.get(), k.rho(s), "{k:?} {s}");
                 assert_eq!(k.weight_curvature(s, true), (w, beta), "{k:?} {s}");
                 assert_eq!(k.weight_curvature(s, false), (w, 0.0), "{k:?} {s}");
                 assert_eq!(k.weight(s), w);

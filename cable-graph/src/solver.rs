@@ -108,8 +108,8 @@ pub struct SolverConfig {
     /// How far, metres, a windowed re-solve of the route map may leave any node from the
     /// exact solve of the whole chain (the route map's
     /// [`solve`](crate::RouteMap::solve); the chain solve itself does not use it); finite and
-    /// > 0. Default `1e-3` (1 mm). The windowed re-solve stops at a step below a hundredth of
-    /// it (or below `step_tolerance_m` if that is larger); the exact solve
+    /// positive. Default `1e-3` (1 mm). The windowed re-solve stops at a step below a
+    /// hundredth of it (or below `step_tolerance_m` if that is larger); the exact solve
     /// ([`solve_full`](crate::RouteMap::solve_full)) at `step_tolerance_m`.
     pub window_tolerance_m: f64,
 }
