@@ -231,6 +231,26 @@ fn short_routes_are_solved_whole() {
     }
 }
 
+/// A re-solve stops once its step is below a hundredth of the window tolerance, without
+/// taking it: on a route every re-solve of which is the whole route (as on the embedded
+/// tracker's), the estimate stays within a tenth of the tolerance of the exact solve's.
+#[test]
+#[cfg_attr(miri, ignore)] // slow under Miri
+fn whole_route_resolves_stop_within_a_tenth_of_the_tolerance() {
+    let runs: Vec<Run> = (0..6)
+        .map(|k| Run {
+            along_fraction: 0.1 + 0.13 * k as f64,
+            lateral_m: 0.05 * k as f64 - 0.1,
+            step_m: 0.5,
+            len: 5,
+        })
+        .collect();
+    let (worst, narrowest) = compare(100, 1.2, 7.5, Kernel::Cauchy { c: 1.0 }, &runs);
+    assert_eq!(narrowest, 100, "every re-solve is the whole route");
+    assert!(worst <= 0.1 * TOLERANCE_M, "{worst} m from the exact solve");
+    println!("whole-route re-solves: at most {worst:e} m from the exact solve");
+}
+
 #[test]
 fn window_tolerance_is_validated() {
     for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
