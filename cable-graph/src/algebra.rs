@@ -200,14 +200,68 @@ impl Sym2 {
 }
 
 /// Running `max(|vₖ|)` over the components of many vectors, NaN-sticky (so that a NaN never
-/// passes a convergence test), on the bits: the bits of `|v|` (sign cleared), read as an
-/// unsigned integer, are ordered as `|v|` is, with every infinity above every finite value
-/// and every NaN above the infinities. So the largest bits are the largest `|vₖ|` if all are
-/// finite, an infinity if the largest is one and no component is NaN, and a NaN if any is. An
-/// integer maximum costs a few instructions where a part without a double-precision FPU
-/// makes every floating-point comparison a call.
+/// passes a convergence test), in straight-line code; `f64::max` would silently drop a NaN.
+/// Two representations of the same maximum, chosen by the target: where `f64` comparisons are
+/// instructions, [`AbsMaxLanes`] (two lanes compared as floats, and a probe `Σ 0·vₖ` that turns
+/// NaN for any NaN or infinity: `maxpd`, `mulpd`, `addpd` per push on x86-64); on 32-bit Arm,
+/// whose microcontrollers do `f64` in software (a Cortex-M4F's FPU is single precision, and
+/// every `f64` comparison or product is a call), [`AbsMaxBits`] (integer maxima of the bits).
+/// Both give the same maximum when every component is finite, and a non-finite one otherwise
+/// (tested); they differ only in which (NaN or infinity) when both were pushed.
+#[cfg(not(target_arch = "arm"))]
+pub(crate) type AbsMax = AbsMaxLanes;
+#[cfg(target_arch = "arm")]
+pub(crate) type AbsMax = AbsMaxBits;
+
+/// [`AbsMax`] in two float lanes and a NaN probe.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct AbsMax {
+pub(crate) struct AbsMaxLanes {
+    max: V2,
+    probe: V2,
+}
+
+/// `if x > m { x } else { m }`: one `maxpd` per lane pair; a NaN `x` leaves `m` (the probe
+/// catches it instead).
+#[inline(always)]
+fn max_with(m: f64, x: f64) -> f64 {
+    if x > m { x } else { m }
+}
+
+impl AbsMaxLanes {
+    #[allow(dead_code)] // on targets that use `AbsMaxBits`
+    pub const ZERO: Self = AbsMaxLanes {
+        max: V2::ZERO,
+        probe: V2::ZERO,
+    };
+
+    #[inline(always)]
+    #[allow(dead_code)]
+    pub fn push(&mut self, v: V2) {
+        self.max.x = max_with(self.max.x, v.x.abs());
+        self.max.y = max_with(self.max.y, v.y.abs());
+        self.probe = self.probe.add(v.scale(0.0));
+    }
+
+    /// The maximum, NaN if any component was NaN or infinite (infinity if that was the
+    /// largest).
+    #[inline]
+    #[allow(dead_code)]
+    pub fn get(&self) -> f64 {
+        let m = max_with(self.max.x, self.max.y);
+        if (self.probe.x + self.probe.y).is_nan() && m.is_finite() {
+            f64::NAN
+        } else {
+            m
+        }
+    }
+}
+
+/// [`AbsMax`] on the bits: the bits of `|v|` (sign cleared), read as an unsigned integer, are
+/// ordered as `|v|` is, with every infinity above every finite value and every NaN above the
+/// infinities, so the largest bits are the largest `|vₖ|` if all are finite, an infinity if
+/// the largest is one and no component is NaN, and a NaN if any is.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct AbsMaxBits {
     /// The largest bits of `|vₖ|` per lane.
     x: u64,
     y: u64,
@@ -237,10 +291,12 @@ pub(crate) fn is_positive_finite_bits(v: f64) -> bool {
     b > 0 && b < INFINITY_BITS.cast_signed()
 }
 
-impl AbsMax {
-    pub const ZERO: AbsMax = AbsMax { x: 0, y: 0 };
+impl AbsMaxBits {
+    #[allow(dead_code)] // on targets that use `AbsMaxLanes`
+    pub const ZERO: Self = AbsMaxBits { x: 0, y: 0 };
 
     #[inline(always)]
+    #[allow(dead_code)]
     pub fn push(&mut self, v: V2) {
         self.x = self.x.max(abs_bits(v.x));
         self.y = self.y.max(abs_bits(v.y));
@@ -248,6 +304,7 @@ impl AbsMax {
 
     /// The maximum; NaN if any component was NaN, else infinity if one was infinite.
     #[inline]
+    #[allow(dead_code)]
     pub fn get(&self) -> f64 {
         f64::from_bits(self.x.max(self.y))
     }
@@ -301,21 +358,38 @@ mod tests {
 
     #[test]
     fn abs_max_is_nan_sticky() {
-        let mut m = AbsMax::ZERO;
-        m.push(V2 { x: -3.0, y: 2.0 });
-        assert_eq!(m.get(), 3.0);
-        m.push(V2 {
-            x: f64::NAN,
-            y: 0.0,
-        });
-        assert!(m.get().is_nan());
-        m.push(V2 { x: 5.0, y: -0.0 });
-        assert!(m.get().is_nan(), "a NaN stays");
-        let mut inf = AbsMax::ZERO;
-        inf.push(V2 {
-            x: 1.0,
-            y: f64::NEG_INFINITY,
-        });
-        assert_eq!(inf.get(), f64::INFINITY);
+        abs_max_cases!(AbsMaxLanes);
+        abs_max_cases!(AbsMaxBits);
     }
+
+    /// The cases of `abs_max_is_nan_sticky` for one representation of [`AbsMax`].
+    macro_rules! abs_max_cases {
+        ($t:ident) => {{
+            let mut m = $t::ZERO;
+            assert_eq!(m.get(), 0.0);
+            m.push(V2 { x: -3.0, y: 2.0 });
+            assert_eq!(m.get(), 3.0);
+            m.push(V2 {
+                x: f64::NAN,
+                y: 0.0,
+            });
+            assert!(m.get().is_nan());
+            m.push(V2 { x: 5.0, y: -0.0 });
+            assert!(m.get().is_nan(), "a NaN stays");
+            let mut inf = $t::ZERO;
+            inf.push(V2 {
+                x: 1.0,
+                y: f64::NEG_INFINITY,
+            });
+            assert_eq!(inf.get(), f64::INFINITY);
+            let mut small = $t::ZERO;
+            small.push(V2 { x: -0.0, y: 1e-310 });
+            small.push(V2 {
+                x: 2.5e-3,
+                y: -7.0e-3,
+            });
+            assert_eq!(small.get(), 7.0e-3);
+        }};
+    }
+    use abs_max_cases;
 }
