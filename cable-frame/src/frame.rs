@@ -66,6 +66,9 @@ pub struct CablePose {
 pub struct CableFrame {
     h_ic: Isometry2<f64>,
     h_ci: Isometry2<f64>,
+    /// The angle of `H_IC`'s rotation, rad, kept so that a heading conversion needs no
+    /// `atan2` (the frame never changes once built).
+    heading_rad: f64,
 }
 
 impl CableFrame {
@@ -127,11 +130,7 @@ impl CableFrame {
         if (last.coords - first.coords).dot(&axis) < 0.0 {
             theta += core::f64::consts::PI;
         }
-        let h_ic = Isometry2::new(centroid, wrap_angle_rad(theta));
-        let frame = Self {
-            h_ic,
-            h_ci: h_ic.inverse(),
-        };
+        let frame = Self::from_h_ic(Isometry2::new(centroid, wrap_angle_rad(theta)));
         frame.check_advances(prior)?;
         Ok(frame)
     }
@@ -175,6 +174,8 @@ impl CableFrame {
         Self {
             h_ic: identity,
             h_ci: identity,
+            // The angle of the rotation (1, 0).
+            heading_rad: 0.0,
         }
     };
 
@@ -193,11 +194,16 @@ impl CableFrame {
     /// [`Error::NonFinite`] for NaN or infinite input.
     pub fn try_from_origin_heading(origin: Point2<f64>, heading_rad: f64) -> Result<Self, Error> {
         let pose = Pose2::try_new(origin.x, origin.y, heading_rad)?;
-        let h_ic = *pose.h_ib();
-        Ok(Self {
+        Ok(Self::from_h_ic(*pose.h_ib()))
+    }
+
+    /// The frame of the cable-to-world transform `h_ic`, its inverse and its angle.
+    fn from_h_ic(h_ic: Isometry2<f64>) -> Self {
+        Self {
             h_ic,
             h_ci: h_ic.inverse(),
-        })
+            heading_rad: h_ic.rotation.angle(),
+        }
     }
 
     /// The cable-to-world transform `H_IC`.
@@ -221,7 +227,7 @@ impl CableFrame {
     /// Heading of the `x_c` axis from north towards east, in `[-pi, pi]`.
     #[must_use]
     pub fn heading_rad(&self) -> f64 {
-        self.h_ic.rotation.angle()
+        self.heading_rad
     }
 
     /// Unit vector of the `x_c` axis in world coordinates.

@@ -34,6 +34,9 @@ pub struct TrackerConfig {
     zigzag: ZigZagConfig,
     ret: ReturnConfig,
     route: RouteMapConfig,
+    /// The along span of what one step can plan, `2 sigma_max / tan(beta_min) + L_wp`, m
+    /// ([`Self::plan_span_m`]), kept so that a step needs no `tan`.
+    plan_span_m: f64,
 }
 
 impl TryFrom<TrackerSettings> for TrackerConfig {
@@ -143,6 +146,11 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
         check(positive(settings.envelope_step_m), Field::EnvelopeStep)?;
         settings.navigation.validate()?;
         settings.speed.validate()?;
+        let plan_span_m = plan_span_m(
+            settings.limits,
+            zigzag,
+            settings.guidance.waypoint_distance_m,
+        );
         Ok(Self {
             settings,
             improvements,
@@ -150,6 +158,7 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
             zigzag,
             ret,
             route,
+            plan_span_m,
         })
     }
 }
@@ -203,8 +212,17 @@ impl TrackerConfig {
             zigzag,
             ret,
             route: RouteMapConfig::paper_method(),
+            // `tan` is not a `const fn`: the idle tracker never steps (it has no route), and
+            // a restart brings a checked configuration, which computes the span.
+            plan_span_m: f64::INFINITY,
         }
     };
+}
+
+/// `2 sigma_max / tan(beta_min) + L_wp`, m: the longest zig-zag leg (across the widest
+/// envelope at the shallowest angle) plus the waypoint distance.
+fn plan_span_m(limits: SigmaLimits, zigzag: ZigZagConfig, waypoint_distance_m: f64) -> f64 {
+    2.0 * limits.max_m() / libm::tan(zigzag.beta_min_rad()) + waypoint_distance_m
 }
 
 fn positive(value: f64) -> bool {
@@ -251,6 +269,15 @@ impl TrackerConfig {
     #[must_use]
     pub fn route(&self) -> RouteMapConfig {
         self.route
+    }
+
+    /// The along span of what one step can plan, m: the longest zig-zag leg, across the
+    /// widest envelope at the shallowest angle, plus `L_wp`,
+    /// `2 sigma_max / tan(beta_min) + L_wp` (computed once, when the configuration is
+    /// checked).
+    #[must_use]
+    pub fn plan_span_m(&self) -> f64 {
+        self.plan_span_m
     }
 
     /// The catenary envelope's limits.

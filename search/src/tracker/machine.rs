@@ -463,12 +463,12 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     /// that every zig-zag target has a world point (within half the reach the route frame's
     /// KP is the three-piece stretch, 2-Lipschitz). The span is the longest zig-zag leg,
     /// across the widest envelope at the shallowest angle, `2 sigma_max / tan(beta_min)`,
-    /// plus `L_wp`. Infinite for a straight frame, so it changes nothing there.
+    /// plus `L_wp` ([`TrackerConfig::plan_span_m`]). Infinite for a straight frame, so it
+    /// changes nothing there.
     fn half_width_cap_m(&self, position: CablePoint) -> f64 {
-        let sigma_max_m = self.config.limits().max_m();
-        let leg_m = 2.0 * sigma_max_m / libm::tan(self.config.zigzag().beta_min_rad());
-        let window_m = leg_m + self.config.waypoint_distance_m();
-        0.5 * self.frame.cross_reach_m(position.along_m, window_m)
+        0.5 * self
+            .frame
+            .cross_reach_m(position.along_m, self.config.plan_span_m())
     }
 
     /// Where to look for the vehicle at `world`: about the last step's KP, within

@@ -195,7 +195,7 @@ impl NavGuard {
             return trust(check, 0.0);
         };
         let moved_m = (position - last.position).norm();
-        if consistent(settings, &last, &fix) {
+        if reachable(settings, fix.time_s - last.time_s, moved_m) {
             return trust(PoseCheck::Trusted, moved_m);
         }
         let poses = match self.candidate {
@@ -254,9 +254,18 @@ impl NavGuard {
 
 /// Whether `later` lies within the speed bound of `earlier`.
 fn consistent(settings: &NavigationSettings, earlier: &Fix, later: &Fix) -> bool {
-    let dt_s = later.time_s - earlier.time_s;
+    reachable(
+        settings,
+        later.time_s - earlier.time_s,
+        (later.position - earlier.position).norm(),
+    )
+}
+
+/// Whether a move of `distance_m` in `dt_s` lies within the speed bound:
+/// `distance <= v_max max(dt, 0) + jump_margin`.
+fn reachable(settings: &NavigationSettings, dt_s: f64, distance_m: f64) -> bool {
     let reach_m = settings.max_speed_mps * libm::fmax(dt_s, 0.0) + settings.jump_margin_m;
-    (later.position - earlier.position).norm() <= reach_m
+    distance_m <= reach_m
 }
 
 /// Whether `a` and `b` lie within the speed bound of each other, whichever came first.
