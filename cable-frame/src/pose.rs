@@ -13,6 +13,7 @@
 
 use nalgebra::{Isometry2, Point2, Vector2};
 
+use crate::angle::wrap_angle_rad;
 use crate::error::Error;
 
 /// A validated 2-D pose: position north and east in metres, heading from north in radians.
@@ -22,6 +23,9 @@ use crate::error::Error;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose2 {
     h_ib: Isometry2<f64>,
+    /// The heading given, wrapped into `[-pi, pi]`: what [`Self::heading_rad`] returns,
+    /// kept so that reading it needs no `atan2` of the rotation.
+    heading_rad: f64,
 }
 
 impl Pose2 {
@@ -45,6 +49,7 @@ impl Pose2 {
         }
         Ok(Self {
             h_ib: Isometry2::new(Vector2::new(x_m, y_m), heading_rad),
+            heading_rad: wrap_angle_rad(heading_rad),
         })
     }
 
@@ -69,7 +74,7 @@ impl Pose2 {
     /// Heading in `[-pi, pi]`, from north towards east.
     #[must_use]
     pub fn heading_rad(&self) -> f64 {
-        self.h_ib.rotation.angle()
+        self.heading_rad
     }
 
     /// The body-to-world transform `H_IB`.

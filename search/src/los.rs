@@ -80,11 +80,23 @@
 //!
 //! # Scalars
 //!
-//! `f64`, because positions are cable-frame coordinates that reach 1e5 m on a 100 km
-//! route, where `f32` resolves only about 8 mm and cross-track errors of a few
-//! centimetres matter. The guidance maths itself uses only relative quantities
-//! (`p - p_k`, `e / Delta`), so an `f32` port about the segment start would be accurate;
-//! it is not done here.
+//! Positions, the track errors `s` and `e` and the integral `e_int` are `f64`: positions
+//! are cable-frame coordinates that reach 1e5 m on a 100 km route, where `f32` resolves
+//! only about 8 mm, and a segment may be as long. The steering angle and the integral's
+//! rate are dimensionless functions of small relative quantities,
+//!
+//! ```text
+//! atan((e + kappa e_int) / Delta),      Delta e / (Delta^2 + (e + kappa e_int)^2)
+//! ```
+//!
+//! and are computed in `f32` from the `f64` errors ([`steering_rad`], [`integral_rate`]):
+//! an FPU of single precision only (a Cortex-M4F) does each `f32` operation in one
+//! instruction and each `f64` one in a library call of about 70. The ratio rounds to a
+//! relative 6e-8 and `atanf` is accurate to about an ulp of its result, so the angle
+//! differs from the `f64` one by less than 3e-7 rad (the test
+//! `single_precision_steering_is_within_its_bound` finds at most 8.6e-8 rad over offsets
+//! from 1e-6 m to 1e6 m and lookaheads from 0.1 m to 100 m), far below what a vehicle can
+//! steer.
 
 use cable_frame::{CablePoint, wrap_angle_rad};
 
@@ -281,10 +293,44 @@ impl Los {
     }
 }
 
+/// Largest difference between [`steering_rad`] and the same angle in `f64`, rad: the
+/// ratio's rounding to `f32` (a relative 2^-24, which moves `atan` by at most half that,
+/// 3e-8 rad) plus `atanf`'s own error (about one ulp of a result below `pi/2`, 1.2e-7 rad)
+/// and the rounding of the `f32` division, with margin.
+pub const STEERING_F32_TOLERANCE_RAD: f64 = 3e-7;
+
+/// The steering correction `atan(offset / Delta)`, rad, in `(-pi/2, pi/2)` (module docs,
+/// "Scalars": computed in `f32`, within [`STEERING_F32_TOLERANCE_RAD`] of the `f64` angle).
+///
+/// `atan` of a ratio, not `atan2`: the lookahead is positive, so the correction stays in
+/// `(-pi/2, pi/2)` and the vehicle never turns its back on the path direction. An offset
+/// beyond the `f32` range rounds to infinity, whose `atan` is `pi/2`, as the `f64` angle
+/// of so large a ratio is; NaN stays NaN.
+#[must_use]
+pub fn steering_rad(steer_offset_m: f64, delta_m: f64) -> f64 {
+    f64::from(libm::atanf(narrow(steer_offset_m) / narrow(delta_m)))
+}
+
+/// The ILOS integral's rate `Delta e / (Delta^2 + offset^2)` (dimensionless), computed in
+/// `f32` (module docs, "Scalars"): its relative error is a few `f32` ulps, about 1e-7 of a
+/// rate of at most 1/2.
+#[must_use]
+pub fn integral_rate(cross_track_m: f64, steer_offset_m: f64, delta_m: f64) -> f64 {
+    let (e, offset, delta) = (
+        narrow(cross_track_m),
+        narrow(steer_offset_m),
+        narrow(delta_m),
+    );
+    f64::from(delta * e / (delta * delta + offset * offset))
+}
+
+/// `value` rounded to the nearest `f32` (infinite beyond its range).
+fn narrow(value: f64) -> f32 {
+    value as f32
+}
+
 fn output(path: &PathSegment, errors: TrackErrors, steer_offset_m: f64, delta_m: f64) -> LosOutput {
-    // atan of a ratio, not atan2: the lookahead is positive, so the correction stays in
-    // (-pi/2, pi/2) and the vehicle never turns its back on the path direction.
-    let correction = libm::atan(steer_offset_m / delta_m);
+    let correction = steering_rad(steer_offset_m, delta_m);
     LosOutput {
         desired_rad: wrap_angle_rad(path.angle_rad - correction),
         path_angle_rad: path.angle_rad,
@@ -468,7 +514,7 @@ impl Ilos {
         let offset = e + kappa * self.integral_s;
         let out = output(path, errors, offset, delta);
         if kappa > 0.0 {
-            let rate = delta * e / (delta * delta + offset * offset);
+            let rate = integral_rate(e, offset, delta);
             let limit_s = self.config.max_integral_offset_m() / kappa;
             let next = clamp_f64(self.integral_s + dt_s * rate, -limit_s, limit_s);
             // A non-finite result can only come from overflow of absurd inputs; keep the

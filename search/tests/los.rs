@@ -328,3 +328,52 @@ fn centimetres_are_resolved_at_100_km() {
         );
     }
 }
+
+/// Offsets over every scale the tracker meets and beyond: 0, then log-spaced magnitudes
+/// from 1e-6 m to 1e6 m of both signs, against lookaheads from 0.1 m to 100 m.
+fn offsets_and_lookaheads() -> impl Iterator<Item = (f64, f64)> {
+    let lookaheads = [0.1, 0.5, 1.0, 2.5, 5.0, 7.3, 20.0, 100.0];
+    lookaheads.into_iter().flat_map(|delta| {
+        (0..=2400).flat_map(move |k| {
+            let magnitude = 10f64.powf(-6.0 + f64::from(k) * 0.005);
+            [(0.0, delta), (magnitude, delta), (-magnitude, delta)]
+        })
+    })
+}
+
+#[test]
+fn single_precision_steering_is_within_its_bound() {
+    let worst = offsets_and_lookaheads()
+        .map(|(offset, delta)| {
+            (cable_search::los::steering_rad(offset, delta) - (offset / delta).atan()).abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(
+        worst < cable_search::los::STEERING_F32_TOLERANCE_RAD,
+        "worst {worst:e} rad"
+    );
+}
+
+#[test]
+fn single_precision_integral_rate_is_within_a_relative_1e_6() {
+    for (offset, delta) in offsets_and_lookaheads() {
+        // The cross-track error at a third of the offset (the integral holds the rest).
+        let e = offset / 3.0;
+        let exact = delta * e / (delta * delta + offset * offset);
+        let rate = cable_search::los::integral_rate(e, offset, delta);
+        assert!(
+            (rate - exact).abs() <= 1e-6 * exact.abs() + f64::from(f32::MIN_POSITIVE),
+            "offset {offset}, delta {delta}: {rate} against {exact}"
+        );
+    }
+}
+
+#[test]
+fn single_precision_steering_keeps_the_limits() {
+    use core::f64::consts::FRAC_PI_2;
+    let steer = cable_search::los::steering_rad;
+    assert_eq!(steer(0.0, 5.0), 0.0);
+    assert!((steer(1e300, 1.0) - FRAC_PI_2).abs() < 1e-7);
+    assert!((steer(-1e300, 1.0) + FRAC_PI_2).abs() < 1e-7);
+    assert!(steer(f64::NAN, 1.0).is_nan());
+}
