@@ -27,6 +27,14 @@ pub trait Corridor {
     /// The first and last `x_c` of the corridor, m.
     fn along_range(&self) -> (f64, f64);
 
+    /// `(centre_m(x), half_width_m(x))` at `x_c = along_m`, m, `None` outside the along
+    /// range: what the planners ask of a corridor at every point they probe. A corridor
+    /// whose centre and half width share work (the tracker's local corridor intersects two
+    /// bands for both) answers both at once; the result is the same as the two calls'.
+    fn centre_and_half_width_m(&self, along_m: f64) -> Option<(f64, f64)> {
+        Some((self.centre_m(along_m)?, self.half_width_m(along_m)))
+    }
+
     /// The route's angle `theta` relative to `+x_c` at `x_c = along_m`, rad, in
     /// `(-pi/2, pi/2)`: a central difference of the centre over `baseline_m`, one-sided
     /// near the ends of the range,
@@ -244,8 +252,9 @@ impl Corridor for SampledCorridor<'_> {
 /// [`Error::OutsideCorridor`] when the centre is `None`, [`Error::InvalidCorridor`] when
 /// the corridor breaks its contract (non-finite centre, negative or non-finite half width).
 pub(crate) fn sample(corridor: &impl Corridor, along_m: f64) -> Result<(f64, f64), Error> {
-    let centre = corridor.centre_m(along_m).ok_or(Error::OutsideCorridor)?;
-    let sigma = corridor.half_width_m(along_m);
+    let (centre, sigma) = corridor
+        .centre_and_half_width_m(along_m)
+        .ok_or(Error::OutsideCorridor)?;
     if !centre.is_finite() || !sigma.is_finite() || sigma < 0.0 {
         return Err(Error::InvalidCorridor);
     }

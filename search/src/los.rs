@@ -259,9 +259,11 @@ impl Los {
     /// use cable_search::{Los, PathSegment};
     /// let los = Los::try_new(5.0)?;
     /// let seg = PathSegment::try_new(CablePoint::new(0.0, 0.0), CablePoint::new(100.0, 0.0))?;
-    /// // 5 m to starboard of a path along x_c: steer 45 degrees to port.
+    /// // 5 m to starboard of a path along x_c: steer 45 degrees to port (the angle is
+    /// // computed in f32, module docs "Scalars").
     /// let out = los.steer(&seg, CablePoint::new(10.0, 5.0))?;
-    /// assert!((out.desired_rad + core::f64::consts::FRAC_PI_4).abs() < 1e-12);
+    /// let tolerance = cable_search::los::STEERING_F32_TOLERANCE_RAD;
+    /// assert!((out.desired_rad + core::f64::consts::FRAC_PI_4).abs() < tolerance);
     /// assert_eq!(out.cross_track_m, 5.0);
     /// # Ok::<(), cable_search::Error>(())
     /// ```

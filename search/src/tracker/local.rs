@@ -66,12 +66,20 @@ impl<'r, 'm, 'a, const E: usize, S: RouteStore> LocalCorridor<'r, 'm, 'a, E, S> 
 
     /// The local band `[lo, hi]` at `along_m`, if it applies there and meets the route's.
     fn band(&self, along_m: f64) -> Option<(f64, f64)> {
-        let distance = libm::fabs(along_m - self.anchor.along_m);
-        if distance.is_nan() || distance > self.trust_m {
-            return None;
-        }
+        let distance = self.trusted_distance_m(along_m)?;
         let c = self.route.centre_m(along_m)?;
-        let s = self.route.half_width_m(along_m);
+        self.band_about(distance, c, self.route.half_width_m(along_m))
+    }
+
+    /// `|x - x_o|`, m, where the local centre is trusted (within `D_trust`), else `None`.
+    fn trusted_distance_m(&self, along_m: f64) -> Option<f64> {
+        let distance = libm::fabs(along_m - self.anchor.along_m);
+        (distance <= self.trust_m).then_some(distance)
+    }
+
+    /// [`Self::band`] at `distance` from the anchor (trusted), given the route corridor's
+    /// centre `c` and half width `s` there.
+    fn band_about(&self, distance: f64, c: f64, s: f64) -> Option<(f64, f64)> {
         let centre = c + self.offset_m;
         let half = self.envelope.sigma_m(distance);
         let lo = (c - s).max(centre - half);
@@ -98,10 +106,22 @@ impl<const E: usize, S: RouteStore> Corridor for LocalCorridor<'_, '_, '_, E, S>
 
     fn half_width_m(&self, along_m: f64) -> f64 {
         match self.band(along_m) {
-            // Rounding: keep `centre +/- half` inside `[lo, hi]`.
-            Some((lo, hi)) => (0.5 * (hi - lo) * (1.0 - 4.0 * f64::EPSILON)).max(0.0),
+            Some((lo, hi)) => band_half_width_m(lo, hi),
             None => self.route.half_width_m(along_m),
         }
+    }
+
+    /// The route corridor's centre and half width looked up once for both answers.
+    fn centre_and_half_width_m(&self, along_m: f64) -> Option<(f64, f64)> {
+        let c = self.route.centre_m(along_m)?;
+        let s = self.route.half_width_m(along_m);
+        let band = self
+            .trusted_distance_m(along_m)
+            .and_then(|distance| self.band_about(distance, c, s));
+        Some(match band {
+            Some((lo, hi)) => (0.5 * (lo + hi), band_half_width_m(lo, hi)),
+            None => (c, s),
+        })
     }
 
     /// The route's range cut to `x_o +/- D_trust`: a leg planned in the narrow local band
@@ -115,4 +135,10 @@ impl<const E: usize, S: RouteStore> Corridor for LocalCorridor<'_, '_, '_, E, S>
             last.min(self.anchor.along_m + self.trust_m),
         )
     }
+}
+
+/// The half width of the band `[lo, hi]` about its middle, m; rounding: kept so that
+/// `centre +/- half` stays inside `[lo, hi]`.
+fn band_half_width_m(lo: f64, hi: f64) -> f64 {
+    (0.5 * (hi - lo) * (1.0 - 4.0 * f64::EPSILON)).max(0.0)
 }
