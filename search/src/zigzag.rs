@@ -51,8 +51,9 @@
 //! Because `centre` and `sigma` vary with `x_c`, `h` is found numerically: a march in steps
 //! of `t_nom / 16`, where `t_nom = (sigma(x_v) - s (y_v - centre(x_v))) / tan(beta)` is the
 //! advance at which a straight, constant envelope would be met, for at most
-//! [`MAX_MARCH_STEPS`] steps, then a bisection of the bracketing step for at most
-//! [`MAX_BISECTIONS`] halvings (or until it is narrower than 1e-9 m). The returned end is
+//! [`MAX_MARCH_STEPS`] steps, then a refinement of the bracketing step (Illinois false
+//! position, safeguarded by halving) for at most [`MAX_BISECTIONS`] probes (or until it is
+//! narrower than 1e-9 m). The returned end is
 //! always the *inside* end of the final bracket, a point where `h <= 0` was evaluated, so
 //! the waypoint lies inside the envelope by construction. The march can step over an
 //! excursion of the edge shorter than one step; that only makes the leg longer, never puts
@@ -95,7 +96,7 @@ use crate::los::PathSegment;
 
 /// Maximum number of march steps when looking for the envelope edge.
 pub const MAX_MARCH_STEPS: usize = 1024;
-/// Maximum number of bisection halvings of the bracketing step.
+/// Maximum number of probes refining the bracketing step.
 pub const MAX_BISECTIONS: usize = 64;
 /// March steps per nominal leg advance `t_nom`.
 const STEPS_PER_NOMINAL: f64 = 16.0;
@@ -584,24 +585,68 @@ fn march(
     }
 }
 
-/// Halves `[inside, outside]` and returns the inside end.
+/// Which end of the bracket the last refinement replaced.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Replaced {
+    Neither,
+    Inside,
+    Outside,
+}
+
+/// Narrows `[inside, outside]` to the envelope edge and returns the inside end (module
+/// docs, "The leg end").
+///
+/// Each refinement probes the Illinois false-position point of the bracket,
+///
+/// ```text
+/// t = t_in + (t_out - t_in) (-h_in) / (h_out - h_in),     h_in <= 0 < h_out
+/// ```
+///
+/// where the `h` of an end kept twice in a row is halved (so that both ends close in, not
+/// only one). `h` is piecewise linear in `t` (the corridors interpolate linearly between
+/// nodes), so once the bracket lies on one piece the point lands on the edge to rounding,
+/// in a few probes where halving takes about 30. A point not strictly inside the bracket
+/// (rounding) is replaced by the midpoint, and a probe exactly on the edge (`h = 0`,
+/// inside) ends the search there.
 fn bisect(
     corridor: &impl Corridor,
     ray: &Ray,
     inside: Probe,
     outside: Probe,
 ) -> Result<CablePoint, Error> {
-    let mut lo = inside;
-    let mut hi = outside;
+    let (mut lo, mut hi) = (inside, outside);
+    let (mut h_lo, mut h_hi) = (inside.h, outside.h);
+    let mut replaced = Replaced::Neither;
     for _ in 0..MAX_BISECTIONS {
-        if hi.t - lo.t <= BISECTION_TOLERANCE_M {
+        let width = hi.t - lo.t;
+        if width <= BISECTION_TOLERANCE_M {
             break;
         }
-        let mid = ray.probe(corridor, 0.5 * (lo.t + hi.t))?;
-        if mid.h <= 0.0 {
-            lo = mid;
+        let midpoint = 0.5 * (lo.t + hi.t);
+        let secant = lo.t + width * (-h_lo / (h_hi - h_lo));
+        let t = if secant > lo.t && secant < hi.t {
+            secant
         } else {
-            hi = mid;
+            midpoint
+        };
+        let probe = ray.probe(corridor, t)?;
+        if probe.h == 0.0 {
+            return Ok(probe.point);
+        }
+        if probe.h < 0.0 {
+            lo = probe;
+            h_lo = probe.h;
+            if replaced == Replaced::Inside {
+                h_hi *= 0.5;
+            }
+            replaced = Replaced::Inside;
+        } else {
+            hi = probe;
+            h_hi = probe.h;
+            if replaced == Replaced::Outside {
+                h_lo *= 0.5;
+            }
+            replaced = Replaced::Outside;
         }
     }
     Ok(lo.point)
