@@ -5,7 +5,10 @@ use core::f64::consts::PI;
 /// Wraps an angle in radians into `[-pi, pi]`.
 ///
 /// Uses `libm::remainder`, which is exact (no rounding) for finite input, so wrapping never
-/// loses precision, however many turns the input holds. NaN and infinity give NaN.
+/// loses precision, however many turns the input holds. NaN and infinity give NaN. An angle
+/// already in `[-pi, pi]` is returned as it is, without the call: there the quotient
+/// `angle / 2 pi` lies in `[-1/2, 1/2]` and rounds to 0 (ties to even), so `remainder`
+/// returns the angle itself.
 ///
 /// ```
 /// use cable_frame::wrap_angle_rad;
@@ -14,5 +17,35 @@ use core::f64::consts::PI;
 /// ```
 #[must_use]
 pub fn wrap_angle_rad(angle_rad: f64) -> f64 {
+    if (-PI..=PI).contains(&angle_rad) {
+        return angle_rad;
+    }
     libm::remainder(angle_rad, 2.0 * PI)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_angle_rad;
+    use core::f64::consts::PI;
+
+    #[test]
+    fn an_angle_in_range_is_what_remainder_gives() {
+        let special = [-PI, -0.0, 0.0, PI, f64::MIN_POSITIVE, -f64::MIN_POSITIVE];
+        let steps = (0..=20_000).map(|k| -PI + f64::from(k) * (2.0 * PI / 20_000.0));
+        for a in special.into_iter().chain(steps).filter(|a| a.abs() <= PI) {
+            let by_remainder = libm::remainder(a, 2.0 * PI);
+            assert_eq!(wrap_angle_rad(a).to_bits(), by_remainder.to_bits(), "{a}");
+        }
+    }
+
+    #[test]
+    fn an_angle_out_of_range_is_wrapped() {
+        for a in [PI.next_up(), (-PI).next_down(), 4.0, -4.0, 1e10, -1e300] {
+            let wrapped = wrap_angle_rad(a);
+            assert_eq!(wrapped.to_bits(), libm::remainder(a, 2.0 * PI).to_bits());
+            assert!(wrapped.abs() <= PI, "{a} -> {wrapped}");
+        }
+        assert!(wrap_angle_rad(f64::NAN).is_nan());
+        assert!(wrap_angle_rad(f64::INFINITY).is_nan());
+    }
 }

@@ -1,4 +1,4 @@
-//! `f64::clamp` without its panic.
+//! `f64::clamp` without its panic, and `f64::max` / `f64::min` without a library call.
 
 /// `x` clamped to `[lo, hi]`: `lo` below, `hi` above, `x` itself in between and for NaN,
 /// exactly as `f64::clamp` for `lo <= hi`. `f64::clamp` asserts `lo <= hi`, which the
@@ -15,9 +15,46 @@ pub(crate) fn clamp_f64(x: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
+/// `a.max(b)` by comparison: the larger, or the other one when one is NaN (as
+/// `f64::max`). `f64::max` is a library call (`fmax`) on a target whose FPU has no double
+/// precision; this is one comparison call, on the per-probe path of the planners.
+pub(crate) fn max_f64(a: f64, b: f64) -> f64 {
+    if a > b || b.is_nan() { a } else { b }
+}
+
+/// `a.min(b)` by comparison: the smaller, or the other one when one is NaN (as
+/// `f64::min`; see [`max_f64`]).
+pub(crate) fn min_f64(a: f64, b: f64) -> f64 {
+    if a < b || b.is_nan() { a } else { b }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::clamp_f64;
+    use super::{clamp_f64, max_f64, min_f64};
+
+    #[test]
+    fn max_and_min_match_f64_max_and_min() {
+        let values = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -2.5,
+            -1.0,
+            0.0,
+            0.5,
+            1.0,
+            3.0,
+            1e300,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for a in values {
+            for b in values {
+                let (max, min) = (max_f64(a, b), min_f64(a, b));
+                assert_eq!(max.to_bits(), a.max(b).to_bits(), "max({a}, {b})");
+                assert_eq!(min.to_bits(), a.min(b).to_bits(), "min({a}, {b})");
+            }
+        }
+    }
 
     #[test]
     fn matches_f64_clamp_where_that_is_defined() {

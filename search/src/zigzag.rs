@@ -89,7 +89,7 @@ use cable_detect_tiles::SurveyDirection;
 use cable_frame::CablePoint;
 use core::f64::consts::FRAC_PI_2;
 
-use crate::clamp::clamp_f64;
+use crate::clamp::{clamp_f64, max_f64, min_f64};
 use crate::corridor::{Corridor, checked_range, sample};
 use crate::error::Error;
 use crate::los::PathSegment;
@@ -349,7 +349,7 @@ struct Ray {
 
 impl Ray {
     fn probe(&self, corridor: &impl Corridor, t: f64) -> Result<Probe, Error> {
-        let t = t.min(self.t_max);
+        let t = min_f64(t, self.t_max);
         // At the range end use the end exactly: `x_v + d t_max` may round past it.
         let x = if t >= self.t_max {
             self.x_limit
@@ -526,7 +526,7 @@ impl ZigZag {
                 libm::fabs(offset) + sigma
             };
             let t_nom = lateral_to_go / libm::fabs(slope);
-            let step = (t_nom / STEPS_PER_NOMINAL).max(MIN_STEP_M);
+            let step = max_f64(t_nom / STEPS_PER_NOMINAL, MIN_STEP_M);
             let (point, end_kind) = march(corridor, &ray, step, inside)?;
             Ok(Leg {
                 start: vehicle,

@@ -34,6 +34,7 @@ use cable_graph::{RouteStorage, RouteStore};
 
 use super::route_corridor::RouteCorridor;
 use crate::Corridor;
+use crate::clamp::{max_f64, min_f64};
 
 /// The local corridor (module docs) over a route corridor.
 #[derive(Clone, Copy, Debug)]
@@ -82,8 +83,8 @@ impl<'r, 'm, 'a, const E: usize, S: RouteStore> LocalCorridor<'r, 'm, 'a, E, S> 
     fn band_about(&self, distance: f64, c: f64, s: f64) -> Option<(f64, f64)> {
         let centre = c + self.offset_m;
         let half = self.envelope.sigma_m(distance);
-        let lo = (c - s).max(centre - half);
-        let hi = (c + s).min(centre + half);
+        let lo = max_f64(c - s, centre - half);
+        let hi = min_f64(c + s, centre + half);
         // A sliver of overlap (an observation at the route envelope's edge) is no band to
         // zig-zag in: narrower than sigma_min, the route corridor is used instead.
         let min_width = self.envelope.limits().min_m();
@@ -140,5 +141,5 @@ impl<const E: usize, S: RouteStore> Corridor for LocalCorridor<'_, '_, '_, E, S>
 /// The half width of the band `[lo, hi]` about its middle, m; rounding: kept so that
 /// `centre +/- half` stays inside `[lo, hi]`.
 fn band_half_width_m(lo: f64, hi: f64) -> f64 {
-    (0.5 * (hi - lo) * (1.0 - 4.0 * f64::EPSILON)).max(0.0)
+    max_f64(0.5 * (hi - lo) * (1.0 - 4.0 * f64::EPSILON), 0.0)
 }

@@ -4,6 +4,7 @@
 use cable_graph::{RouteMap, RouteStorage, RouteStore};
 
 use crate::Corridor;
+use crate::clamp::{max_f64, min_f64};
 
 /// The estimated route `centre(x_c) = route.lateral_m(x_c)` and the envelope
 /// `half_width(x_c) = route.sigma_m(x_c)`, restricted to `[first, last]` (the survey
@@ -99,10 +100,10 @@ impl<const E: usize, S: RouteStore> Corridor for RouteCorridor<'_, '_, E, S> {
     }
 
     fn half_width_m(&self, along_m: f64) -> f64 {
-        self.route
-            .sigma_m(along_m)
-            .max(self.floor_m)
-            .min(self.cap_m)
+        min_f64(
+            max_f64(self.route.sigma_m(along_m), self.floor_m),
+            self.cap_m,
+        )
     }
 
     fn along_range(&self) -> (f64, f64) {
