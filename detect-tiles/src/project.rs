@@ -225,6 +225,11 @@ impl BodyObservation {
     }
 }
 
+/// `value` rounded to the nearest `f32`.
+fn narrow(value: f64) -> f32 {
+    value as f32
+}
+
 /// The cable-following waypoint (the paper's Eqs. 4 and 5): `look_ahead_m` (`L_wp`) from
 /// `start` along the bearing `bearing_rad` in the cable frame,
 ///
@@ -235,6 +240,12 @@ impl BodyObservation {
 ///
 /// [`CableObservation::waypoint`] calls it with the observed bearing; a tracker that fuses
 /// the observed bearing with the route's calls it with the fused one.
+///
+/// The offset `L_wp (cos beta, sin beta)` is computed in `f32` (the bearing wrapped into
+/// `[-pi, pi]` first, then rounded), and added to `start` in `f64`: cable-frame positions
+/// can be large, the offset is a few metres. The waypoint is then within `3e-7 L_wp` of the
+/// `f64` one (the test `waypoint_in_single_precision_is_within_its_bound` finds at most
+/// 9.2e-7 m for `L_wp = 6 m` over bearings of two turns either way, `1.5e-7 L_wp`).
 ///
 /// ```
 /// use cable_frame::CablePoint;
@@ -258,10 +269,10 @@ pub fn waypoint(
     if look_ahead_m <= 0.0 {
         return Err(Error::NonPositiveLookAhead);
     }
-    let (sin, cos) = libm::sincos(bearing_rad);
+    let (sin, cos) = libm::sincosf(narrow(wrap_angle_rad(bearing_rad)));
     let waypoint = CablePoint::new(
-        start.along_m + look_ahead_m * cos,
-        start.normal_m + look_ahead_m * sin,
+        start.along_m + look_ahead_m * f64::from(cos),
+        start.normal_m + look_ahead_m * f64::from(sin),
     );
     // A huge look-ahead far from the origin could overflow.
     if waypoint.is_finite() {

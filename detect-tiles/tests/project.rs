@@ -102,11 +102,13 @@ proptest! {
         let obs = CableObservation::try_new(CablePoint::new(along, normal), bearing, dir, quality()).unwrap();
         let wp = obs.waypoint(look_ahead).unwrap();
         let (dx, dy) = (wp.along_m - along, wp.normal_m - normal);
-        prop_assert!(((dx * dx + dy * dy).sqrt() - look_ahead).abs() < 1e-9 * (1.0 + along.abs()));
+        // The offset is computed in f32: within 3e-7 L_wp (the waypoint's docs).
+        let tolerance = 1e-9 * (1.0 + along.abs()) + 3e-7 * look_ahead;
+        prop_assert!(((dx * dx + dy * dy).sqrt() - look_ahead).abs() < tolerance);
         // Ahead along the survey.
-        prop_assert!(dx * dir.sign() >= -1e-9 * (1.0 + along.abs()));
+        prop_assert!(dx * dir.sign() >= -tolerance);
         // Along the cable's line (both bearings of the line).
-        prop_assert!((dy * bearing.cos() - dx * bearing.sin()).abs() < 1e-9 * (1.0 + along.abs()) );
+        prop_assert!((dy * bearing.cos() - dx * bearing.sin()).abs() < tolerance);
     }
 }
 
@@ -204,4 +206,23 @@ fn bad_look_ahead_and_observation_values() {
         SurveyDirection::Increasing.reversed(),
         SurveyDirection::Decreasing
     );
+}
+
+#[test]
+fn waypoint_in_single_precision_is_within_its_bound() {
+    let look_ahead_m = 6.0;
+    let start = CablePoint::new(1.0e5, -250.0);
+    let mut worst = 0.0_f64;
+    for k in 0..=200_000 {
+        // Bearings over two turns, so that wrapping is exercised too.
+        let bearing = -2.0 * core::f64::consts::TAU
+            + f64::from(k) * (4.0 * core::f64::consts::TAU / 200_000.0);
+        let wp = cable_detect_tiles::waypoint(start, bearing, look_ahead_m).unwrap();
+        let exact = (
+            start.along_m + look_ahead_m * bearing.cos(),
+            start.normal_m + look_ahead_m * bearing.sin(),
+        );
+        worst = worst.max((wp.along_m - exact.0).hypot(wp.normal_m - exact.1));
+    }
+    assert!(worst < 3e-7 * look_ahead_m, "worst {worst:e} m");
 }

@@ -38,7 +38,7 @@ use crate::Corridor;
 /// Baseline of the route-tangent estimate, m (a central difference of the route's centre).
 const TANGENT_BASELINE_M: f64 = 2.0;
 /// Floor of the tiles' along-line spread `lambda_1`, m^2: keeps `sigma_o` finite.
-const MIN_SPREAD_M2: f64 = 1e-6;
+const MIN_SPREAD_M2: f32 = 1e-6;
 
 /// The route's direction at `along_m`, resolved along `direction`, rad from `+x_c`
 /// (`None` outside the corridor's range): [`Corridor::tangent_rad`] over
@@ -56,35 +56,45 @@ pub(crate) fn route_direction_rad(
 }
 
 /// Standard deviation of the detector's bearing, rad (module docs), from the marked tiles.
+///
+/// In `f32`, the precision of the detector's tile geometry and bearing it is computed from:
+/// a weight needs no more. The spread is summed about the tiles' mean (two passes), so that
+/// it does not cancel in `sum u^2 - (sum u)^2 / n`.
 pub(crate) fn observed_bearing_sigma_rad<const N: usize>(
     camera: &Camera,
     tiles: &TileGrid<N>,
     body: &BodyObservation,
 ) -> f64 {
     let (fore, athwart) = camera.tile_size_m::<N>();
-    let half_diagonal = 0.5 * libm::hypot(f64::from(fore), f64::from(athwart));
-    let sigma_p = half_diagonal / libm::sqrt(3.0);
-    let alpha = f64::from(body.bearing_rad());
-    let (sin_a, cos_a) = libm::sincos(alpha);
-    let mut count = 0.0;
-    let mut sum_u = 0.0;
-    let mut sum_uu = 0.0;
-    for (row, col) in tiles.detected_tiles() {
-        let Ok(p) = camera.tile_centre::<N>(row, col) else {
-            continue;
-        };
-        let u = f64::from(p.forward_m) * cos_a + f64::from(p.starboard_m) * sin_a;
-        count += 1.0;
-        sum_u += u;
-        sum_uu += u * u;
-    }
+    let half_diagonal = 0.5 * libm::hypotf(fore, athwart);
+    let sigma_p = half_diagonal / SQRT_3;
+    let (sin_a, cos_a) = libm::sincosf(body.bearing_rad());
+    // u = p . (cos alpha, sin alpha), the tile centre along the fitted line.
+    let along_line = |(row, col)| {
+        camera
+            .tile_centre::<N>(row, col)
+            .ok()
+            .map(|p| p.forward_m * cos_a + p.starboard_m * sin_a)
+    };
+    let (count, sum_u) = tiles
+        .detected_tiles()
+        .filter_map(along_line)
+        .fold((0.0_f32, 0.0_f32), |(n, sum), u| (n + 1.0, sum + u));
     let spread = if count > 0.0 {
-        sum_uu - sum_u * sum_u / count
+        let mean_u = sum_u / count;
+        tiles
+            .detected_tiles()
+            .filter_map(along_line)
+            .map(|u| (u - mean_u) * (u - mean_u))
+            .sum()
     } else {
         0.0
     };
-    sigma_p / libm::sqrt(spread.max(MIN_SPREAD_M2))
+    f64::from(sigma_p / libm::sqrtf(spread.max(MIN_SPREAD_M2)))
 }
+
+/// `sqrt(3)`, rounded to `f32`.
+const SQRT_3: f32 = 1.732_050_8;
 
 /// The fused following bearing (module docs), rad from `+x_c`. Falls back to the observed
 /// bearing when the route direction is unknown or `sigma_route_rad` is not finite.
