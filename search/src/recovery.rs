@@ -58,6 +58,16 @@ impl ReturnConfig {
         }
     }
 
+    /// The configuration of a threshold and a tangent baseline already checked as
+    /// [`Self::try_new`] and [`Self::with_tangent_baseline_m`] check them (a tracker
+    /// configuration keeps them in its settings).
+    pub(crate) const fn checked(threshold_m: f64, tangent_baseline_m: f64) -> Self {
+        Self {
+            threshold_m,
+            tangent_baseline_m,
+        }
+    }
+
     /// Return when more than `threshold_m` beyond the envelope (`0` returns as soon as the
     /// vehicle leaves it).
     ///

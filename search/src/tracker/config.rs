@@ -32,7 +32,6 @@ pub struct TrackerConfig {
     improvements: Improvements,
     ilos: IlosConfig,
     zigzag: ZigZagConfig,
-    ret: ReturnConfig,
     route: RouteMapConfig,
     /// The along span of what one step can plan, `2 sigma_max / tan(beta_min) + L_wp`, m
     /// ([`Self::plan_span_m`]), kept so that a step needs no `tan`.
@@ -67,8 +66,9 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
             IlosConfig::try_new(los.lookahead_m, 0.0)
                 .map_err(|_| TrackerError::InvalidConfig(Field::LosLookahead))?
         };
+        // Checked here, kept in the settings ([`Self::ret`] rebuilds it from them).
         let ret = &guidance.ret;
-        let ret = ReturnConfig::try_new(ret.threshold_m)
+        ReturnConfig::try_new(ret.threshold_m)
             .and_then(|c| c.with_tangent_baseline_m(ret.tangent_baseline_m))
             .map_err(|_| {
                 TrackerError::InvalidConfig(
@@ -156,7 +156,6 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
             improvements,
             ilos,
             zigzag,
-            ret,
             route,
             plan_span_m,
         })
@@ -210,7 +209,6 @@ impl TrackerConfig {
             improvements: Improvements::PAPER,
             ilos: IlosConfig::PLAIN_UNIT,
             zigzag,
-            ret,
             route: RouteMapConfig::paper_method(),
             // `tan` is not a `const fn`: the idle tracker never steps (it has no route), and
             // a restart brings a checked configuration, which computes the span.
@@ -261,7 +259,8 @@ impl TrackerConfig {
     /// The return-to-route configuration.
     #[must_use]
     pub fn ret(&self) -> ReturnConfig {
-        self.ret
+        let ret = &self.settings.guidance.ret;
+        ReturnConfig::checked(ret.threshold_m, ret.tangent_baseline_m)
     }
 
     /// The route map configuration in force (least squares and the well-posedness anchor
