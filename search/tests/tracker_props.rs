@@ -282,11 +282,12 @@ fn a_line_detection_switches_to_follow_along_the_observed_cable() {
     let c = report.command;
     assert_eq!(c.mode, Mode::Follow);
     let obs = report.observation.unwrap();
-    // The segment runs from the observation L_wp = 12 m along its bearing (about x_c).
+    // The segment runs from the observation L_wp = 12 m along its bearing (about x_c; the
+    // waypoint's offset is computed in f32, within 3e-7 L_wp).
     assert_eq!(c.segment_start, obs.position());
     let dx = c.target.along_m - c.segment_start.along_m;
     let dy = c.target.normal_m - c.segment_start.normal_m;
-    assert!((dx.hypot(dy) - 12.0).abs() < 1e-9);
+    assert!((dx.hypot(dy) - 12.0).abs() < 3e-7 * 12.0);
     // The followed bearing is the observed one fused with the route's direction: it lies
     // between the two (the route's slope at x_c = 40, from an independent derivative of the
     // prior 7.5 + 2 sin(x / 30)).
