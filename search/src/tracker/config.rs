@@ -32,8 +32,10 @@ pub struct TrackerConfig {
     improvements: Improvements,
     ilos: IlosConfig,
     zigzag: ZigZagConfig,
-    ret: ReturnConfig,
     route: RouteMapConfig,
+    /// The along span of what one step can plan, `2 sigma_max / tan(beta_min) + L_wp`, m
+    /// ([`Self::plan_span_m`]), kept so that a step needs no `tan`.
+    plan_span_m: f64,
 }
 
 impl TryFrom<TrackerSettings> for TrackerConfig {
@@ -64,8 +66,9 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
             IlosConfig::try_new(los.lookahead_m, 0.0)
                 .map_err(|_| TrackerError::InvalidConfig(Field::LosLookahead))?
         };
+        // Checked here, kept in the settings ([`Self::ret`] rebuilds it from them).
         let ret = &guidance.ret;
-        let ret = ReturnConfig::try_new(ret.threshold_m)
+        ReturnConfig::try_new(ret.threshold_m)
             .and_then(|c| c.with_tangent_baseline_m(ret.tangent_baseline_m))
             .map_err(|_| {
                 TrackerError::InvalidConfig(
@@ -143,13 +146,18 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
         check(positive(settings.envelope_step_m), Field::EnvelopeStep)?;
         settings.navigation.validate()?;
         settings.speed.validate()?;
+        let plan_span_m = plan_span_m(
+            settings.limits,
+            zigzag,
+            settings.guidance.waypoint_distance_m,
+        );
         Ok(Self {
             settings,
             improvements,
             ilos,
             zigzag,
-            ret,
             route,
+            plan_span_m,
         })
     }
 }
@@ -201,10 +209,18 @@ impl TrackerConfig {
             improvements: Improvements::PAPER,
             ilos: IlosConfig::PLAIN_UNIT,
             zigzag,
-            ret,
             route: RouteMapConfig::paper_method(),
+            // `tan` is not a `const fn`: the idle tracker never steps (it has no route), and
+            // a restart brings a checked configuration, which computes the span.
+            plan_span_m: f64::INFINITY,
         }
     };
+}
+
+/// `2 sigma_max / tan(beta_min) + L_wp`, m: the longest zig-zag leg (across the widest
+/// envelope at the shallowest angle) plus the waypoint distance.
+fn plan_span_m(limits: SigmaLimits, zigzag: ZigZagConfig, waypoint_distance_m: f64) -> f64 {
+    2.0 * limits.max_m() / libm::tan(zigzag.beta_min_rad()) + waypoint_distance_m
 }
 
 fn positive(value: f64) -> bool {
@@ -243,7 +259,8 @@ impl TrackerConfig {
     /// The return-to-route configuration.
     #[must_use]
     pub fn ret(&self) -> ReturnConfig {
-        self.ret
+        let ret = &self.settings.guidance.ret;
+        ReturnConfig::checked(ret.threshold_m, ret.tangent_baseline_m)
     }
 
     /// The route map configuration in force (least squares and the well-posedness anchor
@@ -251,6 +268,15 @@ impl TrackerConfig {
     #[must_use]
     pub fn route(&self) -> RouteMapConfig {
         self.route
+    }
+
+    /// The along span of what one step can plan, m: the longest zig-zag leg, across the
+    /// widest envelope at the shallowest angle, plus `L_wp`,
+    /// `2 sigma_max / tan(beta_min) + L_wp` (computed once, when the configuration is
+    /// checked).
+    #[must_use]
+    pub fn plan_span_m(&self) -> f64 {
+        self.plan_span_m
     }
 
     /// The catenary envelope's limits.
