@@ -314,6 +314,37 @@ impl<const N: usize> Envelope<N> {
         }
     }
 
+    /// The largest heading, relative to the route, that the cable can have anywhere while it
+    /// stays inside the envelope's ceiling `sigma_max` and bends no tighter than its lay
+    /// radius `R0 = T0 / (mu_n w)`, rad:
+    ///
+    /// ```text
+    /// psi_max = min( sqrt(2 sigma_max / R0), 1 )
+    /// ```
+    ///
+    /// A cable that turns from one side of the band towards the other at the tightest bend,
+    /// `y'' = 1 / R0`, from `y = -sigma_max` with `y' = 0`, reaches `y' = sqrt(2 sigma_max /
+    /// R0)` when it crosses the route (small angles); a cable that stays within `+/-sigma_max`
+    /// cannot cross more steeply. The envelope's profile starts parallel to the route at the
+    /// observation it grows from; this is how far from parallel the cable may be there. At
+    /// most 1 (a slope of one: a whole spacing of lateral shift per spacing, the allowance
+    /// beyond the table); infinite ceilings give 1. The trial cable (`R0` = 121.3 m,
+    /// `sigma_max` = 14.14 m): 0.483 rad, 27.7 degrees.
+    ///
+    /// ```
+    /// use cable_catenary::{CableParams, Envelope, SigmaLimits};
+    /// let envelope =
+    ///     Envelope::<2048>::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1)?;
+    /// assert!((envelope.heading_allowance_rad() - 0.4829).abs() < 1e-4);
+    /// # Ok::<(), cable_catenary::Error>(())
+    /// ```
+    #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+    pub fn heading_allowance_rad(&self) -> f64 {
+        let psi = libm::sqrt(2.0 * self.limits.max_m / self.params.initial_radius_m());
+        if psi.is_nan() { 1.0 } else { psi.min(1.0) }
+    }
+
     /// Linear interpolation of the table at `x_m >= 0` inside it; NaN outside.
     fn raw_lateral_m(&self, x_m: f64) -> f64 {
         let position = x_m / self.step_m;

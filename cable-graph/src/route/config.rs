@@ -77,6 +77,20 @@ pub struct RouteMapSettings {
     /// the route.
     #[cfg_attr(feature = "serde", serde(default))]
     pub min_run_span_m: f64,
+    /// How far apart along the route two observations of one run may be, m (finite,
+    /// non-negative). 0 is the paper's filter: the next observation continues the run when
+    /// it lies within `d_obs` of the last one (Euclidean distance in the cable frame).
+    /// Positive: it continues the run when it lies within `d_obs` of the last one *across*
+    /// the route and within this gap along it (module docs, "The consecutive-observation
+    /// filter").
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub run_gap_m: f64,
+    /// Whether the shape factors leave the cable's heading relative to the prior free up to
+    /// the envelope's [`heading_allowance_rad`](cable_catenary::Envelope::heading_allowance_rad)
+    /// (module docs, "The factors"); `false` is the paper's shape factor, whose catenary
+    /// allowance holds the cable parallel to the prior next to every observation.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub free_heading: bool,
 }
 
 impl RouteMapSettings {
@@ -95,6 +109,8 @@ impl RouteMapSettings {
             anchor_correlation: AnchorCorrelation::CatenaryLength,
             along_sigma_m: 0.01,
             min_run_span_m: 0.0,
+            run_gap_m: 0.0,
+            free_heading: false,
         }
     }
 
@@ -189,6 +205,9 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
         if !(s.min_run_span_m.is_finite() && s.min_run_span_m >= 0.0) {
             return Err(RouteError::InvalidConfig(ConfigField::MinRunSpan));
         }
+        if !(s.run_gap_m.is_finite() && s.run_gap_m >= 0.0) {
+            return Err(RouteError::InvalidConfig(ConfigField::RunGap));
+        }
         Ok(Self::from_checked(s))
     }
 }
@@ -210,6 +229,8 @@ pub struct RouteMapConfig {
     anchor_correlation: AnchorCorrelation,
     along_sigma_m: f64,
     min_run_span_m: f64,
+    run_gap_m: f64,
+    free_heading: bool,
 }
 
 impl RouteMapConfig {
@@ -282,6 +303,8 @@ impl RouteMapConfig {
             anchor_correlation: s.anchor_correlation,
             along_sigma_m: s.along_sigma_m,
             min_run_span_m: s.min_run_span_m,
+            run_gap_m: s.run_gap_m,
+            free_heading: s.free_heading,
         }
     }
 
@@ -375,6 +398,8 @@ impl RouteMapConfig {
             anchor_correlation: self.anchor_correlation,
             along_sigma_m: self.along_sigma_m,
             min_run_span_m: self.min_run_span_m,
+            run_gap_m: self.run_gap_m,
+            free_heading: self.free_heading,
         }
     }
 
@@ -430,6 +455,20 @@ impl RouteMapConfig {
     #[must_use]
     pub fn min_run_span_m(&self) -> f64 {
         self.min_run_span_m
+    }
+
+    /// The along-route gap over which an observation within `d_obs` across the route
+    /// continues a run, m (0: the paper's Euclidean `d_obs`).
+    #[must_use]
+    pub fn run_gap_m(&self) -> f64 {
+        self.run_gap_m
+    }
+
+    /// Whether the shape factors leave the cable's heading free up to the envelope's
+    /// heading allowance (`false`: the paper's shape factor).
+    #[must_use]
+    pub fn free_heading(&self) -> bool {
+        self.free_heading
     }
 }
 

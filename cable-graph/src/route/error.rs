@@ -53,6 +53,8 @@ pub enum ConfigField {
     AlongSigma,
     /// The along-route span a run must cover: finite and non-negative.
     MinRunSpan,
+    /// The along-route gap of a run: finite and non-negative.
+    RunGap,
     /// The envelope's `sigma_max`: it must be finite and positive (it is the anchor's
     /// default standard deviation).
     SigmaMax,
@@ -71,6 +73,7 @@ impl fmt::Display for ConfigField {
             Self::AnchorSigma => "anchor sigma",
             Self::AlongSigma => "along-track shape sigma",
             Self::MinRunSpan => "minimum run span",
+            Self::RunGap => "run gap",
             Self::SigmaMax => "the envelope's sigma_max",
             Self::EnvelopeStep => "the envelope table's step",
         })

@@ -385,7 +385,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             sigma_m: sigma_m.max(self.config.observation_sigma_m()),
         };
         let outcome = match self.run {
-            Some(run) if distance_m(&run.last, &observation) <= self.config.d_obs_m() => {
+            Some(run) if continues_run(&run.last, &observation, &self.config) => {
                 self.extend_run(run, slot)?
             }
             _ => self.start_run(slot)?,
@@ -606,7 +606,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let nodes = self.nodes_slice();
         match (nodes.get(i), nodes.get(i.wrapping_add(1))) {
             (Some(a), Some(b)) => {
-                let f = shape_factor(&self.envelope, self.along_information(), a, b);
+                let f = shape_factor(&self.envelope, &self.shape_model(), a, b);
                 [f.information.m11, f.information.m22]
             }
             _ => [0.0, 0.0],
@@ -614,9 +614,16 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     }
 
     #[cfg_attr(feature = "no-panic", inline(always))]
-    fn along_information(&self) -> f64 {
+    fn shape_model(&self) -> ShapeModel {
         let a = self.config.along_sigma_m();
-        1.0 / (a * a)
+        ShapeModel {
+            along_information: 1.0 / (a * a),
+            heading_allowance_rad: if self.config.free_heading() {
+                self.envelope.heading_allowance_rad()
+            } else {
+                0.0
+            },
+        }
     }
 
     #[cfg_attr(feature = "no-panic", inline(always))]
@@ -701,7 +708,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     fn solve_range(&mut self, lo: usize, hi: usize) -> Result<SolveReport, RouteError> {
         let n = self.grid.n;
         let w = hi.saturating_sub(lo) + 1;
-        let along_information = self.along_information();
+        let shape = self.shape_model();
         let RouteStorage {
             nodes,
             estimate,
@@ -723,7 +730,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             .skip(segments.start)
         {
             if let (Some(a), Some(b)) = (nodes.get(i), nodes.get(i + 1)) {
-                *f = shape_factor(&self.envelope, along_information, a, b);
+                *f = shape_factor(&self.envelope, &shape, a, b);
             }
         }
         let between_all = &*between;
@@ -1202,24 +1209,58 @@ fn prior_delta(a: &NodeSlot, b: &NodeSlot) -> Vector2<f64> {
     )
 }
 
-/// The shape factor between consecutive nodes `a` and `b`.
+/// What the shape factors are made of besides the envelope: the along-track information and
+/// the heading allowance (0 for the paper's shape factor).
+#[derive(Clone, Copy)]
+struct ShapeModel {
+    along_information: f64,
+    heading_allowance_rad: f64,
+}
+
+/// The shape factor between consecutive nodes `a` and `b`: the lateral allowance
+///
+/// ```text
+/// a_lat = max( y(d + h) - y(d),  psi_max h )      (psi_max = 0: the paper's)
+/// ```
+///
+/// where `y(d + h) - y(d)` is the lateral shift the catenary allows over one spacing at the
+/// segment's distance `d` from the nearest observation (or a whole spacing with none: the
+/// catenary's own rule beyond its table), and `psi_max h` the shift of a cable that crosses
+/// the segment at the largest heading relative to the prior it can have
+/// ([`Envelope::heading_allowance_rad`]). The envelope's profile grows from a point where
+/// the cable is parallel to the prior; an observation says where the cable is, not which
+/// way it runs, so without the second term a cable that crosses the prior at an angle cannot
+/// be followed: next to every observation the estimate keeps the prior's direction.
 #[cfg_attr(feature = "no-panic", inline(always))]
 fn shape_factor<const E: usize>(
     envelope: &Envelope<E>,
-    along_information: f64,
+    shape: &ShapeModel,
     a: &NodeSlot,
     b: &NodeSlot,
 ) -> Between {
     let delta = prior_delta(a, b);
-    // a_lat = y(d + h) - y(d): the lateral shift the catenary allows over one spacing at the
-    // segment's distance from the nearest observation, or a whole spacing with none (the
-    // catenary's own rule beyond its table).
     let d = nearest::segment_distance_m(a, b).unwrap_or(f64::INFINITY);
-    let a_lat = envelope.segment_allowance_m(d, delta.x);
+    let a_lat = envelope
+        .segment_allowance_m(d, delta.x)
+        .max(shape.heading_allowance_rad * delta.x);
     Between::new(
         delta,
-        Matrix2::new(along_information, 0.0, 0.0, 1.0 / (a_lat * a_lat)),
+        Matrix2::new(shape.along_information, 0.0, 0.0, 1.0 / (a_lat * a_lat)),
     )
+}
+
+/// Whether `next` continues the run whose last observation is `last`: within `d_obs` of it
+/// (the paper), or with a run gap within `d_obs` across the route and the gap along it.
+#[cfg_attr(feature = "no-panic", inline(always))]
+fn continues_run(last: &CablePoint, next: &CablePoint, config: &RouteMapConfig) -> bool {
+    let d_obs_m = config.d_obs_m();
+    let gap_m = config.run_gap_m();
+    if gap_m > 0.0 {
+        libm::fabs(next.normal_m - last.normal_m) <= d_obs_m
+            && libm::fabs(next.along_m - last.along_m) <= gap_m
+    } else {
+        distance_m(last, next) <= d_obs_m
+    }
 }
 
 fn distance_m(a: &CablePoint, b: &CablePoint) -> f64 {

@@ -103,6 +103,14 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
         } else if route.min_run_span_m == 0.0 {
             route.min_run_span_m = Improvements::MIN_RUN_SPAN_M;
         }
+        route.free_heading = on(Improvement::FreeHeading);
+        // As for the span: off, the paper's distance test; on, the settings' gap or the
+        // tracker's.
+        if !on(Improvement::LateralRuns) {
+            route.run_gap_m = 0.0;
+        } else if route.run_gap_m == 0.0 {
+            route.run_gap_m = Improvements::RUN_GAP_M;
+        }
         let route = route.build()?;
         let paper = Improvements::PAPER;
         let improvements = Improvements {
@@ -311,6 +319,17 @@ impl TrackerConfig {
         self.improvements
             .enabled
             .contains(Improvement::ConfirmedSpan)
+    }
+
+    /// The most classified frames without a line between two observations of one run
+    /// ([`Improvement::LateralRuns`]); `None` with it off (the paper's filter counts no
+    /// frames).
+    #[must_use]
+    pub fn run_gap_frames(&self) -> Option<u32> {
+        self.improvements
+            .enabled
+            .contains(Improvement::LateralRuns)
+            .then_some(super::Improvements::RUN_GAP_FRAMES)
     }
 
     /// The camera.

@@ -37,6 +37,8 @@ pub(super) struct EvidenceSpan {
     run_frames: u32,
     /// A dense run was accepted.
     confirmed: bool,
+    /// Classified frames without a line since the last observation.
+    since_line: u32,
 }
 
 impl EvidenceSpan {
@@ -46,6 +48,7 @@ impl EvidenceSpan {
         last_m: f64::NEG_INFINITY,
         run_frames: 0,
         confirmed: false,
+        since_line: 0,
     };
 
     /// Counts a classified frame; `new_run` when its observation started a run.
@@ -55,6 +58,17 @@ impl EvidenceSpan {
         } else {
             self.run_frames.saturating_add(1)
         };
+    }
+
+    /// Counts a classified frame without a line.
+    pub(super) fn count_miss(&mut self) {
+        self.since_line = self.since_line.saturating_add(1);
+    }
+
+    /// Takes the count of classified frames without a line since the last observation (the
+    /// frame with the next one resets it).
+    pub(super) fn take_misses(&mut self) -> u32 {
+        core::mem::take(&mut self.since_line)
     }
 
     /// An accepted observation at `along_m`, in a run of `run_len` observations.

@@ -49,11 +49,24 @@ pub enum Improvement {
     /// [`Improvements::CONFIRMED_SPAN_M`](super::Improvements::CONFIRMED_SPAN_M) along the
     /// route (the route map's envelope is unchanged).
     ConfirmedSpan,
+    /// Change 13: the route graph's shape factors leave the cable's heading relative to the
+    /// prior free up to the catenary's heading allowance
+    /// ([`RouteMapSettings::free_heading`](cable_graph::route::RouteMapSettings)) instead of
+    /// holding it parallel to the prior next to every observation.
+    FreeHeading,
+    /// Change 14: an observation continues a run when it lies within `d_obs` of the last one
+    /// across the route and within [`Improvements::RUN_GAP_M`](super::Improvements::RUN_GAP_M)
+    /// along it, with at most
+    /// [`Improvements::RUN_GAP_FRAMES`](super::Improvements::RUN_GAP_FRAMES) classified
+    /// frames without a line between them
+    /// ([`RouteMapSettings::run_gap_m`](cable_graph::route::RouteMapSettings)), instead of
+    /// within `d_obs` in distance.
+    LateralRuns,
 }
 
 impl Improvement {
     /// Every improvement, in the order of the tracker's module docs.
-    pub const ALL: [Self; 12] = [
+    pub const ALL: [Self; 14] = [
         Self::ZigzagAtOnce,
         Self::BearingFusion,
         Self::LocalSearch,
@@ -66,6 +79,8 @@ impl Improvement {
         Self::KeptEvidence,
         Self::RunSpan,
         Self::ConfirmedSpan,
+        Self::FreeHeading,
+        Self::LateralRuns,
     ];
 
     /// The name of a mission file or a scenario (`"bearing_fusion"`, ...).
@@ -91,6 +106,8 @@ impl Improvement {
             Self::KeptEvidence => "kept_evidence",
             Self::RunSpan => "run_span",
             Self::ConfirmedSpan => "confirmed_span",
+            Self::FreeHeading => "free_heading",
+            Self::LateralRuns => "lateral_runs",
         }
     }
 
@@ -113,7 +130,7 @@ impl Improvement {
 /// let set = ImprovementSet::ALL.without(Improvement::LocalSearch);
 /// assert!(!set.contains(Improvement::LocalSearch));
 /// assert!(set.contains(Improvement::BearingFusion));
-/// assert_eq!(set.iter().count(), 11);
+/// assert_eq!(set.iter().count(), 13);
 /// assert_eq!(ImprovementSet::NONE.with(Improvement::LocalSearch).iter().count(), 1);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -626,9 +626,16 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         let Some((observation, waypoint)) = seen else {
             if input.frame.is_some() {
                 self.state.evidence.count_frame(false);
+                self.state.evidence.count_miss();
             }
             return (facts, None);
         };
+        // Change 14: a run does not reach across more missed frames than a followed cable
+        // leaves between its lines.
+        let misses = self.state.evidence.take_misses();
+        if self.config.run_gap_frames().is_some_and(|most| misses > most) {
+            self.route.end_run();
+        }
         // Checked in `validate`: a refused covariance never reaches here.
         let sigma_m = match input.frame {
             Some(frame) => self.frame_sigma_m(&frame).ok(),

@@ -352,6 +352,21 @@ impl Improvements {
     /// `evidence`).
     pub const CONFIRMED_SPAN_M: f64 = 5.0;
 
+    /// Change 14 (`lateral_runs`): how far apart along the route two observations of one
+    /// run may be, m, when the route settings leave
+    /// [`RouteMapSettings::run_gap_m`](cable_graph::route::RouteMapSettings) at 0. Two
+    /// results of the CPU classifier (4.5 s apart) on a cable followed at 0.5 m/s are 2.3 m
+    /// apart: farther than `d_obs`, so the paper's distance test breaks the run between
+    /// every pair; this gap lets a run go on over the few results in a row the classifier
+    /// misses (the tracker's own count, [`Self::RUN_GAP_FRAMES`], bounds them).
+    pub const RUN_GAP_M: f64 = 10.0;
+
+    /// Change 14 (`lateral_runs`): the most classified frames without a line between two
+    /// observations of one run; one more ends the run. A cable followed at the CPU rate
+    /// gives a line in about one frame of three; isolated false positives at a fast image
+    /// rate are tens of frames apart, and must not chain into a run across the gap.
+    pub const RUN_GAP_FRAMES: u32 = 8;
+
     /// All of the changes at their defaults.
     pub const DEFAULT: Self = Self {
         enabled: ImprovementSet::ALL,
