@@ -135,3 +135,30 @@ proptest! {
         prop_assert!(a.is_finite() && a > 0.0);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 64 }))]
+
+    /// The heading allowance against a curve integrated step by step: from one edge of the
+    /// band (`y = -sigma_max`, parallel to the route) at the tightest bend `1 / R0`, the
+    /// slope where the curve crosses the route is `sqrt(2 sigma_max / R0)` (capped at 1).
+    #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: thousands of integration steps
+    fn heading_allowance_is_the_slope_of_the_tightest_crossing(
+        params in cable(),
+        sigma_max in 3.5..40.0_f64,
+    ) {
+        let limits = SigmaLimits::try_new(3.0, sigma_max).unwrap();
+        let envelope = Envelope::<64>::try_new(params, limits, 1.0).unwrap();
+        let radius = params.initial_radius_m();
+        let (mut y, mut slope, dx) = (-sigma_max, 0.0_f64, 1e-3 * radius.min(sigma_max));
+        while y < 0.0 && slope < 1.0 {
+            // Semi-implicit Euler on y'' = 1/R (small slopes: the curvature is y'').
+            slope += dx / radius;
+            y += slope * dx;
+        }
+        let psi = envelope.heading_allowance_rad();
+        prop_assert!(psi > 0.0 && psi <= 1.0);
+        prop_assert!((psi - slope.min(1.0)).abs() <= 0.01 * psi.max(0.01), "{} {}", psi, slope);
+    }
+}

@@ -53,6 +53,12 @@ pub const CT_IMPROVEMENT_RUN_SPAN: u16 = 1 << 10;
 /// Improvement bit: the searched corridor stays the full band until the evidence is
 /// confirmed.
 pub const CT_IMPROVEMENT_CONFIRMED_SPAN: u16 = 1 << 11;
+/// Improvement bit: the route graph's shape factors leave the cable's heading free up to the
+/// catenary's heading allowance.
+pub const CT_IMPROVEMENT_FREE_HEADING: u16 = 1 << 12;
+/// Improvement bit: an observation continues a run by its offset across the route, over a
+/// bounded gap along it.
+pub const CT_IMPROVEMENT_LATERAL_RUNS: u16 = 1 << 13;
 
 /// Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 pub const CT_ANCHOR_INDEPENDENT: u32 = 0;
@@ -375,8 +381,11 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
             anchor_sigma_m: (c.has_anchor_sigma != 0).then_some(c.anchor_sigma_m),
             anchor_correlation,
             along_sigma_m: c.along_sigma_m,
-            // Not in the C settings: the tracker's `run_span` switch sets it.
+            // Not in the C settings: the tracker's `run_span`, `lateral_runs` and
+            // `free_heading` switches set them.
             min_run_span_m: 0.0,
+            run_gap_m: 0.0,
+            free_heading: false,
         },
         limits,
         cable,

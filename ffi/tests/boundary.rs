@@ -240,6 +240,8 @@ fn presets_refuse_null_misaligned_and_bad_cameras_without_writing() {
         CT_IMPROVEMENT_KEPT_EVIDENCE,
         CT_IMPROVEMENT_RUN_SPAN,
         CT_IMPROVEMENT_CONFIRMED_SPAN,
+        CT_IMPROVEMENT_FREE_HEADING,
+        CT_IMPROVEMENT_LATERAL_RUNS,
     ];
     assert_eq!(
         settings().improvement_set,

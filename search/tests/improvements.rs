@@ -53,15 +53,21 @@ fn the_paper_method_has_no_improvement_end_to_end() {
         assert!(!config.detector().line_checks());
         assert!(!config.keeps_evidence());
         assert_eq!(config.route().min_run_span_m(), 0.0);
+        assert_eq!(config.route().run_gap_m(), 0.0);
+        assert!(!config.route().free_heading());
+        assert_eq!(config.run_gap_frames(), None);
     }
     let all = TrackerSettings::paper_trial(camera()).build().unwrap();
     assert_eq!(all.improvements(), ImprovementSet::ALL);
     assert!(all.zigzag_at_once() && all.detector().line_checks());
-    // The route map's own settings, with the tracker's run span (change 11).
+    // The route map's own settings, with the tracker's run span (change 11), free heading
+    // (change 13) and run gap (change 14).
     assert_eq!(
         all.route(),
         RouteMapSettings {
             min_run_span_m: cable_search::Improvements::MIN_RUN_SPAN_M,
+            free_heading: true,
+            run_gap_m: cable_search::Improvements::RUN_GAP_M,
             ..RouteMapSettings::paper_trial()
         }
         .build()
@@ -73,6 +79,13 @@ fn the_paper_method_has_no_improvement_end_to_end() {
     assert_eq!(given.build().unwrap().route().min_run_span_m(), 2.5);
     let off = given.with_improvements(ImprovementSet::ALL.without(Improvement::RunSpan));
     assert_eq!(off.build().unwrap().route().min_run_span_m(), 0.0);
+    // So is a run gap, and switched off it is the paper's distance test.
+    let mut given = TrackerSettings::paper_trial(camera());
+    given.route.run_gap_m = 6.0;
+    assert_eq!(given.build().unwrap().route().run_gap_m(), 6.0);
+    let off = given.with_improvements(ImprovementSet::ALL.without(Improvement::LateralRuns));
+    let off = off.build().unwrap();
+    assert_eq!((off.route().run_gap_m(), off.run_gap_frames()), (0.0, None));
 }
 
 #[test]
@@ -96,6 +109,9 @@ fn each_switch_turns_off_its_change_alone() {
             but.keeps_evidence() != all.keeps_evidence(),
             but.route().min_run_span_m() != all.route().min_run_span_m(),
             but.confirms_evidence() != all.confirms_evidence(),
+            but.route().free_heading() != all.route().free_heading(),
+            but.route().run_gap_m() != all.route().run_gap_m()
+                || but.run_gap_frames() != all.run_gap_frames(),
         ];
         let which: Vec<usize> = (0..differs.len()).filter(|&k| differs[k]).collect();
         let expected = Improvement::ALL.iter().position(|j| *j == i).unwrap();

@@ -633,7 +633,11 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         // Change 14: a run does not reach across more missed frames than a followed cable
         // leaves between its lines.
         let misses = self.state.evidence.take_misses();
-        if self.config.run_gap_frames().is_some_and(|most| misses > most) {
+        if self
+            .config
+            .run_gap_frames()
+            .is_some_and(|most| misses > most)
+        {
             self.route.end_run();
         }
         // Checked in `validate`: a refused covariance never reaches here.

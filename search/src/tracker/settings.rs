@@ -365,7 +365,7 @@ impl Improvements {
     /// observations of one run; one more ends the run. A cable followed at the CPU rate
     /// gives a line in about one frame of three; isolated false positives at a fast image
     /// rate are tens of frames apart, and must not chain into a run across the gap.
-    pub const RUN_GAP_FRAMES: u32 = 8;
+    pub const RUN_GAP_FRAMES: u32 = 4;
 
     /// All of the changes at their defaults.
     pub const DEFAULT: Self = Self {
