@@ -69,6 +69,14 @@
 // confirmed.
 #define CT_IMPROVEMENT_CONFIRMED_SPAN (1 << 11)
 
+// Improvement bit: the route graph's shape factors leave the cable's heading free up to the
+// catenary's heading allowance.
+#define CT_IMPROVEMENT_FREE_HEADING (1 << 12)
+
+// Improvement bit: an observation continues a run by its offset across the route, over a
+// bounded gap along it.
+#define CT_IMPROVEMENT_LATERAL_RUNS (1 << 13)
+
 // Anchors: every node's anchor has information `1 / sigma_anchor^2`.
 #define CT_ANCHOR_INDEPENDENT 0
 
@@ -84,12 +92,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19856
+#define CT_TRACKER_HEADER_SIZE 19888
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19664
+#define CT_TRACKER_HEADER_SIZE 19696
 #endif
 
 // Bytes of storage per route node.

@@ -48,10 +48,10 @@ pub const CT_TRACKER_ALIGN: usize = 8;
 
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "64")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 19856;
+pub const CT_TRACKER_HEADER_SIZE: usize = 19888;
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "32")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 19664;
+pub const CT_TRACKER_HEADER_SIZE: usize = 19696;
 
 /// Bytes of storage per route node.
 pub const CT_TRACKER_NODE_SIZE: usize = 512;

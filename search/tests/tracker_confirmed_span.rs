@@ -1,7 +1,8 @@
 //! `confirmed_span`: after a sparse accepted run (three lines among some twenty frames) the
 //! search still spans the full band; after a dense one, or with the switch off, it searches
 //! the route map's envelope about the evidence. The local search (which narrows the band about
-//! the last line for its own distance whatever the route map says) is off in all three.
+//! the last line for its own distance whatever the route map says) is off in all three, and
+//! so is `lateral_runs`, whose frame count would end the sparse run before it is accepted.
 
 use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
 use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
@@ -77,7 +78,9 @@ fn a_sparse_run_leaves_the_full_band_a_dense_one_closes_it() {
     let sparse = [0, 10, 20];
     let dense = [0, 3, 6, 9, 12];
     let sigma_max = 14.14;
-    let on = ImprovementSet::ALL.without(Improvement::LocalSearch);
+    let on = ImprovementSet::ALL
+        .without(Improvement::LocalSearch)
+        .without(Improvement::LateralRuns);
     let (offset, sigma) = first_search_after_acceptance(on, &sparse);
     assert!(
         sigma < sigma_max - 1.0,

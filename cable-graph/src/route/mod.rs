@@ -16,7 +16,10 @@
 //!   over one spacing `h` at the segment's along-distance `d_i` from the nearest accepted
 //!   observation (0 when one lies in the segment, else the nearer end node's distance), which is
 //!   a whole spacing when nothing was seen (the catenary's own rule beyond its table) and is
-//!   floored by `cable_catenary::MIN_ALLOWANCE_FRACTION` so that it stays finite at `d = 0`. The
+//!   floored by `cable_catenary::MIN_ALLOWANCE_FRACTION` so that it stays finite at `d = 0`;
+//!   with [`RouteMapSettings::free_heading`] at least `psi_max h`, the shift of a cable that
+//!   crosses the segment at the steepest heading relative to the prior it can have
+//!   ([`cable_catenary::Envelope::heading_allowance_rad`]). The
 //!   shape is therefore stiff next to what was seen and free far from it. Recomputed at every
 //!   solve (for the window's segments in a windowed one), as `d_i` changes with every
 //!   accepted run.
@@ -51,6 +54,15 @@
 //! reached `N_obs`, so an isolated detection never reaches the map. Frames without a
 //! detection do not break a run (the vehicle may miss the cable in one image); the tracker
 //! breaks it explicitly with [`RouteMap::end_run`] when tracking is lost.
+//!
+//! With [`RouteMapSettings::run_gap_m`] `= g > 0` the test is made across and along the
+//! route apart: the next observation continues the run when
+//! `|y_next - y_last| <= d_obs` and `|x_next - x_last| <= g`. Two detections of one cable
+//! agree across the route within the tile size wherever along it they were made; along it
+//! they are as far apart as the vehicle flew between them, which the Euclidean test counts
+//! against them (at 0.2 m/s and one classified image every 4.5 s, two images that missed
+//! the cable put the next line 2.7 m on). The caller bounds how many missed images a run may
+//! reach across by ending it ([`RouteMap::end_run`]).
 //!
 //! # Association
 //!
