@@ -62,19 +62,18 @@ fn field_trial_headline_metrics() {
         "lawnmower distance {mower_dist}"
     );
     assert!(mower_insp > 95.0, "lawnmower inspection {mower_insp}");
-    // Tracker: seeded values (seeds 1-4, release and debug builds alike) with the tracker's
-    // bearing fusion, local search, immediate zig-zag, miss budget, integral LOS and
-    // acquisition sweep: initial 62.0, follow-up 68.2, combined 84.8, distance 35.2, survey
-    // 30.0 (the paper's rules give about 23 / 25 / 41 / 32 / 13 over 20 seeds; the dives
+    // Tracker: seeded values (seeds 1-4, release and debug builds alike) with every
+    // improvement: initial 73.6, follow-up 76.1, combined 95.7, distance 37.8, survey 36.1
+    // (the paper's rules give about 23 / 25 / 41 / 32 / 13 over 20 seeds; the dives
     // 10-30 / 36-55 / 52-59 / 21-35 / 12-21). The bands are a few points wide: the closed
     // loop is chaotic, so a rounding change in a solver can move a 4-seed mean by a point
     // or two, but a regression towards the paper's figures fails.
-    assert!((57.0..=67.0).contains(&initial), "initial {initial}");
-    assert!((63.0..=74.0).contains(&follow), "follow-up {follow}");
-    assert!((80.0..=89.0).contains(&combined), "combined {combined}");
+    assert!((68.0..=79.0).contains(&initial), "initial {initial}");
+    assert!((70.0..=82.0).contains(&follow), "follow-up {follow}");
+    assert!((90.0..=100.0).contains(&combined), "combined {combined}");
     assert!(combined >= initial.max(follow), "combined below a part");
-    assert!((33.0..=38.0).contains(&distance), "distance {distance}");
-    assert!((27.0..=33.5).contains(&survey), "survey {survey}");
+    assert!((35.0..=40.5).contains(&distance), "distance {distance}");
+    assert!((33.0..=39.5).contains(&survey), "survey {survey}");
     // And the point of the method: well above the lawnmower's survey efficiency.
     assert!(
         survey > 1.5 * mower_insp * mower_dist / 100.0,
