@@ -44,6 +44,8 @@ enum ConfigChoice {
         max_iterations: u8,
         anchor: Option<(Real, bool)>,
         along_sigma: Option<Real>,
+        run_gap: Option<Real>,
+        free_heading: bool,
     },
 }
 
@@ -255,6 +257,8 @@ fn config(choice: &ConfigChoice) -> Option<(RouteMapConfig, SigmaLimits)> {
         max_iterations,
         anchor,
         along_sigma,
+        run_gap,
+        free_heading,
     } = choice
     else {
         return Some((RouteMapConfig::paper_trial(), SigmaLimits::PAPER_TRIAL));
@@ -295,6 +299,20 @@ fn config(choice: &ConfigChoice) -> Option<(RouteMapConfig, SigmaLimits)> {
     if let Some(a) = along_sigma {
         let result = config.with_along_sigma_m(a.get());
         assert_eq!(result.is_ok(), positive(a.get()));
+        config = result.ok()?;
+    }
+    if run_gap.is_some() || *free_heading {
+        let gap = run_gap.map_or(0.0, |g| g.get());
+        let mut settings = config.settings();
+        settings.run_gap_m = gap;
+        settings.free_heading = *free_heading;
+        let result = settings.build();
+        let valid = gap.is_finite() && gap >= 0.0;
+        assert_eq!(
+            result.err(),
+            (!valid).then_some(RouteError::InvalidConfig(ConfigField::RunGap)),
+            "run gap {gap}"
+        );
         config = result.ok()?;
     }
     Some((config, limits))
