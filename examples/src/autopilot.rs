@@ -8,6 +8,7 @@ use cable_search::{FrameRefusal, SpeedRequest};
 use nalgebra::Point2;
 
 use crate::camera::N;
+use crate::step_times::StepSample;
 
 /// A classifier result: the tiles of an image and the ESTIMATED pose at which the image was
 /// taken (the result arrives one processing period later).
@@ -82,6 +83,11 @@ pub trait Autopilot {
 
     /// The current route estimate, if the pilot keeps one.
     fn route(&self) -> Option<Vec<RouteRow>> {
+        None
+    }
+
+    /// The wall times of the steps since the last call, if the pilot times them.
+    fn take_step_times(&mut self) -> Option<Vec<StepSample>> {
         None
     }
 

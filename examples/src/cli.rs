@@ -33,4 +33,8 @@ pub struct Cli {
     /// and print one row per configuration (an array of objects with `--json`).
     #[arg(long)]
     pub ablation: bool,
+    /// Time every tracker step (wall clock) and report, per survey kind, the median, the
+    /// 99th percentile and the worst step, the re-solves and the final exact solve apart.
+    #[arg(long)]
+    pub step_times: bool,
 }

@@ -16,6 +16,7 @@ pub mod run;
 pub mod scenario;
 pub mod site;
 pub mod spatial;
+pub mod step_times;
 pub mod svg;
 pub mod tracker;
 pub mod trial;

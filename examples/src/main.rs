@@ -110,7 +110,8 @@ fn real_main() -> anyhow::Result<()> {
     if cli.ablation {
         return ablation(&cli, &scenario, seed);
     }
-    let setup = Setup::new(scenario).map_err(anyhow::Error::msg)?;
+    let mut setup = Setup::new(scenario).map_err(anyhow::Error::msg)?;
+    setup.time_steps = cli.step_times;
     let runs = cli.runs;
     // The table compares the scenario's rules with the paper's on the same seeds.
     let set = setup
@@ -181,6 +182,9 @@ fn real_main() -> anyhow::Result<()> {
     let mower = setup.scenario.lawnmower.enabled.then_some(&summary);
     println!("{}", report::rules_table(&rows, true, mower));
     print!("{}", report::table_notes(&setup, &summary, set));
+    if let Some(t) = &summary.step_times {
+        print!("{}", t.lines(summary.runs));
+    }
     println!(
         "Plots and CSVs of the median run (seed {}) written to {}",
         median

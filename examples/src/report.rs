@@ -10,8 +10,9 @@ use tabled::settings::{Alignment, Span, Style};
 
 use crate::faults::FaultCounts;
 use crate::metrics::{Metrics, RouteMetrics};
-use crate::run::{Setup, Trial};
+use crate::run::{Setup, SurveyOutcome, Trial};
 use crate::scenario::Scenario;
+use crate::step_times::StepTimes;
 use cable_search::ImprovementSet;
 
 /// Mean and sample standard deviation of one metric over the runs, in percent; NaN when
@@ -123,6 +124,10 @@ pub struct Summary {
     /// Classifier results per tracker survey (mean) and the share with cable truly in view.
     #[serde(skip)]
     pub frames: (f64, f64),
+    /// The wall times of the tracker's steps, when the setup timed them (`--step-times`);
+    /// absent from the JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step_times: Option<StepTimes>,
 }
 
 /// Writes each `Stat` of `metrics` as two flat entries, `name: mean` and `name_sd: sd`.
@@ -252,6 +257,14 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
             frames as f64 / ns,
             frames_cable as f64 / frames.max(1) as f64,
         ),
+        step_times: setup.time_steps.then(|| {
+            let timed = |survey: fn(&Trial) -> Option<&SurveyOutcome>| {
+                trials
+                    .iter()
+                    .filter_map(move |t| survey(t)?.step_times.as_deref())
+            };
+            StepTimes::of(timed(|t| t.initial.as_ref()), timed(|t| t.follow_up.as_ref()))
+        }),
     }
 }
 

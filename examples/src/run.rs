@@ -26,6 +26,7 @@ use crate::faults::{FaultCounts, Faults};
 use crate::frame::SurveyFrame;
 use crate::metrics::Coverage;
 use crate::scenario::{Direction, Scenario};
+use crate::step_times::StepSample;
 use crate::vehicle::Vehicle;
 use crate::world::World;
 
@@ -51,6 +52,8 @@ pub struct Setup {
     pub truth_cable: Vec<(f64, f64)>,
     /// The prior's points in the survey frame, `(x_c, y_c)` sorted by `x_c`.
     pub prior_cable: Vec<(f64, f64)>,
+    /// Time every tracker step ([`crate::step_times`]); false from [`Setup::new`].
+    pub time_steps: bool,
 }
 
 impl Setup {
@@ -92,6 +95,7 @@ impl Setup {
             coverage,
             truth_cable,
             prior_cable,
+            time_steps: false,
         })
     }
 
@@ -164,6 +168,9 @@ pub struct SurveyOutcome {
     pub faults: FaultCounts,
     /// Times of the steps whose navigation estimate was reset, s.
     pub nav_resets_s: Vec<f64>,
+    /// The wall time of each of the pilot's steps, when the setup asks for them and the
+    /// pilot keeps them.
+    pub step_times: Option<Vec<StepSample>>,
 }
 
 impl SurveyOutcome {
@@ -230,6 +237,7 @@ pub fn fly(
         first_refusal: None,
         faults: FaultCounts::default(),
         nav_resets_s: Vec::new(),
+        step_times: None,
     };
     let faults = &sc.faults;
     streams.faults.start_survey();
@@ -369,6 +377,7 @@ pub fn fly(
     out.duration_s = step as f64 * dt;
     out.distance_m = vehicle.distance_m - d0;
     out.route = pilot.route();
+    out.step_times = pilot.take_step_times();
     out.faults = streams.faults.counts.since(&counts_before);
     out
 }

@@ -19,6 +19,7 @@ use crate::camera::N;
 use crate::frame::SurveyFrame;
 use crate::run::{Setup, Streams, SurveyOutcome, fly, start_vehicle};
 use crate::scenario::Scenario;
+use crate::step_times::{self, StepSample};
 use crate::trial::direction;
 
 /// Envelope table capacity: 0.1 m steps; the trial catenary reaches `sigma_max` within
@@ -136,6 +137,8 @@ impl Buffers {
 pub struct TrackerPilot<'a, F: TrackFrame> {
     tracker: Tracker<'a, N, ENVELOPE, F>,
     frame: F,
+    /// The wall time of each step, when the setup asks for them.
+    step_times: Option<Vec<StepSample>>,
 }
 
 impl<F: TrackFrame> Autopilot for TrackerPilot<'_, F> {
@@ -151,10 +154,13 @@ impl<F: TrackFrame> Autopilot for TrackerPilot<'_, F> {
                 tiles: f.tiles,
             }),
         };
-        let report = self
-            .tracker
-            .step(&step)
-            .map_err(|e| format!("tracker: {e}"))?;
+        let tracker = &mut self.tracker;
+        let report = step_times::timed(self.step_times.as_mut(), || {
+            let result = tracker.step(&step);
+            let mode = tracker.mode();
+            (result, mode)
+        })
+        .map_err(|e| format!("tracker: {e}"))?;
         // A pose the tracker does not trust is a refusal: it holds its last command, as the
         // loop does for an error.
         if let PoseCheck::Held { poses } = report.pose {
@@ -188,6 +194,10 @@ impl<F: TrackFrame> Autopilot for TrackerPilot<'_, F> {
                 })
                 .collect(),
         )
+    }
+
+    fn take_step_times(&mut self) -> Option<Vec<StepSample>> {
+        self.step_times.as_mut().map(std::mem::take)
     }
 
     fn start_follow_up(&mut self) -> Result<(), String> {
@@ -242,7 +252,11 @@ fn fly_in_frame<F: TrackFrame + Copy>(
     let dir = direction(sc.survey.direction);
     let tracker = Tracker::try_new(cfg, frame, setup.interval, dir, prior, storage)
         .map_err(|e| format!("tracker: {e}"))?;
-    let mut pilot = TrackerPilot { tracker, frame };
+    let mut pilot = TrackerPilot {
+        tracker,
+        frame,
+        step_times: setup.time_steps.then(Vec::new),
+    };
     let mut streams = Streams::new(seed, 0);
     let mut vehicle = start_vehicle(setup, sc.survey.direction, &mut streams);
     let initial = fly(setup, &mut vehicle, &mut pilot, &mut streams, 0.0, limit_s);
