@@ -263,7 +263,10 @@ pub fn summarise(setup: &Setup, trials: &[Trial], seed: u64) -> Summary {
                     .iter()
                     .filter_map(move |t| survey(t)?.step_times.as_deref())
             };
-            StepTimes::of(timed(|t| t.initial.as_ref()), timed(|t| t.follow_up.as_ref()))
+            StepTimes::of(
+                timed(|t| t.initial.as_ref()),
+                timed(|t| t.follow_up.as_ref()),
+            )
         }),
     }
 }

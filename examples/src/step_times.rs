@@ -256,9 +256,7 @@ mod tests {
         ];
         let surveys = [&run_a[..], &run_b[..]];
         let s = SurveySteps::of(surveys.iter().copied());
-        let Some(s) = s else {
-            panic!("no statistics")
-        };
+        let Some(s) = s else { panic!("no statistics") };
         // The worst step is run b's return, not either final solve.
         assert_eq!(s.steps.steps, 5);
         assert_eq!(s.steps.worst_us, 50.0);

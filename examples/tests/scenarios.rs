@@ -3,7 +3,7 @@
 
 use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
 
-const SHIPPED: [(&str, &str); 13] = [
+const SHIPPED: [(&str, &str); 15] = [
     ("field-trial", include_str!("../scenarios/field-trial.toml")),
     (
         "field-trial-lwp6",
@@ -18,6 +18,14 @@ const SHIPPED: [(&str, &str); 13] = [
         include_str!("../scenarios/sim-2fp-25fn.toml"),
     ),
     ("cable-100km", include_str!("../scenarios/cable-100km.toml")),
+    (
+        "cable-100km-100k-nodes",
+        include_str!("../scenarios/cable-100km-100k-nodes.toml"),
+    ),
+    (
+        "cable-100km-1m-nodes",
+        include_str!("../scenarios/cable-100km-1m-nodes.toml"),
+    ),
     (
         "field-trial-faults",
         include_str!("../scenarios/field-trial-faults.toml"),
@@ -98,6 +106,36 @@ fn every_shipped_scenario_parses_and_builds() {
         SHIPPED.len() + ROUTES.len(),
         "a scenario file is not covered by this test"
     );
+}
+
+/// The finer-graph twins of `cable-100km` differ from it in their names, their node count
+/// and the lawnmower only (parsed and validated, not flown: a million nodes is for
+/// `--step-times` runs).
+#[test]
+fn the_100km_twins_differ_from_cable_100km_in_nodes_and_lawnmower_only() {
+    let parse = |name: &str| {
+        let text = SHIPPED
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or("", |(_, t)| *t);
+        Scenario::from_toml(text).unwrap_or_else(|e| panic!("{name}: {e}"))
+    };
+    let base = parse("cable-100km");
+    assert_eq!(base.prior.nodes, 10_001);
+    assert!(base.lawnmower.enabled);
+    for (name, nodes) in [
+        ("cable-100km-100k-nodes", 100_001),
+        ("cable-100km-1m-nodes", 1_000_000),
+    ] {
+        let mut twin = parse(name);
+        assert_eq!(twin.prior.nodes, nodes, "{name}");
+        assert!(!twin.lawnmower.enabled, "{name}");
+        twin.name.clone_from(&base.name);
+        twin.description.clone_from(&base.description);
+        twin.prior.nodes = base.prior.nodes;
+        twin.lawnmower.enabled = true;
+        assert_eq!(format!("{twin:?}"), format!("{base:?}"), "{name}");
+    }
 }
 
 #[test]
