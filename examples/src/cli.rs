@@ -37,4 +37,9 @@ pub struct Cli {
     /// 99th percentile and the worst step, the re-solves and the final exact solve apart.
     #[arg(long)]
     pub step_times: bool,
+    /// With `--step-times`: fly every seed this many times and keep each step's shortest
+    /// time (the flights are identical), so that a step the scheduler preempted in one
+    /// flight is timed by another.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100))]
+    pub step_repeats: u64,
 }

@@ -13,7 +13,7 @@ use cable_survey::cli::Cli;
 use cable_survey::report::{self, RulesRow};
 use cable_survey::run::{Setup, Trial};
 use cable_survey::scenario::{Scenario, TrackerMethod};
-use cable_survey::{output, trial};
+use cable_survey::{output, step_times, trial};
 
 fn load(cli: &Cli) -> anyhow::Result<Scenario> {
     match &cli.scenario {
@@ -51,6 +51,26 @@ fn with_rules(scenario: &Scenario, set: Option<ImprovementSet>) -> anyhow::Resul
     }
     s.lawnmower.enabled = false;
     Setup::new(s).map_err(anyhow::Error::msg)
+}
+
+/// `--step-repeats`: keeps each tracker step's shorter time of `trials` and `again`, the
+/// same seeds flown twice.
+fn keep_faster_steps(trials: &mut [Trial], again: &[Trial]) -> anyhow::Result<()> {
+    for (t, a) in trials.iter_mut().zip(again) {
+        for (s, r) in [
+            (&mut t.initial, &a.initial),
+            (&mut t.follow_up, &a.follow_up),
+        ] {
+            let again = r
+                .as_ref()
+                .and_then(|r| r.step_times.as_deref())
+                .unwrap_or_default();
+            if let Some(first) = s.as_mut().and_then(|s| s.step_times.as_deref_mut()) {
+                step_times::keep_faster(first, again).map_err(anyhow::Error::msg)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 fn progress(total: u64) -> anyhow::Result<ProgressBar> {
@@ -122,8 +142,19 @@ fn real_main() -> anyhow::Result<()> {
     let paper = (!cli.json && set != ImprovementSet::NONE)
         .then(|| with_rules(&setup.scenario, None))
         .transpose()?;
-    let bar = progress(runs * if paper.is_some() { 2 } else { 1 })?;
-    let trials = fly(&setup, seed, runs, &bar)?;
+    let flights = if setup.time_steps {
+        cli.step_repeats
+    } else {
+        1
+    };
+    let bar = progress(runs * (flights + u64::from(paper.is_some())))?;
+    let mut trials = fly(&setup, seed, runs, &bar)?;
+    if setup.time_steps {
+        for _ in 1..cli.step_repeats {
+            let again = fly(&setup, seed, runs, &bar)?;
+            keep_faster_steps(&mut trials, &again)?;
+        }
+    }
     let paper_trials = match &paper {
         Some(p) => Some(fly(p, seed, runs, &bar)?),
         None => None,

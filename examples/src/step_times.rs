@@ -71,6 +71,29 @@ pub fn timed<E>(
     result
 }
 
+/// Keeps, step by step, the shorter of two timings of the same flight (a survey flown again
+/// with the same seed takes the same steps): a step the scheduler preempted in one flight is
+/// timed by the other, so that what remains is the step's own cost.
+///
+/// # Errors
+/// When the flights differ (another number of steps, or a step that did something else).
+pub fn keep_faster(samples: &mut [StepSample], again: &[StepSample]) -> Result<(), String> {
+    if samples.len() != again.len() {
+        return Err(format!(
+            "step times: a repeated flight took {} steps, the first {}",
+            again.len(),
+            samples.len()
+        ));
+    }
+    for (k, (s, a)) in samples.iter_mut().zip(again).enumerate() {
+        if (s.mode, s.kind) != (a.mode, a.kind) {
+            return Err(format!("step times: step {k} differs in a repeated flight"));
+        }
+        s.time_us = s.time_us.min(a.time_us);
+    }
+    Ok(())
+}
+
 /// Median, 99th percentile and worst of a set of step times.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Distribution {
@@ -270,6 +293,24 @@ mod tests {
             s.final_solve.map(|f| (f.steps, f.median_us, f.worst_us)),
             Some((2, 700.0, 900.0))
         );
+    }
+
+    #[test]
+    fn the_faster_timing_of_each_step_is_kept_and_other_flights_refused() {
+        let mut first = [
+            sample(2.0, Mode::Search, StepKind::Guidance),
+            sample(4000.0, Mode::Follow, StepKind::ReSolve),
+        ];
+        let again = [
+            sample(3.0, Mode::Search, StepKind::Guidance),
+            sample(20.0, Mode::Follow, StepKind::ReSolve),
+        ];
+        assert_eq!(keep_faster(&mut first, &again), Ok(()));
+        assert_eq!(first.map(|s| s.time_us), [2.0, 20.0]);
+        assert!(keep_faster(&mut first, &again[..1]).is_err());
+        let other = [again[0], sample(20.0, Mode::Follow, StepKind::Guidance)];
+        assert!(keep_faster(&mut first, &other).is_err());
+        assert_eq!(first.map(|s| s.time_us), [2.0, 20.0]);
     }
 
     #[test]
