@@ -323,6 +323,44 @@ fn rms(errors: impl Iterator<Item = f64>) -> f64 {
     }
 }
 
+/// The metric points' `x_c`, sorted, with their indices: the nearest point to a node in
+/// O(log N) instead of a scan of all N (a million-node route against 10,000 points).
+struct PointsByAlong(Vec<(f64, usize)>);
+
+impl PointsByAlong {
+    fn new(points: &[(f64, f64, bool, bool)]) -> Self {
+        let mut v: Vec<(f64, usize)> = points.iter().enumerate().map(|(k, p)| (p.0, k)).collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        Self(v)
+    }
+
+    /// The index of the point whose `x_c` is nearest `along_m`, the first in the points'
+    /// order among equally near ones (what a scan with `min_by` finds).
+    fn nearest(&self, along_m: f64) -> Option<usize> {
+        let v = &self.0;
+        let i = v.partition_point(|p| p.0 < along_m);
+        // The lowest-index point among those at `x` (sorted by `x_c`, then index).
+        let first_of = |x: f64| v.get(v.partition_point(|p| p.0 < x)).copied();
+        let left = i
+            .checked_sub(1)
+            .and_then(|j| v.get(j))
+            .and_then(|p| first_of(p.0));
+        let right = v.get(i).copied();
+        match (left, right) {
+            (Some(l), Some(r)) => {
+                let (dl, dr) = ((l.0 - along_m).abs(), (r.0 - along_m).abs());
+                Some(match dl.total_cmp(&dr) {
+                    std::cmp::Ordering::Less => l.1,
+                    std::cmp::Ordering::Greater => r.1,
+                    std::cmp::Ordering::Equal => l.1.min(r.1),
+                })
+            }
+            (Some(p), None) | (None, Some(p)) => Some(p.1),
+            (None, None) => None,
+        }
+    }
+}
+
 /// The route metrics of one route estimate against the true cable.
 ///
 /// `truth` is the true cable and `prior` the prior route, both `(x_c, y_c)` sorted by `x_c`;
@@ -345,12 +383,13 @@ pub fn route_figures(
     let prior_rms = rms(nodes
         .iter()
         .filter_map(|(r, y)| normal_at(prior, r.along_m).map(|p| p - y)));
+    let by_along = PointsByAlong::new(points);
     let inspected = rms(nodes
         .iter()
         .filter(|(r, _)| {
-            points
-                .iter()
-                .min_by(|a, b| (a.0 - r.along_m).abs().total_cmp(&(b.0 - r.along_m).abs()))
+            by_along
+                .nearest(r.along_m)
+                .and_then(|k| points.get(k))
                 .is_some_and(|p| p.2 && p.3)
         })
         .map(|(r, y)| r.estimate_m - y));
@@ -427,5 +466,32 @@ impl Trial {
             m.displaced_inspection = d;
         }
         m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PointsByAlong;
+
+    /// What `route_figures` did before the index: a scan for the first nearest point.
+    fn scan(points: &[(f64, f64, bool, bool)], along_m: f64) -> Option<usize> {
+        points
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1.0 - along_m).abs().total_cmp(&(b.1.0 - along_m).abs()))
+            .map(|(k, _)| k)
+    }
+
+    #[test]
+    fn the_nearest_point_is_the_one_a_scan_finds() {
+        // Unsorted, with repeated x_c and ties half-way between points.
+        let xs = [5.0, 1.0, 3.0, 3.0, 9.0, 1.0, 7.0, 5.0, -2.0];
+        let points: Vec<_> = xs.iter().map(|&x| (x, 0.0, true, true)).collect();
+        let index = PointsByAlong::new(&points);
+        for k in -40..=120 {
+            let x = f64::from(k) * 0.1;
+            assert_eq!(index.nearest(x), scan(&points, x), "at {x}");
+        }
+        assert_eq!(PointsByAlong::new(&[]).nearest(1.0), None);
     }
 }
