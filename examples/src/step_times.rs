@@ -313,6 +313,53 @@ mod tests {
         assert_eq!(first.map(|s| s.time_us), [2.0, 20.0]);
     }
 
+    /// A flight with its steps timed takes the same steps as one without: one sample per
+    /// step, the survey's last step the final solve, and a re-solve for each observation
+    /// that updated the route before it.
+    #[test]
+    fn a_timed_flight_is_the_same_flight_with_one_sample_per_step() {
+        let scenario = crate::scenario::Scenario::field_trial().unwrap_or_else(|e| panic!("{e}"));
+        let mut setup = crate::run::Setup::new(scenario).unwrap_or_else(|e| panic!("{e}"));
+        let plain = crate::trial::run_trial(&setup, 3).unwrap_or_else(|e| panic!("{e}"));
+        setup.time_steps = true;
+        let timed = crate::trial::run_trial(&setup, 3).unwrap_or_else(|e| panic!("{e}"));
+        let mut all_re_solves = 0;
+        for (p, t) in [
+            (&plain.initial, &timed.initial),
+            (&plain.follow_up, &timed.follow_up),
+        ] {
+            let (Some(p), Some(t)) = (p, t) else {
+                panic!("the field trial flies both surveys")
+            };
+            assert!(p.step_times.is_none());
+            assert_eq!(format!("{:?}", p.trajectory), format!("{:?}", t.trajectory));
+            assert_eq!(
+                format!("{:?}", p.observations),
+                format!("{:?}", t.observations)
+            );
+            let samples = t.step_times.as_deref().unwrap_or_default();
+            let steps = (t.duration_s / setup.scenario.sim.dt_s).round() as usize + 1;
+            assert_eq!(samples.len(), steps);
+            assert!(!t.timed_out);
+            assert_eq!(samples.last().map(|s| s.kind), Some(StepKind::FinalSolve));
+            let finals = samples.iter().filter(|s| s.kind == StepKind::FinalSolve);
+            assert_eq!(finals.count(), 1);
+            let re_solves = samples
+                .iter()
+                .filter(|s| s.kind == StepKind::ReSolve)
+                .count();
+            let updated = t.observations.iter().filter(|o| o.route_updated).count();
+            // The final solve's step may have made an observation that updated the route.
+            assert!(
+                re_solves == updated || re_solves + 1 == updated,
+                "{re_solves} re-solves, {updated} observations updated the route"
+            );
+            all_re_solves += re_solves;
+        }
+        // Seed 3 accepts runs (in its follow-up at least): the re-solves were seen.
+        assert!(all_re_solves > 0);
+    }
+
     #[test]
     fn no_samples_no_statistics() {
         let none: [&[StepSample]; 0] = [];
