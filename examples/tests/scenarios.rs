@@ -3,7 +3,7 @@
 
 use cable_survey::scenario::{FIELD_TRIAL_TOML, Scenario, ScenarioError};
 
-const SHIPPED: [(&str, &str); 15] = [
+const SHIPPED: [(&str, &str); 16] = [
     ("field-trial", include_str!("../scenarios/field-trial.toml")),
     (
         "field-trial-lwp6",
@@ -19,12 +19,16 @@ const SHIPPED: [(&str, &str); 15] = [
     ),
     ("cable-100km", include_str!("../scenarios/cable-100km.toml")),
     (
-        "cable-100km-100k-nodes",
-        include_str!("../scenarios/cable-100km-100k-nodes.toml"),
+        "cable-100km-dense",
+        include_str!("../scenarios/cable-100km-dense.toml"),
     ),
     (
-        "cable-100km-1m-nodes",
-        include_str!("../scenarios/cable-100km-1m-nodes.toml"),
+        "cable-1000km-100k-nodes",
+        include_str!("../scenarios/cable-1000km-100k-nodes.toml"),
+    ),
+    (
+        "cable-1000km-1m-nodes",
+        include_str!("../scenarios/cable-1000km-1m-nodes.toml"),
     ),
     (
         "field-trial-faults",
@@ -108,33 +112,75 @@ fn every_shipped_scenario_parses_and_builds() {
     );
 }
 
-/// The finer-graph twins of `cable-100km` differ from it in their names, their node count
-/// and the lawnmower only (parsed and validated, not flown: a million nodes is for
-/// `--step-times` runs).
+fn shipped(name: &str) -> Scenario {
+    let text = SHIPPED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or("", |(_, t)| *t);
+    Scenario::from_toml(text).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// `twin` with `base`'s name, description, node count and lawnmower, for comparing the rest.
+fn with_base_identity(mut twin: Scenario, base: &Scenario) -> Scenario {
+    twin.name.clone_from(&base.name);
+    twin.description.clone_from(&base.description);
+    twin.prior.nodes = base.prior.nodes;
+    twin.lawnmower.enabled = base.lawnmower.enabled;
+    twin
+}
+
+/// `cable-100km-dense` is `cable-100km` with 1,000,000 route nodes and no lawnmower, nothing
+/// else (parsed and validated, not flown: a million nodes is for `--step-times` runs).
 #[test]
-fn the_100km_twins_differ_from_cable_100km_in_nodes_and_lawnmower_only() {
-    let parse = |name: &str| {
-        let text = SHIPPED
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map_or("", |(_, t)| *t);
-        Scenario::from_toml(text).unwrap_or_else(|e| panic!("{name}: {e}"))
-    };
-    let base = parse("cable-100km");
+fn the_dense_100km_route_differs_from_cable_100km_in_nodes_and_lawnmower_only() {
+    let base = shipped("cable-100km");
     assert_eq!(base.prior.nodes, 10_001);
     assert!(base.lawnmower.enabled);
+    let dense = shipped("cable-100km-dense");
+    assert_eq!(dense.prior.nodes, 1_000_000);
+    assert!(!dense.lawnmower.enabled);
+    assert_eq!(
+        format!("{:?}", with_base_identity(dense, &base)),
+        format!("{base:?}")
+    );
+}
+
+/// The 1,000 km routes are `cable-100km` ten times as long: its length, the buried sections',
+/// substrate stretches' and trawl scars' distances along the route and the metric points
+/// times ten (the sections' and scars' own lengths kept), at 100,001 and 1,000,000 nodes,
+/// without the lawnmower; nothing else differs (parsed and validated, not flown).
+#[test]
+fn the_1000km_routes_are_cable_100km_stretched_ten_times() {
+    let base = shipped("cable-100km");
+    let mut stretched = base.clone();
+    stretched.cable.length_m = base.cable.length_m.map(|l| 10.0 * l);
+    for b in &mut stretched.cable.buried {
+        let length_m = b.to_m - b.from_m;
+        b.from_m *= 10.0;
+        b.to_m = b.from_m + length_m;
+    }
+    for s in &mut stretched.substrate {
+        s.along_m = s.along_m.map(|[a, b]| [10.0 * a, 10.0 * b]);
+    }
+    for f in &mut stretched.feature {
+        let x0_m = f.points.first().map_or(0.0, |p| p[0]);
+        for p in &mut f.points {
+            p[0] += 9.0 * x0_m;
+        }
+    }
+    stretched.metrics.inspection_points *= 10;
     for (name, nodes) in [
-        ("cable-100km-100k-nodes", 100_001),
-        ("cable-100km-1m-nodes", 1_000_000),
+        ("cable-1000km-100k-nodes", 100_001),
+        ("cable-1000km-1m-nodes", 1_000_000),
     ] {
-        let mut twin = parse(name);
-        assert_eq!(twin.prior.nodes, nodes, "{name}");
-        assert!(!twin.lawnmower.enabled, "{name}");
-        twin.name.clone_from(&base.name);
-        twin.description.clone_from(&base.description);
-        twin.prior.nodes = base.prior.nodes;
-        twin.lawnmower.enabled = true;
-        assert_eq!(format!("{twin:?}"), format!("{base:?}"), "{name}");
+        let long = shipped(name);
+        assert_eq!(long.prior.nodes, nodes, "{name}");
+        assert!(!long.lawnmower.enabled, "{name}");
+        assert_eq!(
+            format!("{:?}", with_base_identity(long, &base)),
+            format!("{stretched:?}"),
+            "{name}"
+        );
     }
 }
 
