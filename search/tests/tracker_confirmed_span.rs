@@ -4,13 +4,12 @@
 //! the last line for its own distance whatever the route map says) is off in all three, and
 //! so is `lateral_runs`, whose frame count would end the sparse run before it is accepted.
 
-use cable_detect_tiles::{Camera, SurveyDirection, TileGrid};
-use cable_frame::{CableFrame, CablePoint, Pose2, SurveyInterval};
-use cable_graph::RouteBuffers;
-use cable_search::{
-    FrameResult, Improvement, ImprovementSet, Mode, StepInput, Tracker, TrackerSettings,
-};
-use nalgebra::Point2;
+mod common;
+
+use cable_detect_tiles::TileGrid;
+use cable_frame::Pose2;
+use cable_search::{FrameResult, Improvement, ImprovementSet, Mode, StepInput};
+use common::paper_tracker::{PaperBuffers, paper_tracker_with};
 
 const DT_S: f64 = 0.5;
 const SPEED_MPS: f64 = 0.2;
@@ -19,24 +18,8 @@ const SPEED_MPS: f64 = 0.2;
 /// the frames `lines` lists, and returns the first search leg's target after a run was
 /// accepted, with the map's envelope and centre there.
 fn first_search_after_acceptance(improvements: ImprovementSet, lines: &[usize]) -> (f64, f64) {
-    let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0).unwrap();
-    let frame = CableFrame::try_from_origin_heading(Point2::new(0.0, 0.0), 0.0).unwrap();
-    let prior: Vec<CablePoint> = (0..100)
-        .map(|i| CablePoint::new(1.2 * i as f64, 7.5))
-        .collect();
-    let mut buffers = Box::new(RouteBuffers::<100, 256>::new());
-    let mut tracker = Tracker::<3, 2048>::try_new(
-        TrackerSettings::paper_trial(camera)
-            .with_improvements(improvements)
-            .build()
-            .unwrap(),
-        frame,
-        SurveyInterval::try_new(0.0, 118.8).unwrap(),
-        SurveyDirection::Increasing,
-        &prior,
-        buffers.storage(),
-    )
-    .unwrap();
+    let mut buffers = Box::new(PaperBuffers::new());
+    let mut tracker = paper_tracker_with(&mut buffers, improvements);
     let line = TileGrid::<3>::from_tiles(&[(0, 1), (1, 1), (2, 1)]).unwrap();
     let mut pose = Pose2::try_new(10.0, 7.5, 0.0).unwrap();
     let mut accepted = false;
