@@ -325,9 +325,10 @@ fn waypoint(cable: &CableObservation, look_ahead_m: f64) {
             let p = cable.position();
             let distance = (wp.along_m - p.along_m).hypot(wp.normal_m - p.normal_m);
             let scale = look_ahead_m + p.along_m.abs() + p.normal_m.abs();
-            // Relative tolerance, plus an absolute one for subnormal look-aheads, where every
-            // product rounds to a multiple of the smallest subnormal (found by this target).
-            let tolerance = 1e-9 * scale + f64::MIN_POSITIVE;
+            // The documented bound of the single-precision offset (3e-7 L_wp), a relative
+            // tolerance for the f64 sum, and an absolute one for subnormal look-aheads, where
+            // every product rounds to a multiple of the smallest subnormal (found by this target).
+            let tolerance = 3e-7 * look_ahead_m + 1e-9 * scale + f64::MIN_POSITIVE;
             assert!(
                 (distance - look_ahead_m).abs() <= tolerance,
                 "waypoint {wp:?} of {cable:?}"
