@@ -323,14 +323,17 @@ fn waypoint(cable: &CableObservation, look_ahead_m: f64) {
             assert!(look_ahead_m.is_finite() && look_ahead_m > 0.0);
             assert!(wp.is_finite());
             let p = cable.position();
-            let distance = (wp.along_m - p.along_m).hypot(wp.normal_m - p.normal_m);
+            // The distance in units of the look-ahead: near f64::MAX the distance itself can
+            // round up past it (found by this target).
+            let relative = ((wp.along_m - p.along_m) / look_ahead_m)
+                .hypot((wp.normal_m - p.normal_m) / look_ahead_m);
             let scale = look_ahead_m + p.along_m.abs() + p.normal_m.abs();
             // The documented bound of the single-precision offset (3e-7 L_wp), a relative
             // tolerance for the f64 sum, and an absolute one for subnormal look-aheads, where
             // every product rounds to a multiple of the smallest subnormal (found by this target).
             let tolerance = 3e-7 * look_ahead_m + 1e-9 * scale + f64::MIN_POSITIVE;
             assert!(
-                (distance - look_ahead_m).abs() <= tolerance,
+                (relative - 1.0).abs() <= tolerance / look_ahead_m,
                 "waypoint {wp:?} of {cable:?}"
             );
             // It lies ahead along the survey direction (or level with it, at right angles).
