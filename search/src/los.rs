@@ -297,8 +297,8 @@ impl Los {
 
 /// Largest difference between [`steering_rad`] and the same angle in `f64`, rad: the
 /// ratio's rounding to `f32` (a relative 2^-24, which moves `atan` by at most half that,
-/// 3e-8 rad) plus `atanf`'s own error (about one ulp of a result below `pi/2`, 1.2e-7 rad)
-/// and the rounding of the `f32` division, with margin.
+/// 3e-8 rad) plus `atanf`'s own error (about one ulp of a result below `pi/2`, 1.2e-7 rad),
+/// with margin.
 pub const STEERING_F32_TOLERANCE_RAD: f64 = 3e-7;
 
 /// The steering correction `atan(offset / Delta)`, rad, in `(-pi/2, pi/2)` (module docs,
@@ -307,10 +307,12 @@ pub const STEERING_F32_TOLERANCE_RAD: f64 = 3e-7;
 /// `atan` of a ratio, not `atan2`: the lookahead is positive, so the correction stays in
 /// `(-pi/2, pi/2)` and the vehicle never turns its back on the path direction. An offset
 /// beyond the `f32` range rounds to infinity, whose `atan` is `pi/2`, as the `f64` angle
-/// of so large a ratio is; NaN stays NaN.
+/// of so large a ratio is; NaN stays NaN. The ratio itself is taken in `f64`: a lookahead
+/// below the `f32` range would round to zero and make `0 / 0` of a zero offset (found by the
+/// tracker's fuzz target with a lookahead of 3e-306 m).
 #[must_use]
 pub fn steering_rad(steer_offset_m: f64, delta_m: f64) -> f64 {
-    f64::from(libm::atanf(narrow(steer_offset_m) / narrow(delta_m)))
+    f64::from(libm::atanf(narrow(steer_offset_m / delta_m)))
 }
 
 /// The ILOS integral's rate `Delta e / (Delta^2 + offset^2)` (dimensionless), computed in

@@ -376,4 +376,8 @@ fn single_precision_steering_keeps_the_limits() {
     assert!((steer(1e300, 1.0) - FRAC_PI_2).abs() < 1e-7);
     assert!((steer(-1e300, 1.0) + FRAC_PI_2).abs() < 1e-7);
     assert!(steer(f64::NAN, 1.0).is_nan());
+    // Lookaheads below the f32 range (found by the tracker's fuzz target): the f64 ratio.
+    assert_eq!(steer(0.0, 2.85e-306), 0.0);
+    assert!((steer(1.0, 1e-300) - FRAC_PI_2).abs() < 1e-7);
+    assert!((steer(-1e-301, 1e-300) + 0.1_f64.atan()).abs() < 1e-7);
 }
