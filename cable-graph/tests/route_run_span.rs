@@ -8,13 +8,7 @@ use cable_frame::CablePoint;
 use cable_graph::route::{ConfigField, RouteMapSettings};
 use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteMapConfig, RouteNode};
 use proptest::prelude::*;
-use route_common::{E, Host, envelope};
-
-fn straight(n: usize, spacing: f64) -> Vec<CablePoint> {
-    (0..n)
-        .map(|i| CablePoint::new(spacing * i as f64, 0.0))
-        .collect()
-}
+use route_common::{E, Host, envelope, straight};
 
 fn config(n_obs: usize, min_run_span_m: f64) -> RouteMapConfig {
     RouteMapSettings {

@@ -7,13 +7,7 @@ use cable_frame::CablePoint;
 use cable_graph::route::{ConfigField, RouteMapSettings};
 use cable_graph::{FilterOutcome, RouteError, RouteMap, RouteMapConfig};
 use proptest::prelude::*;
-use route_common::{E, Host, envelope};
-
-fn straight(n: usize, spacing: f64) -> Vec<CablePoint> {
-    (0..n)
-        .map(|i| CablePoint::new(spacing * i as f64, 0.0))
-        .collect()
-}
+use route_common::{E, Host, envelope, straight};
 
 fn config(run_gap_m: f64, free_heading: bool) -> RouteMapConfig {
     RouteMapSettings {

@@ -14,6 +14,13 @@ use nalgebra::{Matrix2, Vector2};
 /// Envelope table capacity of the tests' route maps.
 pub const E: usize = 2048;
 
+/// A straight prior of `n` nodes `spacing` apart along `x_c` from 0, at `y_c = 0`.
+pub fn straight(n: usize, spacing: f64) -> Vec<CablePoint> {
+    (0..n)
+        .map(|i| CablePoint::new(spacing * i as f64, 0.0))
+        .collect()
+}
+
 /// The paper trial's envelope at a 0.1 m step.
 pub fn envelope() -> Envelope<E> {
     Envelope::try_new(CableParams::PAPER_TRIAL, SigmaLimits::PAPER_TRIAL, 0.1).unwrap()
