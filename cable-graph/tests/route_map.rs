@@ -4,7 +4,9 @@ mod route_common;
 
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
-use cable_graph::route::{BETWEEN_ZERO, Capacity, UNARY_ZERO};
+use cable_graph::route::{
+    BETWEEN_ZERO, Capacity, MAX_COORDINATE_M, MIN_OBSERVATION_SIGMA_M, UNARY_ZERO,
+};
 use cable_graph::{
     AnchorCorrelation, FactorSlot, FilterOutcome, Kernel, NodeScratch, NodeSlot, ObservationSlot,
     RouteBuffers, RouteError, RouteMap, RouteMapConfig, RouteNode, RouteSlices, RouteStorage,
@@ -400,6 +402,16 @@ fn bad_input_leaves_the_map_exactly_as_it_was() {
             5.0,
             RouteError::ObservationOffRoute,
         ),
+        (
+            CablePoint::new(11.5, 1.000_000_1 * MAX_COORDINATE_M),
+            5.0,
+            RouteError::ObservationOffRoute,
+        ),
+        (
+            CablePoint::new(11.5, -f64::MAX),
+            5.0,
+            RouteError::ObservationOffRoute,
+        ),
         (CablePoint::new(11.5, 0.0), 1.0, RouteError::TimeReversed),
     ];
     for (p, t, e) in bad {
@@ -414,6 +426,8 @@ fn bad_input_leaves_the_map_exactly_as_it_was() {
     ); // 10..12: 3 factors
     let before = snapshot(&map);
     let state = (map.accepted_count(), map.current_run());
+    // Everything the map holds, its storage's free slots included.
+    let whole = format!("{map:?}");
     assert_eq!(
         map.add_observation(CablePoint::new(13.9, 0.0), 6.0),
         Err(RouteError::CapacityExhausted {
@@ -421,6 +435,7 @@ fn bad_input_leaves_the_map_exactly_as_it_was() {
             capacity: 3
         })
     );
+    assert_eq!(format!("{map:?}"), whole);
     assert_eq!(snapshot(&map), before);
     assert_eq!((map.accepted_count(), map.current_run()), state);
     // Observation capacity: 4 stored, 2 more fit, the 7th does not.
@@ -448,6 +463,28 @@ fn bad_input_leaves_the_map_exactly_as_it_was() {
     assert_eq!((map.accepted_count(), map.current_run()), state);
 }
 
+/// At the coordinate limit, with the prior at one edge and the observations at the other and
+/// the smallest observation sigma, every weighted square stays finite: the run is accepted and
+/// solved, and the estimate is finite.
+#[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
+fn opposite_coordinate_limits_solve_finitely() {
+    let prior = straight(30, 1.0, 0.0, -MAX_COORDINATE_M);
+    let config = RouteMapConfig::try_new(MIN_OBSERVATION_SIGMA_M, 3.0, 3)
+        .unwrap()
+        .with_kernel(Kernel::Quadratic)
+        .unwrap();
+    let mut host = Host::new(30, 30, 8);
+    let mut map = RouteMap::try_new(config, envelope(), &prior, host.storage()).unwrap();
+    for (i, x) in [10.0, 10.5, 11.0, 11.5].into_iter().enumerate() {
+        map.add_observation(CablePoint::new(x, MAX_COORDINATE_M), i as f64)
+            .unwrap();
+    }
+    assert_eq!(map.accepted_count(), 4);
+    assert!(map.solve_full().is_ok());
+    assert!(map.nodes().all(|node| node.estimate.is_finite()));
+}
+
 #[test]
 #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn construction_errors() {
@@ -464,6 +501,12 @@ fn construction_errors() {
     assert_eq!(
         try_prior(&nan, &mut host),
         Err(RouteError::NonFinitePrior { index: 3 })
+    );
+    let mut far = ok.clone();
+    far[2].normal_m = -2.0 * MAX_COORDINATE_M;
+    assert_eq!(
+        try_prior(&far, &mut host),
+        Err(RouteError::NonFinitePrior { index: 2 })
     );
     let mut back = ok.clone();
     back.swap(4, 5);

@@ -92,12 +92,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19888
+#define CT_TRACKER_HEADER_SIZE 19904
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19696
+#define CT_TRACKER_HEADER_SIZE 19712
 #endif
 
 // Bytes of storage per route node.

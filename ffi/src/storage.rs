@@ -48,10 +48,10 @@ pub const CT_TRACKER_ALIGN: usize = 8;
 
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "64")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 19888;
+pub const CT_TRACKER_HEADER_SIZE: usize = 19904;
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "32")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 19696;
+pub const CT_TRACKER_HEADER_SIZE: usize = 19712;
 
 /// Bytes of storage per route node.
 pub const CT_TRACKER_NODE_SIZE: usize = 512;

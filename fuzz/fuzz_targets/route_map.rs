@@ -14,7 +14,7 @@
 use arbitrary::Arbitrary;
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
-use cable_graph::route::{ConfigField, MIN_OBSERVATION_SIGMA_M};
+use cable_graph::route::{ConfigField, MAX_COORDINATE_M, MIN_OBSERVATION_SIGMA_M};
 use cable_graph::{
     AnchorCorrelation, FilterOutcome, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig,
 };
@@ -349,7 +349,12 @@ fn prior(choice: &PriorChoice) -> Vec<CablePoint> {
 
 /// Whether the prior passes the checks that come before the limits check.
 fn prior_ok(prior: &[CablePoint]) -> bool {
-    prior.len() >= 2 && prior.len() <= NODES && prior.iter().all(CablePoint::is_finite) && {
+    prior.len() >= 2
+        && prior.len() <= NODES
+        && prior.iter().all(|p| {
+            p.is_finite() && p.along_m.abs() <= MAX_COORDINATE_M && p.normal_m.abs() <= MAX_COORDINATE_M
+        })
+        && {
         let h = prior[1].along_m - prior[0].along_m;
         h > 0.0
             && prior

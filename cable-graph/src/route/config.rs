@@ -33,6 +33,19 @@ pub enum AnchorCorrelation {
 /// and the solver's products of it cannot overflow).
 pub const MIN_OBSERVATION_SIGMA_M: f64 = 1e-6;
 
+/// The largest cable-frame coordinate, `|x_c|` or `|y_c|`, a prior node or an observation may
+/// have, m (a million kilometres: beyond any route on Earth). With it and
+/// [`MIN_OBSERVATION_SIGMA_M`] every residual, its weighted square (at most about `1e31`) and
+/// their sum over any storage stay finite, so a solve of a map that accepted its inputs
+/// cannot fail on an overflow.
+pub const MAX_COORDINATE_M: f64 = 1e9;
+
+/// Whether `p` is finite and within [`MAX_COORDINATE_M`] on both axes.
+#[cfg_attr(feature = "no-panic", inline(always))]
+pub(crate) fn within_coordinate_range(p: &cable_frame::CablePoint) -> bool {
+    libm::fabs(p.along_m) <= MAX_COORDINATE_M && libm::fabs(p.normal_m) <= MAX_COORDINATE_M
+}
+
 /// The route map's settings as plain fields, built into a [`RouteMapConfig`] in one step
 /// ([`RouteMapSettings::build`], or `RouteMapConfig::try_from`), which checks every field
 /// and names the first bad one ([`RouteError::InvalidConfig`] with a [`ConfigField`]).

@@ -92,13 +92,14 @@ pub enum RouteError {
     NonFiniteObservation,
     /// An observation's standard deviation is not finite and positive.
     InvalidObservationSigma,
-    /// An observation's `x_c` lies beyond the route's ends by more than one node spacing.
+    /// An observation's `x_c` lies beyond the route's ends by more than one node spacing, or
+    /// its `y_c` beyond [`MAX_COORDINATE_M`](super::MAX_COORDINATE_M).
     ObservationOffRoute,
     /// An observation's time is earlier than the previous observation's.
     TimeReversed,
     /// Fewer than two prior nodes.
     TooFewNodes,
-    /// A prior node is NaN or infinite.
+    /// A prior node is NaN or infinite, or beyond [`MAX_COORDINATE_M`](super::MAX_COORDINATE_M).
     NonFinitePrior {
         /// Index of the node.
         index: usize,
@@ -148,11 +149,11 @@ impl fmt::Display for RouteError {
                 f.write_str("the observation's standard deviation is not finite and positive")
             }
             Self::ObservationOffRoute => {
-                f.write_str("the observation lies beyond the ends of the route")
+                f.write_str("the observation lies beyond the ends of the route or far off it")
             }
             Self::TimeReversed => f.write_str("the observation is older than the previous one"),
             Self::TooFewNodes => f.write_str("a route needs at least two prior nodes"),
-            Self::NonFinitePrior { index } => write!(f, "prior node {index} is NaN or infinite"),
+            Self::NonFinitePrior { index } => write!(f, "prior node {index} is NaN, infinite or out of range"),
             Self::PriorNotIncreasing { index } => {
                 write!(f, "prior node {index} does not advance along x_c")
             }

@@ -10,7 +10,7 @@ use cable_frame::{CablePoint, SurveyInterval};
 use nalgebra::{Matrix2, Vector2};
 
 use super::association::associate;
-use super::config::{AnchorCorrelation, RouteMapConfig};
+use super::config::{AnchorCorrelation, RouteMapConfig, within_coordinate_range};
 use super::error::{Capacity, RouteError};
 use super::grid::Grid;
 use super::nearest;
@@ -122,6 +122,8 @@ pub struct RouteMap<'a, const E: usize, S = RouteStorage<'a>> {
     grid: Grid,
     interval: SurveyInterval,
     anchor_information: f64,
+    /// The shape factors' along information and heading allowance, fixed at install.
+    shape: ShapeModel,
     /// Accepted observations: the envelope sources, `observations[..committed]`.
     committed: usize,
     /// Observation factors in use, `unary[n .. n + factors]`.
@@ -217,6 +219,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             grid: Grid::EMPTY,
             interval: IDLE_INTERVAL,
             anchor_information: 0.0,
+            shape: ShapeModel::PAPER_IDLE,
             committed: 0,
             factors: 0,
             run: None,
@@ -294,6 +297,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         for (x, p) in slices.estimate.iter_mut().zip(prior) {
             *x = Vector2::new(p.along_m, p.normal_m);
         }
+        self.shape = ShapeModel::new(&config, &self.envelope);
         self.config = config;
         self.solver = solver;
         self.grid = grid;
@@ -352,7 +356,8 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// # Errors
     /// [`RouteError::InvalidObservationSigma`] unless `sigma_m` is finite and positive,
     /// [`RouteError::NonFiniteObservation`], [`RouteError::ObservationOffRoute`] (beyond the
-    /// route ends by more than one spacing), [`RouteError::TimeReversed`],
+    /// route ends by more than one spacing, or beyond [`MAX_COORDINATE_M`](super::MAX_COORDINATE_M)
+    /// across it), [`RouteError::TimeReversed`],
     /// [`RouteError::CapacityExhausted`]. On error the map is exactly as it was.
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn add_observation_with_sigma_m(
@@ -372,7 +377,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             return Err(RouteError::NonFiniteObservation);
         }
         let h = self.grid.spacing_m;
-        if observation.along_m < self.grid.first_m - h || observation.along_m > self.grid.last_m + h
+        if observation.along_m < self.grid.first_m - h
+            || observation.along_m > self.grid.last_m + h
+            || !within_coordinate_range(&observation)
         {
             return Err(RouteError::ObservationOffRoute);
         }
@@ -621,16 +628,8 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     }
 
     #[cfg_attr(feature = "no-panic", inline(always))]
-    fn shape_model(&self) -> ShapeModel {
-        let a = self.config.along_sigma_m();
-        ShapeModel {
-            along_information: 1.0 / (a * a),
-            heading_allowance_rad: if self.config.free_heading() {
-                self.envelope.heading_allowance_rad()
-            } else {
-                0.0
-            },
-        }
+    const fn shape_model(&self) -> ShapeModel {
+        self.shape
     }
 
     #[cfg_attr(feature = "no-panic", inline(always))]
@@ -984,6 +983,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             capacity,
         };
         let end = run.start + run.len;
+        // The free slot the run grows into, put back if the observation is refused, so that a
+        // refusal leaves even the storage's unused slots as they were.
+        let displaced = observations.get(end).copied();
         let run_slots = observations.get_mut(run.start..=end).ok_or(exhausted)?;
         let position = insert_sorted(run_slots, slot);
         let span_m = match (run_slots.first(), run_slots.last()) {
@@ -1010,7 +1012,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let n = self.grid.n;
         let factor_capacity = self.storage.view().factor_capacity(n);
         if run.factor_start + count > factor_capacity {
-            self.remove_slot(&accepted, position);
+            self.remove_slot(&accepted, position, displaced);
             return Err(RouteError::CapacityExhausted {
                 what: Capacity::Factors,
                 capacity: factor_capacity,
@@ -1031,7 +1033,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             }),
             Err(e) => {
                 // Put everything back as it was, derived bookkeeping included.
-                self.remove_slot(&accepted, position);
+                self.remove_slot(&accepted, position, displaced);
                 (self.committed, self.factors, self.run, self.evidence) = saved;
                 if run.accepted {
                     self.associate_run(&run, true);
@@ -1117,16 +1119,21 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         })
     }
 
-    /// Removes the observation at `position` of the (extended) run's slots.
+    /// Removes the observation at `position` of the (extended) run's slots and puts
+    /// `displaced` back into the slot that frees (what it held before the run grew into it).
     #[cfg_attr(feature = "no-panic", inline(always))]
-    fn remove_slot(&mut self, run: &Run, position: usize) {
+    fn remove_slot(&mut self, run: &Run, position: usize, displaced: Option<ObservationSlot>) {
         // `rotate_left(1)` asserts `1 <= len`. The tail is never empty here (`position` is
         // inside the run), but the compiler cannot see that, so the check says it.
         let RouteStorage { observations, .. } = self.storage.view_mut();
-        if let Some(tail) = observations.get_mut(run.start + position..run.start + run.len)
+        let end = run.start + run.len;
+        if let Some(tail) = observations.get_mut(run.start + position..end)
             && !tail.is_empty()
         {
             tail.rotate_left(1);
+        }
+        if let (Some(freed), Some(slot)) = (observations.get_mut(end.wrapping_sub(1)), displaced) {
+            *freed = slot;
         }
     }
 }
@@ -1221,10 +1228,32 @@ fn prior_delta(a: &NodeSlot, b: &NodeSlot) -> Vector2<f64> {
 
 /// What the shape factors are made of besides the envelope: the along-track information and
 /// the heading allowance (0 for the paper's shape factor).
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct ShapeModel {
     along_information: f64,
     heading_allowance_rad: f64,
+}
+
+impl ShapeModel {
+    /// An idle map's: no route, so nothing reads it.
+    const PAPER_IDLE: Self = ShapeModel {
+        along_information: 0.0,
+        heading_allowance_rad: 0.0,
+    };
+
+    /// The model of `config` over `envelope`, computed once when a route is installed
+    /// (a square root for the heading allowance), not per shape factor.
+    fn new<const E: usize>(config: &RouteMapConfig, envelope: &Envelope<E>) -> Self {
+        let a = config.along_sigma_m();
+        ShapeModel {
+            along_information: 1.0 / (a * a),
+            heading_allowance_rad: if config.free_heading() {
+                envelope.heading_allowance_rad()
+            } else {
+                0.0
+            },
+        }
+    }
 }
 
 /// The shape factor between consecutive nodes `a` and `b`: the lateral allowance
@@ -1294,7 +1323,10 @@ fn check_prior(prior: &[CablePoint]) -> Result<Grid, RouteError> {
     if n < 2 {
         return Err(RouteError::TooFewNodes);
     }
-    if let Some(index) = prior.iter().position(|p| !p.is_finite()) {
+    if let Some(index) = prior
+        .iter()
+        .position(|p| !(p.is_finite() && within_coordinate_range(p)))
+    {
         return Err(RouteError::NonFinitePrior { index });
     }
     let spacing_m = (last.along_m - first.along_m) / (n - 1) as f64;

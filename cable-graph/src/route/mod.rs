@@ -107,7 +107,9 @@ mod storage;
 mod store;
 mod window;
 
-pub use config::{AnchorCorrelation, MIN_OBSERVATION_SIGMA_M, RouteMapConfig, RouteMapSettings};
+pub use config::{
+    AnchorCorrelation, MAX_COORDINATE_M, MIN_OBSERVATION_SIGMA_M, RouteMapConfig, RouteMapSettings,
+};
 pub use error::{Capacity, ConfigField, RouteError};
 pub use map::{OwnedRouteMap, RouteMap};
 pub use outcome::{FilterOutcome, RouteNode, SolveReport};
