@@ -153,7 +153,9 @@ impl fmt::Display for RouteError {
             }
             Self::TimeReversed => f.write_str("the observation is older than the previous one"),
             Self::TooFewNodes => f.write_str("a route needs at least two prior nodes"),
-            Self::NonFinitePrior { index } => write!(f, "prior node {index} is NaN, infinite or out of range"),
+            Self::NonFinitePrior { index } => {
+                write!(f, "prior node {index} is NaN, infinite or out of range")
+            }
             Self::PriorNotIncreasing { index } => {
                 write!(f, "prior node {index} does not advance along x_c")
             }
