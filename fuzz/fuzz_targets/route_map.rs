@@ -352,13 +352,15 @@ fn prior_ok(prior: &[CablePoint]) -> bool {
     prior.len() >= 2
         && prior.len() <= NODES
         && prior.iter().all(|p| {
-            p.is_finite() && p.along_m.abs() <= MAX_COORDINATE_M && p.normal_m.abs() <= MAX_COORDINATE_M
+            p.is_finite()
+                && p.along_m.abs() <= MAX_COORDINATE_M
+                && p.normal_m.abs() <= MAX_COORDINATE_M
         })
         && {
-        let h = prior[1].along_m - prior[0].along_m;
-        h > 0.0
-            && prior
-                .windows(2)
-                .all(|w| ((w[1].along_m - w[0].along_m) - h).abs() <= 1e-9 * h)
-    }
+            let h = prior[1].along_m - prior[0].along_m;
+            h > 0.0
+                && prior
+                    .windows(2)
+                    .all(|w| ((w[1].along_m - w[0].along_m) - h).abs() <= 1e-9 * h)
+        }
 }
