@@ -244,7 +244,10 @@ pub fn distance_efficiency(cable_length_m: f64, distance_m: f64) -> f64 {
 /// - `route_rms_error*_m`: RMS over the route nodes of the lateral distance (`y_c` at the
 ///   node's `x_c`) from the node's estimate to the true cable, metres; `_prior_m` the same
 ///   for the prior; `_inspected` only over the nodes whose nearest of the `N` metric points
-///   (by `x_c`) is a visible point inspected in the surveys so far.
+///   (by `x_c`) is a visible point inspected in the surveys so far;
+///   `_inspected_kept_m` the final estimate over the nodes inspected in the initial survey
+///   (the same nodes as `_inspected_initial_m`: whether the follow-up kept or spoilt what the
+///   initial survey had confirmed).
 /// - `envelope_containment*`: the fraction of route nodes whose envelope (estimate
 ///   `+- sigma`) holds the true cable.
 /// - `displaced_inspection*`: inspection efficiency over the visible metric points more
@@ -261,6 +264,8 @@ pub struct RouteMetrics<T = f64> {
     pub route_rms_error_inspected_m: T,
     /// As `route_rms_error_initial_m` over the nodes at points inspected initially, m.
     pub route_rms_error_inspected_initial_m: T,
+    /// As `route_rms_error_m` over the nodes at points inspected initially, m.
+    pub route_rms_error_inspected_kept_m: T,
     /// Fraction of nodes whose final envelope holds the true cable.
     pub envelope_containment: T,
     /// Fraction of nodes whose envelope after the initial survey holds the true cable.
@@ -284,6 +289,7 @@ impl<T> RouteMetrics<T> {
                 |m| &m.route_rms_error_inspected_initial_m,
                 true,
             ),
+            route_rms_error_inspected_kept_m: f(|m| &m.route_rms_error_inspected_kept_m, true),
             envelope_containment: f(|m| &m.envelope_containment, false),
             envelope_containment_initial: f(|m| &m.envelope_containment_initial, false),
             displaced_inspection: f(|m| &m.displaced_inspection, false),
@@ -459,6 +465,7 @@ impl Trial {
         };
         if let Some(route) = route {
             let [e, p, ins, c, d] = figures(route, &cov);
+            m.route_rms_error_inspected_kept_m = figures(route, &i.coverage)[2];
             m.route_rms_error_m = e;
             m.route_rms_error_prior_m = p;
             m.route_rms_error_inspected_m = ins;

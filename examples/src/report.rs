@@ -507,6 +507,11 @@ fn route_lines(s: &Summary) -> String {
             true,
         ),
         (
+            "RMS at initially inspected, final",
+            |r| r.route_rms_error_inspected_kept_m,
+            true,
+        ),
+        (
             "envelope containment, initial",
             |r| r.envelope_containment_initial,
             false,

@@ -37,13 +37,14 @@ const KEYS: [&str; 26] = [
 ];
 
 /// The keys added for the route against the true cable (each with its `_sd`).
-const ROUTE_KEYS: [&str; 9] = [
+const ROUTE_KEYS: [&str; 10] = [
     "displaced_inspection",
     "displaced_inspection_initial",
     "envelope_containment",
     "envelope_containment_initial",
     "route_rms_error_initial_m",
     "route_rms_error_inspected_initial_m",
+    "route_rms_error_inspected_kept_m",
     "route_rms_error_inspected_m",
     "route_rms_error_m",
     "route_rms_error_prior_m",

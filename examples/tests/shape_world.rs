@@ -200,6 +200,7 @@ fn the_closed_loop_reports_the_prior_error_of_a_straight_prior_over_a_meander() 
         "route_rms_error_prior_m",
         "route_rms_error_inspected_m",
         "route_rms_error_inspected_initial_m",
+        "route_rms_error_inspected_kept_m",
         "envelope_containment",
         "envelope_containment_initial",
         "displaced_inspection",
