@@ -39,7 +39,7 @@ fn n_obs_below_two_is_refused() {
 }
 
 #[test]
-fn sigma_max_must_be_finite_and_positive_as_the_default_anchor() {
+fn sigma_max_must_be_in_the_sigma_range_as_the_default_anchor() {
     // Both are valid catenary limits, but the envelope's sigma_max is also the default
     // anchor sigma: the map refuses it when it is built, naming the field, even with an
     // anchor sigma of its own.
@@ -49,6 +49,8 @@ fn sigma_max_must_be_finite_and_positive_as_the_default_anchor() {
     for limits in [
         SigmaLimits::try_new(0.0, 0.0).unwrap(),
         SigmaLimits::try_new(3.0, f64::INFINITY).unwrap(),
+        SigmaLimits::try_new(0.0, 5e-299).unwrap(),
+        SigmaLimits::try_new(3.0, 2.0 * cable_graph::route::MAX_SIGMA_M).unwrap(),
     ] {
         let envelope = Envelope::<64>::try_new(CableParams::PAPER_TRIAL, limits, 0.1).unwrap();
         let mut buffers = Box::new(RouteBuffers::<10, 8>::new());
@@ -101,18 +103,54 @@ fn refinements_refuse_bad_values() {
     assert!(config.with_along_sigma_m(0.1).is_ok());
 }
 
+/// Every standard deviation the map takes (observation, anchor, along-track) lies in
+/// `[MIN_SIGMA_M, MAX_SIGMA_M]`; one outside is refused by name at configuration, so that
+/// its information `1 / sigma^2` can neither overflow nor round to 0 in a later solve.
 #[test]
-fn an_observation_sigma_below_a_micrometre_is_refused() {
-    use cable_graph::route::{MIN_OBSERVATION_SIGMA_M, RouteMapSettings};
-    let mut settings = RouteMapSettings::paper_trial();
-    settings.observation_sigma_m = MIN_OBSERVATION_SIGMA_M;
-    assert!(settings.build().is_ok());
-    for sigma in [MIN_OBSERVATION_SIGMA_M / 2.0, 2e-92, 0.0, -1.0, f64::NAN] {
-        settings.observation_sigma_m = sigma;
-        assert_eq!(
-            settings.build(),
-            Err(RouteError::InvalidConfig(ConfigField::ObservationSigma)),
-            "sigma {sigma}"
+fn sigmas_outside_their_range_are_refused_by_name() {
+    use cable_graph::route::{MAX_SIGMA_M, MIN_SIGMA_M, RouteMapSettings};
+    let outside = [
+        MIN_SIGMA_M / 2.0,
+        2e-92,
+        0.0,
+        -1.0,
+        f64::NAN,
+        MAX_SIGMA_M * 1.000_001,
+        2.8e209,
+        f64::INFINITY,
+    ];
+    type Field = fn(&mut RouteMapSettings, f64);
+    let fields: [(Field, ConfigField); 3] = [
+        (
+            |s, v| s.observation_sigma_m = v,
+            ConfigField::ObservationSigma,
+        ),
+        (|s, v| s.anchor_sigma_m = Some(v), ConfigField::AnchorSigma),
+        (|s, v| s.along_sigma_m = v, ConfigField::AlongSigma),
+    ];
+    for (set, field) in fields {
+        for edge in [MIN_SIGMA_M, MAX_SIGMA_M] {
+            let mut settings = RouteMapSettings::paper_trial();
+            set(&mut settings, edge);
+            assert!(settings.build().is_ok(), "{field:?} {edge}");
+        }
+        for sigma in outside {
+            let mut settings = RouteMapSettings::paper_trial();
+            set(&mut settings, sigma);
+            assert_eq!(
+                settings.build(),
+                Err(RouteError::InvalidConfig(field)),
+                "{field:?} {sigma}"
+            );
+        }
+    }
+    let config = RouteMapConfig::paper_trial();
+    for sigma in outside {
+        assert!(
+            config
+                .with_anchor(sigma, AnchorCorrelation::Independent)
+                .is_err()
         );
+        assert!(config.with_along_sigma_m(sigma).is_err());
     }
 }

@@ -4,9 +4,7 @@ mod route_common;
 
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
-use cable_graph::route::{
-    BETWEEN_ZERO, Capacity, MAX_COORDINATE_M, MIN_OBSERVATION_SIGMA_M, UNARY_ZERO,
-};
+use cable_graph::route::{BETWEEN_ZERO, Capacity, MAX_COORDINATE_M, MIN_SIGMA_M, UNARY_ZERO};
 use cable_graph::{
     AnchorCorrelation, FactorSlot, FilterOutcome, Kernel, NodeScratch, NodeSlot, ObservationSlot,
     RouteBuffers, RouteError, RouteMap, RouteMapConfig, RouteNode, RouteSlices, RouteStorage,
@@ -470,7 +468,7 @@ fn bad_input_leaves_the_map_exactly_as_it_was() {
 #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn opposite_coordinate_limits_solve_finitely() {
     let prior = straight(30, 1.0, 0.0, -MAX_COORDINATE_M);
-    let config = RouteMapConfig::try_new(MIN_OBSERVATION_SIGMA_M, 3.0, 3)
+    let config = RouteMapConfig::try_new(MIN_SIGMA_M, 3.0, 3)
         .unwrap()
         .with_kernel(Kernel::Quadratic)
         .unwrap();

@@ -124,7 +124,15 @@ fn bad_sigmas_are_refused_and_change_nothing() {
     let mut map = paper_map(&prior, &mut a);
     feed(&mut map, 20.0, 1.0, 4, 0.0, |_| None);
     let before = (nodes(&map), map.current_run(), map.accepted_count());
-    for s in [f64::NAN, f64::INFINITY, -1.0, 0.0, -0.0, f64::NEG_INFINITY] {
+    for s in [
+        f64::NAN,
+        f64::INFINITY,
+        -1.0,
+        0.0,
+        -0.0,
+        f64::NEG_INFINITY,
+        2.0 * cable_graph::route::MAX_SIGMA_M,
+    ] {
         assert_eq!(
             map.add_observation_with_sigma_m(CablePoint::new(24.0, 1.0), 10.0, s),
             Err(RouteError::InvalidObservationSigma)

@@ -237,7 +237,7 @@ typedef struct ct_settings {
   double acquisition_beta_rad;
   // How many completed legs the sweep lasts (0: none).
   uint32_t acquisition_legs;
-  // Observation position standard deviation (both axes), m (finite, positive).
+  // Observation position standard deviation (both axes), m (1e-6 to 1e9).
   double observation_sigma_m;
   // `d_obs`: the largest distance between consecutive observations of one run, m
   // (finite, positive).
@@ -255,15 +255,15 @@ typedef struct ct_settings {
   // Nonzero: `anchor_sigma_m` is the anchor standard deviation; 0: the envelope's
   // `sigma_max`.
   uint8_t has_anchor_sigma;
-  // The anchor standard deviation, m (finite, positive), if `has_anchor_sigma`.
+  // The anchor standard deviation, m (1e-6 to 1e9), if `has_anchor_sigma`.
   double anchor_sigma_m;
   // How the anchors share the anchor standard deviation (`CT_ANCHOR_*`).
   uint32_t anchor_correlation;
-  // Along-track standard deviation of a shape factor, m (finite, positive).
+  // Along-track standard deviation of a shape factor, m (1e-6 to 1e9).
   double along_sigma_m;
   // The catenary envelope's lower limit `sigma_min`, m (finite, non-negative).
   double sigma_min_m;
-  // The catenary envelope's upper limit `sigma_max`, m (finite, positive, at least
+  // The catenary envelope's upper limit `sigma_max`, m (1e-6 to 1e9, at least
   // `sigma_min`).
   double sigma_max_m;
   // The cable's immersed (wet) weight per metre, N/m (finite, positive).
@@ -498,7 +498,7 @@ typedef struct ct_report {
 // `envelope_step_m` must be finite and positive.
 #define CT_INVALID_ENVELOPE_STEP 111
 
-// `observation_sigma_m` must be finite and positive.
+// `observation_sigma_m` must lie from 1e-6 to 1e9 m.
 #define CT_INVALID_OBSERVATION_SIGMA 112
 
 // `d_obs_m` must be finite and positive.
@@ -513,19 +513,19 @@ typedef struct ct_report {
 // `max_iterations` must be at least 1.
 #define CT_INVALID_MAX_ITERATIONS 116
 
-// `anchor_sigma_m` must be finite and positive when `has_anchor_sigma` is set.
+// `anchor_sigma_m` must lie from 1e-6 to 1e9 m when `has_anchor_sigma` is set.
 #define CT_INVALID_ANCHOR_SIGMA 117
 
 // `anchor_correlation` must be one of the `CT_ANCHOR_*` values.
 #define CT_INVALID_ANCHOR_CORRELATION 118
 
-// `along_sigma_m` must be finite and positive.
+// `along_sigma_m` must lie from 1e-6 to 1e9 m.
 #define CT_INVALID_ALONG_SIGMA 119
 
 // `sigma_min_m` must be finite, non-negative and at most `sigma_max_m`.
 #define CT_INVALID_SIGMA_MIN 120
 
-// `sigma_max_m` must be finite and positive (it is the anchor's default sigma).
+// `sigma_max_m` must lie from 1e-6 to 1e9 m (it is the anchor's default sigma).
 #define CT_INVALID_SIGMA_MAX 121
 
 // `cable_wet_weight_n_per_m` must be finite and positive.

@@ -126,7 +126,7 @@ pub struct ct_settings {
     pub acquisition_beta_rad: f64,
     /// How many completed legs the sweep lasts (0: none).
     pub acquisition_legs: u32,
-    /// Observation position standard deviation (both axes), m (finite, positive).
+    /// Observation position standard deviation (both axes), m (1e-6 to 1e9).
     pub observation_sigma_m: f64,
     /// `d_obs`: the largest distance between consecutive observations of one run, m
     /// (finite, positive).
@@ -144,15 +144,15 @@ pub struct ct_settings {
     /// Nonzero: `anchor_sigma_m` is the anchor standard deviation; 0: the envelope's
     /// `sigma_max`.
     pub has_anchor_sigma: u8,
-    /// The anchor standard deviation, m (finite, positive), if `has_anchor_sigma`.
+    /// The anchor standard deviation, m (1e-6 to 1e9), if `has_anchor_sigma`.
     pub anchor_sigma_m: f64,
     /// How the anchors share the anchor standard deviation (`CT_ANCHOR_*`).
     pub anchor_correlation: u32,
-    /// Along-track standard deviation of a shape factor, m (finite, positive).
+    /// Along-track standard deviation of a shape factor, m (1e-6 to 1e9).
     pub along_sigma_m: f64,
     /// The catenary envelope's lower limit `sigma_min`, m (finite, non-negative).
     pub sigma_min_m: f64,
-    /// The catenary envelope's upper limit `sigma_max`, m (finite, positive, at least
+    /// The catenary envelope's upper limit `sigma_max`, m (1e-6 to 1e9, at least
     /// `sigma_min`).
     pub sigma_max_m: f64,
     /// The cable's immersed (wet) weight per metre, N/m (finite, positive).

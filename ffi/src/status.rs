@@ -77,7 +77,7 @@ pub const CT_INVALID_FOLLOW_MISS_FRAMES: ct_status = 109;
 pub const CT_INVALID_ACQUISITION_ANGLE: ct_status = 110;
 /// `envelope_step_m` must be finite and positive.
 pub const CT_INVALID_ENVELOPE_STEP: ct_status = 111;
-/// `observation_sigma_m` must be finite and positive.
+/// `observation_sigma_m` must lie from 1e-6 to 1e9 m.
 pub const CT_INVALID_OBSERVATION_SIGMA: ct_status = 112;
 /// `d_obs_m` must be finite and positive.
 pub const CT_INVALID_D_OBS: ct_status = 113;
@@ -87,15 +87,15 @@ pub const CT_INVALID_N_OBS: ct_status = 114;
 pub const CT_INVALID_KERNEL: ct_status = 115;
 /// `max_iterations` must be at least 1.
 pub const CT_INVALID_MAX_ITERATIONS: ct_status = 116;
-/// `anchor_sigma_m` must be finite and positive when `has_anchor_sigma` is set.
+/// `anchor_sigma_m` must lie from 1e-6 to 1e9 m when `has_anchor_sigma` is set.
 pub const CT_INVALID_ANCHOR_SIGMA: ct_status = 117;
 /// `anchor_correlation` must be one of the `CT_ANCHOR_*` values.
 pub const CT_INVALID_ANCHOR_CORRELATION: ct_status = 118;
-/// `along_sigma_m` must be finite and positive.
+/// `along_sigma_m` must lie from 1e-6 to 1e9 m.
 pub const CT_INVALID_ALONG_SIGMA: ct_status = 119;
 /// `sigma_min_m` must be finite, non-negative and at most `sigma_max_m`.
 pub const CT_INVALID_SIGMA_MIN: ct_status = 120;
-/// `sigma_max_m` must be finite and positive (it is the anchor's default sigma).
+/// `sigma_max_m` must lie from 1e-6 to 1e9 m (it is the anchor's default sigma).
 pub const CT_INVALID_SIGMA_MAX: ct_status = 121;
 /// `cable_wet_weight_n_per_m` must be finite and positive.
 pub const CT_INVALID_CABLE_WET_WEIGHT: ct_status = 122;
@@ -185,7 +185,7 @@ pub extern "C" fn ct_status_name(status: ct_status) -> *const c_char {
             c"CT_INVALID_ENVELOPE_STEP: envelope_step_m must be finite and positive"
         }
         CT_INVALID_OBSERVATION_SIGMA => {
-            c"CT_INVALID_OBSERVATION_SIGMA: observation_sigma_m must be finite and positive"
+            c"CT_INVALID_OBSERVATION_SIGMA: observation_sigma_m must lie from 1e-6 to 1e9 m"
         }
         CT_INVALID_D_OBS => c"CT_INVALID_D_OBS: d_obs_m must be finite and positive",
         CT_INVALID_N_OBS => c"CT_INVALID_N_OBS: n_obs must be at least 2",
@@ -196,19 +196,19 @@ pub extern "C" fn ct_status_name(status: ct_status) -> *const c_char {
             c"CT_INVALID_MAX_ITERATIONS: max_iterations must be at least 1"
         }
         CT_INVALID_ANCHOR_SIGMA => {
-            c"CT_INVALID_ANCHOR_SIGMA: anchor_sigma_m must be finite and positive"
+            c"CT_INVALID_ANCHOR_SIGMA: anchor_sigma_m must lie from 1e-6 to 1e9 m"
         }
         CT_INVALID_ANCHOR_CORRELATION => {
             c"CT_INVALID_ANCHOR_CORRELATION: anchor_correlation must be a CT_ANCHOR_* value"
         }
         CT_INVALID_ALONG_SIGMA => {
-            c"CT_INVALID_ALONG_SIGMA: along_sigma_m must be finite and positive"
+            c"CT_INVALID_ALONG_SIGMA: along_sigma_m must lie from 1e-6 to 1e9 m"
         }
         CT_INVALID_SIGMA_MIN => {
             c"CT_INVALID_SIGMA_MIN: sigma_min_m must be finite, non-negative and at most sigma_max_m"
         }
         CT_INVALID_SIGMA_MAX => {
-            c"CT_INVALID_SIGMA_MAX: sigma_max_m must be finite and positive"
+            c"CT_INVALID_SIGMA_MAX: sigma_max_m must lie from 1e-6 to 1e9 m"
         }
         CT_INVALID_CABLE_WET_WEIGHT => {
             c"CT_INVALID_CABLE_WET_WEIGHT: cable_wet_weight_n_per_m must be finite and positive"

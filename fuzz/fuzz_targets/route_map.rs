@@ -14,7 +14,7 @@
 use arbitrary::Arbitrary;
 use cable_catenary::{CableParams, Envelope, SigmaLimits};
 use cable_frame::CablePoint;
-use cable_graph::route::{ConfigField, MAX_COORDINATE_M, MIN_OBSERVATION_SIGMA_M};
+use cable_graph::route::{ConfigField, MAX_COORDINATE_M, MAX_SIGMA_M, MIN_SIGMA_M};
 use cable_graph::{
     AnchorCorrelation, FilterOutcome, Kernel, RouteBuffers, RouteError, RouteMap, RouteMapConfig,
 };
@@ -118,10 +118,9 @@ fuzz_target!(|input: Input| {
     let mut map = match RouteMap::try_new(config, envelope.clone(), &prior, buffers.storage()) {
         Ok(map) => map,
         Err(e) => {
-            // The envelope's sigma_max is the default anchor: one that is not finite and
-            // positive is refused, naming it, and nothing else is refused for it.
-            let sigma_max = limits.max_m();
-            let anchor_ok = sigma_max.is_finite() && sigma_max > 0.0;
+            // The envelope's sigma_max is the default anchor: one outside the sigma range is
+            // refused, naming it, and nothing else is refused for it.
+            let anchor_ok = (MIN_SIGMA_M..=MAX_SIGMA_M).contains(&limits.max_m());
             if prior_ok(&prior) && !anchor_ok {
                 assert_eq!(e, RouteError::InvalidConfig(ConfigField::SigmaMax));
             }
@@ -267,7 +266,8 @@ fn config(choice: &ConfigChoice) -> Option<(RouteMapConfig, SigmaLimits)> {
     let (sigma, d) = (observation_sigma.get(), d_obs.get());
     let result = RouteMapConfig::try_new(sigma, d, usize::from(*n_obs));
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    let valid = sigma.is_finite() && sigma >= MIN_OBSERVATION_SIGMA_M && positive(d) && *n_obs >= 2;
+    let in_range = |s: f64| (MIN_SIGMA_M..=MAX_SIGMA_M).contains(&s);
+    let valid = in_range(sigma) && positive(d) && *n_obs >= 2;
     assert_eq!(result.is_ok(), valid, "RouteMapConfig::try_new: {result:?}");
     let mut config = result.ok()?;
     let kernel = match kernel {
@@ -293,12 +293,12 @@ fn config(choice: &ConfigChoice) -> Option<(RouteMapConfig, SigmaLimits)> {
             AnchorCorrelation::CatenaryLength
         };
         let result = config.with_anchor(a.get(), correlation);
-        assert_eq!(result.is_ok(), positive(a.get()));
+        assert_eq!(result.is_ok(), in_range(a.get()));
         config = result.ok()?;
     }
     if let Some(a) = along_sigma {
         let result = config.with_along_sigma_m(a.get());
-        assert_eq!(result.is_ok(), positive(a.get()));
+        assert_eq!(result.is_ok(), in_range(a.get()));
         config = result.ok()?;
     }
     if run_gap.is_some() || *free_heading {

@@ -28,14 +28,27 @@ pub enum AnchorCorrelation {
     CatenaryLength,
 }
 
-/// The smallest observation standard deviation a configuration may give, m (a micrometre:
-/// far below any detector's accuracy, and large enough that the information `1 / sigma^2`
-/// and the solver's products of it cannot overflow).
-pub const MIN_OBSERVATION_SIGMA_M: f64 = 1e-6;
+/// The smallest standard deviation the route map takes, m, for an observation, the anchors
+/// (the envelope's `sigma_max` or [`RouteMapConfig::anchor_sigma_m`]) and the along-track
+/// shape (a micrometre: far below any detector's accuracy, and large enough that the
+/// information `1 / sigma^2` and the solver's products of it cannot overflow).
+pub const MIN_SIGMA_M: f64 = 1e-6;
+
+/// The largest standard deviation the route map takes, m (the same quantities as
+/// [`MIN_SIGMA_M`]; a million kilometres, [`MAX_COORDINATE_M`]): the information
+/// `1 / sigma^2` stays at least `1e-18`, a normal number, where a larger sigma would round it
+/// to a subnormal or to 0 and make the problem singular.
+pub const MAX_SIGMA_M: f64 = 1e9;
+
+/// Whether `sigma_m` lies in `[MIN_SIGMA_M, MAX_SIGMA_M]` (false for NaN).
+#[cfg_attr(feature = "no-panic", inline(always))]
+pub(crate) fn sigma_in_range(sigma_m: f64) -> bool {
+    (MIN_SIGMA_M..=MAX_SIGMA_M).contains(&sigma_m)
+}
 
 /// The largest cable-frame coordinate, `|x_c|` or `|y_c|`, a prior node or an observation may
 /// have, m (a million kilometres: beyond any route on Earth). With it and
-/// [`MIN_OBSERVATION_SIGMA_M`] every residual, its weighted square (at most about `1e31`) and
+/// [`MIN_SIGMA_M`] every residual, its weighted square (at most about `1e31`) and
 /// their sum over any storage stay finite, so a solve of a map that accepted its inputs
 /// cannot fail on an overflow.
 pub const MAX_COORDINATE_M: f64 = 1e9;
@@ -63,8 +76,8 @@ pub(crate) fn within_coordinate_range(p: &cable_frame::CablePoint) -> bool {
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct RouteMapSettings {
-    /// Observation position standard deviation (both axes), m (finite, at least
-    /// [`MIN_OBSERVATION_SIGMA_M`]).
+    /// Observation position standard deviation (both axes), m (within [`MIN_SIGMA_M`,
+    /// `MAX_SIGMA_M`]).
     pub observation_sigma_m: f64,
     /// `d_obs`: the largest distance between consecutive observations of one run, m
     /// (finite, positive).
@@ -76,12 +89,13 @@ pub struct RouteMapSettings {
     pub kernel: Kernel,
     /// The solver's iteration limit (at least 1).
     pub max_iterations: u32,
-    /// The anchor standard deviation, m (finite, positive); `None` is the envelope's
-    /// `sigma_max` (which must then be finite).
+    /// The anchor standard deviation, m (within [`MIN_SIGMA_M`, `MAX_SIGMA_M`]); `None` is
+    /// the envelope's `sigma_max` (which the map then holds to the same range).
     pub anchor_sigma_m: Option<f64>,
     /// How the anchors share the anchor standard deviation.
     pub anchor_correlation: AnchorCorrelation,
-    /// Along-track standard deviation of a shape factor, m (finite, positive).
+    /// Along-track standard deviation of a shape factor, m (within [`MIN_SIGMA_M`,
+    /// `MAX_SIGMA_M`]).
     pub along_sigma_m: f64,
     /// The along-route span a run must also cover, from its first to its last observation
     /// in `x_c`, before it is accepted, m (finite, non-negative; 0 is the paper's filter,
@@ -194,13 +208,10 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
     type Error = RouteError;
 
     fn try_from(s: RouteMapSettings) -> Result<Self, RouteError> {
-        // Finite and at least a micrometre: the information 1 / sigma^2 and the solver's
-        // products of it stay finite (a smaller sigma would overflow them only once an
+        // Within [MIN_SIGMA_M, MAX_SIGMA_M]: the information 1 / sigma^2 and the solver's
+        // products of it stay finite and normal (a sigma beyond would break them only once an
         // observation is accepted, and a refused observation must not be where that is found).
-        if !(s.observation_sigma_m.is_finite() && s.observation_sigma_m >= MIN_OBSERVATION_SIGMA_M)
-        {
-            return Err(RouteError::InvalidConfig(ConfigField::ObservationSigma));
-        }
+        sigma(s.observation_sigma_m, ConfigField::ObservationSigma)?;
         positive(s.d_obs_m, ConfigField::DObs)?;
         if s.n_obs < 2 {
             return Err(RouteError::InvalidConfig(ConfigField::NObs));
@@ -211,10 +222,10 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
         if s.max_iterations == 0 {
             return Err(RouteError::InvalidConfig(ConfigField::MaxIterations));
         }
-        if let Some(sigma) = s.anchor_sigma_m {
-            positive(sigma, ConfigField::AnchorSigma)?;
+        if let Some(anchor_sigma_m) = s.anchor_sigma_m {
+            sigma(anchor_sigma_m, ConfigField::AnchorSigma)?;
         }
-        positive(s.along_sigma_m, ConfigField::AlongSigma)?;
+        sigma(s.along_sigma_m, ConfigField::AlongSigma)?;
         if !(s.min_run_span_m.is_finite() && s.min_run_span_m >= 0.0) {
             return Err(RouteError::InvalidConfig(ConfigField::MinRunSpan));
         }
@@ -365,13 +376,13 @@ impl RouteMapConfig {
     /// ```
     ///
     /// # Errors
-    /// [`RouteError::InvalidConfig`] for a sigma that is not finite and positive.
+    /// [`RouteError::InvalidConfig`] for a sigma outside [`MIN_SIGMA_M`, `MAX_SIGMA_M`].
     pub fn with_anchor(
         self,
         anchor_sigma_m: f64,
         correlation: AnchorCorrelation,
     ) -> Result<Self, RouteError> {
-        positive(anchor_sigma_m, ConfigField::AnchorSigma)?;
+        sigma(anchor_sigma_m, ConfigField::AnchorSigma)?;
         Ok(Self {
             anchor_sigma_m: Some(anchor_sigma_m),
             anchor_correlation: correlation,
@@ -382,9 +393,9 @@ impl RouteMapConfig {
     /// The same with another along-track standard deviation of the shape factors.
     ///
     /// # Errors
-    /// [`RouteError::InvalidConfig`] for a sigma that is not finite and positive.
+    /// [`RouteError::InvalidConfig`] for a sigma outside [`MIN_SIGMA_M`, `MAX_SIGMA_M`].
     pub fn with_along_sigma_m(self, along_sigma_m: f64) -> Result<Self, RouteError> {
-        positive(along_sigma_m, ConfigField::AlongSigma)?;
+        sigma(along_sigma_m, ConfigField::AlongSigma)?;
         Ok(Self {
             along_sigma_m,
             ..self
@@ -482,6 +493,15 @@ impl RouteMapConfig {
     #[must_use]
     pub fn free_heading(&self) -> bool {
         self.free_heading
+    }
+}
+
+/// `Ok` for a standard deviation within [`MIN_SIGMA_M`, `MAX_SIGMA_M`], else `field` named.
+fn sigma(value_m: f64, field: ConfigField) -> Result<(), RouteError> {
+    if sigma_in_range(value_m) {
+        Ok(())
+    } else {
+        Err(RouteError::InvalidConfig(field))
     }
 }
 

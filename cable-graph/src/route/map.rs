@@ -10,7 +10,7 @@ use cable_frame::{CablePoint, SurveyInterval};
 use nalgebra::{Matrix2, Vector2};
 
 use super::association::associate;
-use super::config::{AnchorCorrelation, RouteMapConfig, within_coordinate_range};
+use super::config::{AnchorCorrelation, RouteMapConfig, sigma_in_range, within_coordinate_range};
 use super::error::{Capacity, RouteError};
 use super::grid::Grid;
 use super::nearest;
@@ -77,8 +77,7 @@ impl Checked {
                 provided: node_capacity,
             });
         }
-        let sigma_max = limits.max_m();
-        if !(sigma_max.is_finite() && sigma_max > 0.0) {
+        if !sigma_in_range(limits.max_m()) {
             return Err(RouteError::InvalidConfig(
                 super::error::ConfigField::SigmaMax,
             ));
@@ -165,8 +164,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// [`RouteError::PriorNotIncreasing`], [`RouteError::PriorNotEvenlySpaced`],
     /// [`RouteError::StorageTooSmall`] when the storage holds fewer nodes than the prior,
     /// [`RouteError::InvalidConfig`] with [`ConfigField::SigmaMax`](super::ConfigField) for
-    /// an envelope whose `sigma_max` is not finite and positive (it is the anchor's default
-    /// standard deviation), or for an iteration limit the solver refuses.
+    /// an envelope whose `sigma_max` is outside [`MIN_SIGMA_M`, `MAX_SIGMA_M`](super::MAX_SIGMA_M)
+    /// (it is the anchor's default standard deviation), or for an iteration limit the solver
+    /// refuses.
     pub fn try_new(
         config: RouteMapConfig,
         envelope: Envelope<E>,
@@ -354,7 +354,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// observations takes the larger of their sigmas (module `association`).
     ///
     /// # Errors
-    /// [`RouteError::InvalidObservationSigma`] unless `sigma_m` is finite and positive,
+    /// [`RouteError::InvalidObservationSigma`] unless `sigma_m` is positive and at most
+    /// [`MAX_SIGMA_M`](super::MAX_SIGMA_M) (a smaller one than [`MIN_SIGMA_M`](super::MIN_SIGMA_M)
+    /// is floored at the configured sigma, which is at least that),
     /// [`RouteError::NonFiniteObservation`], [`RouteError::ObservationOffRoute`] (beyond the
     /// route ends by more than one spacing, or beyond [`MAX_COORDINATE_M`](super::MAX_COORDINATE_M)
     /// across it), [`RouteError::TimeReversed`],
@@ -370,7 +372,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             // An idle map: no route to observe.
             return Err(RouteError::TooFewNodes);
         }
-        if !(sigma_m.is_finite() && sigma_m > 0.0) {
+        if !(sigma_m.is_finite() && sigma_m > 0.0 && sigma_m <= super::MAX_SIGMA_M) {
             return Err(RouteError::InvalidObservationSigma);
         }
         if !(observation.is_finite() && time_s.is_finite()) {

@@ -108,7 +108,7 @@ mod store;
 mod window;
 
 pub use config::{
-    AnchorCorrelation, MAX_COORDINATE_M, MIN_OBSERVATION_SIGMA_M, RouteMapConfig, RouteMapSettings,
+    AnchorCorrelation, MAX_COORDINATE_M, MAX_SIGMA_M, MIN_SIGMA_M, RouteMapConfig, RouteMapSettings,
 };
 pub use error::{Capacity, ConfigField, RouteError};
 pub use map::{OwnedRouteMap, RouteMap};
