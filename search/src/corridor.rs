@@ -58,16 +58,26 @@ pub trait Corridor {
     /// # Ok::<(), cable_search::Error>(())
     /// ```
     fn tangent_rad(&self, along_m: f64, baseline_m: f64) -> Option<f64> {
-        let (first, last) = self.along_range();
-        let half = 0.5 * baseline_m;
-        let lo = (along_m - half).max(first);
-        let hi = (along_m + half).min(last);
-        if hi.is_nan() || lo.is_nan() || hi <= lo {
-            return None;
-        }
-        let slope = (self.centre_m(hi)? - self.centre_m(lo)?) / (hi - lo);
-        slope.is_finite().then(|| libm::atan(slope))
+        tangent_slope(self, along_m, baseline_m).map(libm::atan)
     }
+}
+
+/// The slope `(centre(x_hi) - centre(x_lo)) / (x_hi - x_lo)` of [`Corridor::tangent_rad`]
+/// (dimensionless), before its `atan`; `None` where that is.
+pub(crate) fn tangent_slope<C: Corridor + ?Sized>(
+    corridor: &C,
+    along_m: f64,
+    baseline_m: f64,
+) -> Option<f64> {
+    let (first, last) = corridor.along_range();
+    let half = 0.5 * baseline_m;
+    let lo = (along_m - half).max(first);
+    let hi = (along_m + half).min(last);
+    if hi.is_nan() || lo.is_nan() || hi <= lo {
+        return None;
+    }
+    let slope = (corridor.centre_m(hi)? - corridor.centre_m(lo)?) / (hi - lo);
+    slope.is_finite().then_some(slope)
 }
 
 /// A straight corridor: constant centre `y_c` and constant half width over an along range.

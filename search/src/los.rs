@@ -312,7 +312,16 @@ pub const STEERING_F32_TOLERANCE_RAD: f64 = 3e-7;
 /// tracker's fuzz target with a lookahead of 3e-306 m).
 #[must_use]
 pub fn steering_rad(steer_offset_m: f64, delta_m: f64) -> f64 {
-    f64::from(libm::atanf(narrow(steer_offset_m / delta_m)))
+    atan_f32(steer_offset_m / delta_m)
+}
+
+/// `atan(ratio)`, rad, in `[-pi/2, pi/2]`, computed in `f32`: the ratio rounded to `f32`
+/// (infinite beyond its range, where `atan` is `pi/2` to within the tolerance), then
+/// `atanf`. Within [`STEERING_F32_TOLERANCE_RAD`] of the `f64` `atan` (its docs give the
+/// budget); NaN stays NaN.
+#[must_use]
+pub(crate) fn atan_f32(ratio: f64) -> f64 {
+    f64::from(libm::atanf(narrow(ratio)))
 }
 
 /// The ILOS integral's rate `Delta e / (Delta^2 + offset^2)` (dimensionless), computed in

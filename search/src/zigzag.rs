@@ -52,8 +52,9 @@
 //! of `t_nom / 16`, where `t_nom = (sigma(x_v) - s (y_v - centre(x_v))) / tan(beta)` is the
 //! advance at which a straight, constant envelope would be met, for at most
 //! [`MAX_MARCH_STEPS`] steps, then a refinement of the bracketing step (Illinois false
-//! position, safeguarded by halving) for at most [`MAX_BISECTIONS`] probes (or until it is
-//! narrower than 1e-9 m). The returned end is
+//! position, safeguarded by halving) for at most [`MAX_BISECTIONS`] probes, until it is
+//! narrower than 1e-9 m or its inside end lies within 1e-9 m of the edge (`-1e-9 m <= h <=
+//! 0`). The returned end is
 //! always the *inside* end of the final bracket, a point where `h <= 0` was evaluated, so
 //! the waypoint lies inside the envelope by construction. The march can step over an
 //! excursion of the edge shorter than one step; that only makes the leg longer, never puts
@@ -102,7 +103,8 @@ pub const MAX_BISECTIONS: usize = 64;
 const STEPS_PER_NOMINAL: f64 = 16.0;
 /// Smallest march step, m: keeps a zero-width envelope from stalling the march.
 const MIN_STEP_M: f64 = 1e-3;
-/// Bisection stops once the bracket is narrower than this, m.
+/// Bisection stops once the bracket is narrower than this, m, or once its inside end is
+/// this close to the edge, `h >= -BISECTION_TOLERANCE_M` (lateral, m).
 const BISECTION_TOLERANCE_M: f64 = 1e-9;
 /// A leg that advances less than this, m, is degenerate (the vehicle is already on the
 /// target edge): the other side is taken instead.
@@ -527,7 +529,14 @@ impl ZigZag {
             };
             let t_nom = lateral_to_go / libm::fabs(slope);
             let step = max_f64(t_nom / STEPS_PER_NOMINAL, MIN_STEP_M);
-            let (point, end_kind) = march(corridor, &ray, step, inside)?;
+            // The ray's first probe, `t = 0`, is the vehicle sampled above: `x_v + d 0 = x_v`
+            // and `y_v + slope 0 = y_v` exactly, so its `h` is `|offset| - sigma`.
+            let start = Probe {
+                t: 0.0,
+                point: vehicle,
+                h: libm::fabs(offset) - sigma,
+            };
+            let (point, end_kind) = march(corridor, &ray, start, step, inside)?;
             Ok(Leg {
                 start: vehicle,
                 end: point,
@@ -549,15 +558,16 @@ impl ZigZag {
     }
 }
 
-/// Marches along the ray to the first exit from the envelope (after entering it first when
-/// starting outside) and bisects the bracketing step.
+/// Marches along the ray from its probe at `t = 0`, `start`, to the first exit from the
+/// envelope (after entering it first when starting outside) and bisects the bracketing step.
 fn march(
     corridor: &impl Corridor,
     ray: &Ray,
+    start: Probe,
     step: f64,
     inside: bool,
 ) -> Result<(CablePoint, LegEnd), Error> {
-    let mut prev = ray.probe(corridor, 0.0)?;
+    let mut prev = start;
     let mut entered = inside;
     for _ in 0..MAX_MARCH_STEPS {
         let next = ray.probe(corridor, prev.t + step)?;
@@ -608,6 +618,13 @@ enum Replaced {
 /// in a few probes where halving takes about 30. A point not strictly inside the bracket
 /// (rounding) is replaced by the midpoint, and a probe exactly on the edge (`h = 0`,
 /// inside) ends the search there.
+///
+/// The search also ends once the inside end is within [`BISECTION_TOLERANCE_M`] of the edge,
+/// `-1e-9 m <= h_in <= 0`: the end is then within a nanometre of the edge across it, as a
+/// bracket narrower than 1e-9 m would put it. Without that test an inside end that starts
+/// within rounding of the edge (a march step that lands on it, as the first leg from a
+/// straight envelope's centre does) made the false-position points creep towards the edge
+/// by a few ulps, doubling each time, about 30 probes to close the bracket.
 fn bisect(
     corridor: &impl Corridor,
     ray: &Ray,
@@ -619,7 +636,7 @@ fn bisect(
     let mut replaced = Replaced::Neither;
     for _ in 0..MAX_BISECTIONS {
         let width = hi.t - lo.t;
-        if width <= BISECTION_TOLERANCE_M {
+        if width <= BISECTION_TOLERANCE_M || lo.h >= -BISECTION_TOLERANCE_M {
             break;
         }
         let midpoint = 0.5 * (lo.t + hi.t);

@@ -661,3 +661,61 @@ fn from_exactly_on_the_route_the_first_leg_takes_the_tie_side() {
     // Unset, the tie side is the positive one (the earlier fixed rule).
     assert_eq!(ZigZagConfig::paper_trial().tie_side(), Side::Positive);
 }
+
+/// A corridor that counts the points it is asked about.
+struct Counting {
+    inner: UniformCorridor,
+    samples: core::cell::Cell<usize>,
+}
+
+impl Corridor for Counting {
+    fn centre_m(&self, along_m: f64) -> Option<f64> {
+        self.samples.set(self.samples.get() + 1);
+        self.inner.centre_m(along_m)
+    }
+    fn half_width_m(&self, along_m: f64) -> f64 {
+        self.inner.half_width_m(along_m)
+    }
+    fn along_range(&self) -> (f64, f64) {
+        self.inner.along_range()
+    }
+}
+
+#[test]
+fn a_march_step_on_the_edge_ends_the_leg_there() {
+    // From 7.5 m off the centre of the trial's prior envelope (sigma 14.14 m) the first leg
+    // crosses 21.64 m, and the 16th march step lands on the edge to rounding. The refinement
+    // stops at once (the inside end is within 1e-9 m of the edge) instead of creeping to it
+    // by ulps: at most 18 samples in all. `previous` are the ends the same
+    // legs had when the refinement went on until the bracket was 1e-9 m wide (49 samples for
+    // the first leg, 18 for the others): they agree to 1e-9 m.
+    let corridor = Counting {
+        inner: UniformCorridor::try_new(0.0, 118.8, 7.5, 14.14).unwrap(),
+        samples: core::cell::Cell::new(0),
+    };
+    let previous = [
+        (18.458_116_018_676_34, 21.64),
+        (42.187_853_588_369_82, -6.640_000_000_000_001),
+        (65.917_591_158_063_3, 21.64),
+        (89.647_328_727_756_79, -6.640_000_000_000_001),
+    ];
+    let mut zz = ZigZag::new(ZigZagConfig::paper_trial());
+    let mut vehicle = CablePoint::new(0.3, 0.0);
+    for (along_m, normal_m) in previous {
+        corridor.samples.set(0);
+        let leg = zz
+            .next_leg(&corridor, PAPER, vehicle, SurveyDirection::Increasing)
+            .unwrap();
+        assert_eq!(leg.end_kind, LegEnd::Edge);
+        assert!(
+            corridor.samples.get() <= 18,
+            "{} samples",
+            corridor.samples.get()
+        );
+        let h = (leg.end.normal_m - 7.5).abs() - 14.14;
+        assert!((-1e-9..=0.0).contains(&h), "h {h}");
+        assert!((leg.end.along_m - along_m).abs() <= 1e-9);
+        assert!((leg.end.normal_m - normal_m).abs() <= 1e-9);
+        vehicle = leg.end;
+    }
+}

@@ -34,6 +34,8 @@ use cable_frame::wrap_angle_rad;
 use core::f64::consts::{FRAC_PI_2, PI};
 
 use crate::Corridor;
+use crate::corridor::tangent_slope;
+use crate::los::atan_f32;
 
 /// Baseline of the route-tangent estimate, m (a central difference of the route's centre).
 const TANGENT_BASELINE_M: f64 = 2.0;
@@ -42,13 +44,18 @@ const MIN_SPREAD_M2: f32 = 1e-6;
 
 /// The route's direction at `along_m`, resolved along `direction`, rad from `+x_c`
 /// (`None` outside the corridor's range): [`Corridor::tangent_rad`] over
-/// [`TANGENT_BASELINE_M`].
+/// [`TANGENT_BASELINE_M`], its `atan` taken in `f32` (`los::atan_f32`): within
+/// [`STEERING_F32_TOLERANCE_RAD`] (3e-7 rad) of the `f64` angle, tested. The bearing it is
+/// fused into is rounded to `f32` for the waypoint's offset anyway (`waypoint`), a step of
+/// up to 2.4e-7 rad near `pi`.
+///
+/// [`STEERING_F32_TOLERANCE_RAD`]: crate::los::STEERING_F32_TOLERANCE_RAD
 pub(crate) fn route_direction_rad(
     corridor: &impl Corridor,
     along_m: f64,
     direction: SurveyDirection,
 ) -> Option<f64> {
-    let theta = corridor.tangent_rad(along_m, TANGENT_BASELINE_M)?;
+    let theta = atan_f32(tangent_slope(corridor, along_m, TANGENT_BASELINE_M)?);
     Some(match direction {
         SurveyDirection::Increasing => theta,
         SurveyDirection::Decreasing => wrap_angle_rad(theta + PI),
@@ -125,5 +132,38 @@ pub(crate) fn fused_bearing_rad(
         fused
     } else {
         observed_rad
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::SampledCorridor;
+    use crate::los::STEERING_F32_TOLERANCE_RAD;
+    use cable_frame::CablePoint;
+
+    #[test]
+    fn the_route_direction_in_f32_is_within_the_tolerance_of_f64() {
+        let mut worst: f64 = 0.0;
+        for k in -400..=400 {
+            // Slopes from -40 to 40, over a route far along x_c.
+            let slope = f64::from(k) * 0.1 + 1e-3;
+            let nodes = [
+                CablePoint::new(1e5, 3.0),
+                CablePoint::new(1e5 + 10.0, 3.0 + 10.0 * slope),
+            ];
+            let corridor = SampledCorridor::try_new(&nodes, &[5.0, 5.0]).unwrap();
+            let at = 1e5 + 5.0;
+            let exact = corridor.tangent_rad(at, TANGENT_BASELINE_M).unwrap();
+            let up = route_direction_rad(&corridor, at, SurveyDirection::Increasing).unwrap();
+            let down = route_direction_rad(&corridor, at, SurveyDirection::Decreasing).unwrap();
+            worst = worst.max((up - exact).abs());
+            worst = worst.max((down - wrap_angle_rad(exact + PI)).abs());
+        }
+        assert!(worst <= STEERING_F32_TOLERANCE_RAD, "{worst}");
+        assert!(
+            worst > 0.0,
+            "the f32 angle differs from the f64 one somewhere"
+        );
     }
 }
