@@ -156,6 +156,54 @@ impl PathSegment {
         })
     }
 
+    /// The segment from `start` to `end` where `end` was made as `start + length_m (cos
+    /// angle_rad, sin angle_rad)`: the length and the path angle are taken as given instead
+    /// of recomputed (no `hypot`, no `atan2`), and the direction is `(end - start) /
+    /// length_m`. How far they may be from those [`Self::try_new`] computes is up to the
+    /// caller: for the tracker's follow segment, whose end is the waypoint `L_wp (cos beta,
+    /// sin beta)` in `f32` from the observation, the angle is within
+    /// [`DIRECTION_F32_TOLERANCE_RAD`] and the length within [`LENGTH_F32_TOLERANCE`]
+    /// `L_wp` of them, tested (the `f32` offset's rounding).
+    ///
+    /// ```
+    /// use cable_frame::CablePoint;
+    /// use cable_search::PathSegment;
+    /// let start = CablePoint::new(10.0, 2.0);
+    /// let beta = 0.3_f64;
+    /// let end = CablePoint::new(10.0 + 5.0 * beta.cos(), 2.0 + 5.0 * beta.sin());
+    /// let seg = PathSegment::try_with_direction(start, end, 5.0, beta)?;
+    /// let exact = PathSegment::try_new(start, end)?;
+    /// assert!((seg.path_angle_rad() - exact.path_angle_rad()).abs() < 1e-12);
+    /// assert!((seg.length_m() - exact.length_m()).abs() < 1e-12);
+    /// # Ok::<(), cable_search::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Those of [`Self::try_new`] (on `length_m`), and [`Error::NonFinite`] for a NaN or
+    /// infinite `angle_rad`.
+    pub fn try_with_direction(
+        start: CablePoint,
+        end: CablePoint,
+        length_m: f64,
+        angle_rad: f64,
+    ) -> Result<Self, Error> {
+        if !(start.is_finite() && end.is_finite() && length_m.is_finite() && angle_rad.is_finite())
+        {
+            return Err(Error::NonFinite);
+        }
+        if length_m < MIN_SEGMENT_M {
+            return Err(Error::DegenerateSegment);
+        }
+        Ok(Self {
+            start,
+            end,
+            length_m,
+            angle_rad: wrap_angle_rad(angle_rad),
+            cos: (end.along_m - start.along_m) / length_m,
+            sin: (end.normal_m - start.normal_m) / length_m,
+        })
+    }
+
     /// `p_k`.
     #[must_use]
     pub fn start(&self) -> CablePoint {
@@ -294,6 +342,18 @@ impl Los {
         Ok(output(path, errors, errors.cross_track_m, self.lookahead_m))
     }
 }
+
+/// Largest difference between the path angle of a follow segment made by
+/// [`PathSegment::try_with_direction`] from a waypoint offset `L (cos beta, sin beta)` in
+/// `f32` and the `atan2` of that offset ([`PathSegment::try_new`]), rad: `beta`'s rounding
+/// to `f32` (half an ulp, at most 1.2e-7 rad below `pi`) and `sincosf`'s error (an ulp of
+/// each, 6e-8 relative), with margin. The same budget as [`STEERING_F32_TOLERANCE_RAD`].
+pub const DIRECTION_F32_TOLERANCE_RAD: f64 = 3e-7;
+
+/// Largest relative difference between the length `L` of such a segment and the `hypot`
+/// of its offset: `|(cos, sin)|` of `f32` values is 1 within a few `f32` ulps (6e-8 each),
+/// with margin.
+pub const LENGTH_F32_TOLERANCE: f64 = 3e-7;
 
 /// Largest difference between [`steering_rad`] and the same angle in `f64`, rad: the
 /// ratio's rounding to `f32` (a relative 2^-24, which moves `atan` by at most half that,

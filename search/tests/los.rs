@@ -381,3 +381,68 @@ fn single_precision_steering_keeps_the_limits() {
     assert!((steer(1.0, 1e-300) - FRAC_PI_2).abs() < 1e-7);
     assert!((steer(-1e-301, 1e-300) + 0.1_f64.atan()).abs() < 1e-7);
 }
+
+#[test]
+fn a_follow_segment_along_its_f32_waypoint_is_within_the_bounds_of_the_exact_one() {
+    use cable_search::los::{DIRECTION_F32_TOLERANCE_RAD, LENGTH_F32_TOLERANCE};
+    let (mut worst_angle, mut worst_length, mut worst_cross) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for start in [
+        CablePoint::new(0.0, 0.0),
+        CablePoint::new(37.25, -7.5),
+        CablePoint::new(1.0e5, 3.0),
+    ] {
+        for length_m in [0.5, 2.0, 10.0] {
+            for k in -1000..=1000 {
+                let beta = core::f64::consts::PI * f64::from(k) / 1000.0;
+                let end = cable_detect_tiles::waypoint(start, beta, length_m).unwrap();
+                let given = PathSegment::try_with_direction(start, end, length_m, beta).unwrap();
+                let exact = PathSegment::try_new(start, end).unwrap();
+                let turn =
+                    cable_frame::wrap_angle_rad(given.path_angle_rad() - exact.path_angle_rad());
+                worst_angle = worst_angle.max(turn.abs());
+                worst_length =
+                    worst_length.max((given.length_m() - exact.length_m()).abs() / length_m);
+                // A vehicle a few metres off the segment: the same cross-track error to a
+                // relative LENGTH_F32_TOLERANCE of its distance from the start.
+                let vehicle = CablePoint::new(start.along_m + 1.5, start.normal_m - 2.5);
+                let cross = given.track_errors(vehicle).cross_track_m
+                    - exact.track_errors(vehicle).cross_track_m;
+                worst_cross = worst_cross.max(cross.abs() / 3.0);
+            }
+        }
+    }
+    assert!(
+        worst_angle <= DIRECTION_F32_TOLERANCE_RAD,
+        "angle {worst_angle:e}"
+    );
+    assert!(
+        worst_length <= LENGTH_F32_TOLERANCE,
+        "length {worst_length:e}"
+    );
+    assert!(
+        worst_cross <= LENGTH_F32_TOLERANCE,
+        "cross-track {worst_cross:e}"
+    );
+    assert!(
+        worst_angle > 0.0,
+        "the given angle differs from the exact one somewhere"
+    );
+}
+
+#[test]
+fn a_segment_with_a_given_direction_refuses_what_try_new_refuses() {
+    let start = CablePoint::new(0.0, 0.0);
+    let end = CablePoint::new(1.0, 0.0);
+    assert_eq!(
+        PathSegment::try_with_direction(start, end, 1e-7, 0.0),
+        Err(Error::DegenerateSegment)
+    );
+    assert_eq!(
+        PathSegment::try_with_direction(start, end, 1.0, f64::NAN),
+        Err(Error::NonFinite)
+    );
+    assert_eq!(
+        PathSegment::try_with_direction(start, CablePoint::new(f64::INFINITY, 0.0), 1.0, 0.0),
+        Err(Error::NonFinite)
+    );
+}

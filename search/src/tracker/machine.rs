@@ -504,7 +504,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
         &self,
         input: &StepInput<N>,
         position: CablePoint,
-    ) -> Result<Option<(CableObservation, Option<CablePoint>)>, TrackerError> {
+    ) -> Result<Option<(CableObservation, Option<Waypoint>)>, TrackerError> {
         let Some(result) = input.frame else {
             return Ok(None);
         };
@@ -533,6 +533,10 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             self.config.waypoint_distance_m(),
         )
         .map_err(|_| TrackerError::NonFinite)?;
+        let waypoint = Waypoint {
+            point: waypoint,
+            bearing_rad: beta,
+        };
         // Outside the corridor's along range there is no envelope to judge by: it steers.
         let outside = corridor.centre_m(at).is_some_and(|centre| {
             let beyond_m =
@@ -606,7 +610,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     /// holds (rule 1): the map is final until a follow-up starts, so nothing is recorded.
     fn record(
         &mut self,
-        seen: Option<(CableObservation, Option<CablePoint>)>,
+        seen: Option<(CableObservation, Option<Waypoint>)>,
         input: &StepInput<N>,
         position: CablePoint,
         moved_m: f64,
@@ -657,8 +661,19 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
                 .evidence
                 .accept(observation.position().along_m, run_len);
         }
-        facts.detection =
-            waypoint.and_then(|w| PathSegment::try_new(observation.position(), w).ok());
+        // The waypoint is `L_wp (cos beta, sin beta)` from the observation: the segment takes
+        // `L_wp` and `beta` as its length and angle (within 3e-7 rad and 3e-7 L_wp of those
+        // of the offset, `PathSegment::try_with_direction`).
+        let length_m = self.config.waypoint_distance_m();
+        facts.detection = waypoint.and_then(|w| {
+            PathSegment::try_with_direction(
+                observation.position(),
+                w.point,
+                length_m,
+                w.bearing_rad,
+            )
+            .ok()
+        });
         // Only an observation that continues a run (a second one within d_obs) anchors the
         // local search: isolated false positives, frequent at a fast classifier rate, would
         // otherwise pin the search to where no cable is.
@@ -673,7 +688,7 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     fn report(
         &mut self,
         command: Command,
-        seen: Option<(CableObservation, Option<CablePoint>)>,
+        seen: Option<(CableObservation, Option<Waypoint>)>,
         recorded: Option<Result<FilterOutcome, RouteError>>,
         action: RouteAction,
         pose: PoseCheck,
@@ -895,6 +910,13 @@ pub(super) fn direct(
         cross_track_m: 0.0,
         speed: SpeedRequest::Cruise,
     }
+}
+
+/// A detection's waypoint and the following bearing `beta` it was placed along, rad.
+#[derive(Clone, Copy, Debug)]
+struct Waypoint {
+    point: CablePoint,
+    bearing_rad: f64,
 }
 
 /// Done's command: the heading kept, the target the vehicle itself.
