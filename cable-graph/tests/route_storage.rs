@@ -11,11 +11,11 @@ use nalgebra::{Matrix2, Vector2};
 #[test]
 fn per_entry_sizes_are_the_documented_ones() {
     // The table in the `route::storage` module docs.
-    assert_eq!(size_of::<NodeSlot>(), 56);
+    assert_eq!(size_of::<NodeSlot>(), 64);
     assert_eq!(size_of::<Vector2<f64>>(), 16);
     assert_eq!(size_of::<Matrix2<f64>>(), 32);
     assert_eq!(size_of::<Between>(), 48);
-    assert_eq!(size_of::<FactorSlot>(), 24);
+    assert_eq!(size_of::<FactorSlot>(), 32);
     assert_eq!(size_of::<Unary>(), 72);
     assert_eq!(size_of::<NodeScratch>(), 64);
     assert_eq!(size_of::<ObservationSlot>(), 32);
@@ -48,7 +48,7 @@ fn bytes_for_is_the_size_of_the_smallest_storage_that_fits() {
         assert_eq!(RouteStorage::bytes_for(n, f, o), bytes);
         assert_eq!(
             bytes,
-            288 * n - 48 + 96 * f + 32 * o,
+            296 * n - 48 + 104 * f + 32 * o,
             "the module docs' formula"
         );
         let storage = RouteStorage::try_new(RouteSlices {
@@ -75,5 +75,5 @@ fn route_buffers_take_what_their_docs_say() {
         size_of::<RouteBuffers<100, 256>>(),
         RouteStorage::bytes_for(100, 200, 256) + size_of::<Between>()
     );
-    assert_eq!(size_of::<RouteBuffers<100, 256>>(), 480 * 100 + 32 * 256);
+    assert_eq!(size_of::<RouteBuffers<100, 256>>(), 504 * 100 + 32 * 256);
 }

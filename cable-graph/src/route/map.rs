@@ -2,6 +2,8 @@
 //! solve and the queries the tracker needs.
 
 mod follow_up;
+#[cfg(test)]
+mod tests;
 
 use core::marker::PhantomData;
 
@@ -13,9 +15,10 @@ use super::association::associate;
 use super::config::{AnchorCorrelation, RouteMapConfig, within_coordinate_range};
 use super::error::{Capacity, RouteError};
 use super::grid::Grid;
+use super::index::{self, node_factors};
 use super::nearest;
 use super::outcome::{FilterOutcome, RouteNode, SolveReport};
-use super::storage::{FactorSlot, NodeSlot, ObservationSlot, RouteStorage};
+use super::storage::{FactorSlot, NO_FACTOR, NodeSlot, ObservationSlot, RouteStorage};
 use super::store::RouteStore;
 use super::window::{self, GainBound, Lanes};
 #[cfg(feature = "marginals")]
@@ -495,16 +498,18 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             .evidence
             .filter(|e| windowed && e.hi.saturating_sub(e.lo) + 2 * window::FIRST_MARGIN < n / 2);
         let residual = evidence.map_or([0.0, 0.0], |e| self.evidence_residual(&e));
-        if evidence.is_some() {
-            self.observation_curvature();
-        }
         let mut margin = [window::FIRST_MARGIN; 2];
+        // Nodes beyond each evidence edge whose observation curvature is written (at the
+        // estimate before this re-solve: a window only moves nodes within them).
+        let mut curved = [0; 2];
         // Each windowed round that does not return doubles a margin; once a margin exceeds
         // n there is no window, and the full solve returns.
         loop {
             let window = evidence.and_then(|e| {
-                let (lo, lo_margin) = self.window_end(e.lo, margin, residual, tau, false)?;
-                let (hi, hi_margin) = self.window_end(e.hi, margin, residual, tau, true)?;
+                let (lo, lo_margin) =
+                    self.window_end(e.lo, margin, residual, tau, false, &mut curved[0])?;
+                let (hi, hi_margin) =
+                    self.window_end(e.hi, margin, residual, tau, true, &mut curved[1])?;
                 (hi.saturating_sub(lo) < n / 2).then_some((lo, hi, [lo_margin, hi_margin]))
             });
             let (lo, hi) = match window {
@@ -564,15 +569,17 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// The window's end on one side of the evidence edge `edge` (`right`: towards the last
     /// node): the first margin, doubled from `margin`, whose gain bound brings
     /// `residual` below `tau` (module `window`), and that margin. `None` when the margin
-    /// outgrows the chain.
+    /// outgrows the chain. `curved` is how many nodes beyond the edge have their observation
+    /// curvature written in this re-solve; the bound of a margin writes the rest of its own.
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn window_end(
-        &self,
+        &mut self,
         edge: usize,
         margin: [usize; 2],
         residual: Lanes,
         tau: f64,
         right: bool,
+        curved: &mut usize,
     ) -> Option<(usize, usize)> {
         let n = self.grid.n;
         let mut m = if right { margin[1] } else { margin[0] };
@@ -586,6 +593,16 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
                 // The margin reaches the chain's end: nothing to hold there.
                 return Some((if right { n - 1 } else { 0 }, m));
             };
+            if m > *curved {
+                // The nodes at distances `curved + 1 ..= m` from the edge.
+                let (first, last) = if right {
+                    (edge + *curved + 1, held)
+                } else {
+                    (held, edge - *curved - 1)
+                };
+                self.observation_curvature(first, last);
+                *curved = m;
+            }
             let mut bound = GainBound::START;
             // From the held node towards the evidence: node j's shape informations on the
             // held side and on the evidence side.
@@ -637,12 +654,13 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         self.storage.view().estimate.get(i).copied()
     }
 
-    /// Writes each observed node's lateral observation curvature at the current estimate
-    /// (module `window`) into its slot, O(F): `W (ρ'(s) + 2ρ''(s) W e_y²)` summed over its
-    /// observation factors, negative terms (outliers of a Cauchy kernel) counted as 0.
+    /// Writes the lateral observation curvature at the current estimate (module `window`)
+    /// of the nodes `first..=last` into their slots, O(nodes + their factors):
+    /// `W (ρ'(s) + 2ρ''(s) W e_y²)` summed over the node's observation factors in the order
+    /// they were added, negative terms (outliers of a Cauchy kernel) counted as 0; 0 on a
+    /// node without factors.
     #[cfg_attr(feature = "no-panic", inline(always))]
-    fn observation_curvature(&mut self) {
-        let n = self.grid.n;
+    fn observation_curvature(&mut self, first: usize, last: usize) {
         let kernel = self.config.kernel();
         let RouteStorage {
             nodes,
@@ -650,20 +668,18 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             factors,
             ..
         } = self.storage.view_mut();
-        let nodes = nodes.get_mut(..n).unwrap_or(&mut []);
         let sources = factors.get(..self.factors).unwrap_or(&[]);
-        for f in sources {
-            if let Some(s) = nodes.get_mut(f.node) {
-                s.curvature = 0.0;
-            }
-        }
-        for f in sources {
-            if let (Some(s), Some(x)) = (nodes.get_mut(f.node), estimate.get(f.node)) {
+        let nodes = nodes.get_mut(first..=last).unwrap_or(&mut []);
+        let estimate = estimate.get(first..=last).unwrap_or(&[]);
+        for (s, x) in nodes.iter_mut().zip(estimate) {
+            let mut curvature = 0.0;
+            for (_, f) in node_factors(sources, s) {
                 let w = f.information;
                 let e = Vector2::new(x.x - s.prior.along_m, x.y - f.lateral_m);
                 let (weight, beta) = kernel.weight_curvature(w * e.norm_squared(), true);
-                s.curvature += w * (weight + beta * w * e.y * e.y).max(0.0);
+                curvature += w * (weight + beta * w * e.y * e.y).max(0.0);
             }
+            s.curvature = curvature;
         }
     }
 
@@ -709,7 +725,8 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     }
 
     /// Solves nodes `lo..=hi` (`lo < hi`) with `solver`, their outside neighbours held at
-    /// their estimates; `0..=n-1` is the full solve. O(hi - lo) per iteration plus O(F).
+    /// their estimates; `0..=n-1` is the full solve. O(hi - lo) per iteration plus
+    /// O(hi - lo + F_w) for the `F_w` observation factors on the window's nodes.
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn solve_range(
         &mut self,
@@ -759,8 +776,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         }
         let sources = factors.get(..self.factors).unwrap_or(&[]);
         used += scatter_unary(
-            nodes.get_mut(lo..=hi).ok_or(too_small(n))?,
-            lo,
+            nodes.get(lo..=hi).ok_or(too_small(n))?,
             sources,
             unary.get_mut(used..).unwrap_or(&mut []),
             self.anchor_information,
@@ -887,6 +903,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             slot.curvature = 0.0;
             *x = Vector2::new(slot.prior.along_m, slot.prior.normal_m);
         }
+        index::clear(nodes.get_mut(..n).unwrap_or(&mut []));
         self.factors = 0;
         self.run = None;
         self.evidence = None;
@@ -1020,7 +1037,11 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         }
         let saved = (self.committed, self.factors, self.run, self.evidence);
         let previous_count = self.factors.saturating_sub(run.factor_start);
+        // The run's factors are the last ones: its old block comes off the node lists before
+        // it is overwritten, and the new one goes on.
+        self.index_factors(run.factor_start, self.factors, false);
         self.associate_run(&accepted, true);
+        self.index_factors(run.factor_start, run.factor_start + count, true);
         self.committed = accepted.start + len;
         self.factors = run.factor_start + count;
         self.run = Some(accepted);
@@ -1035,8 +1056,10 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
                 // Put everything back as it was, derived bookkeeping included.
                 self.remove_slot(&accepted, position, displaced);
                 (self.committed, self.factors, self.run, self.evidence) = saved;
+                self.index_factors(run.factor_start, run.factor_start + count, false);
                 if run.accepted {
                     self.associate_run(&run, true);
+                    self.index_factors(run.factor_start, run.factor_start + previous_count, true);
                 }
                 self.rebuild_nearest();
                 Err(e)
@@ -1110,13 +1133,29 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let mut targets = factors.iter_mut().skip(run.factor_start);
         associate(slots, nodes, &self.grid, |node, lateral_m, sigma_m| {
             if write && let Some(f) = targets.next() {
+                // The node index links it (`index_factors`).
                 *f = FactorSlot {
                     node,
                     lateral_m,
                     information: 1.0 / (sigma_m * sigma_m),
+                    next: NO_FACTOR,
                 };
             }
         })
+    }
+
+    /// Adds (`add`) the factors `start..end` to the node index, or removes them (the last
+    /// ones on the lists; module `index`).
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn index_factors(&mut self, start: usize, end: usize, add: bool) {
+        let n = self.grid.n;
+        let RouteStorage { nodes, factors, .. } = self.storage.view_mut();
+        let nodes = nodes.get_mut(..n).unwrap_or(&mut []);
+        if add {
+            index::link(nodes, factors, start, end);
+        } else {
+            index::unlink(nodes, factors, start, end);
+        }
     }
 
     /// Removes the observation at `position` of the (extended) run's slots and puts
@@ -1143,56 +1182,40 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
 pub type OwnedRouteMap<const E: usize, const NODES: usize, const OBS: usize> =
     RouteMap<'static, E, super::RouteBuffers<NODES, OBS>>;
 
-/// Writes the solver's unary factors of the nodes `first ..` (`nodes` are theirs) sorted by
-/// node (a counting sort over the nodes), numbered from 0 at `first`: each node's anchor
-/// towards its prior, then its observation factors, `e = x_k - z_k` with
-/// `z_k = (x_c,k, y'_obs)` and its own isotropic information; factors on other nodes are
-/// skipped. Returns how many were written.
+/// Writes the solver's unary factors of the window's nodes `nodes` sorted by node, numbered
+/// from 0 at the first: each node's anchor towards its prior, then its observation factors
+/// (from the node index into `sources`, in the order they were added), `e = x_k - z_k` with
+/// `z_k = (x_c,k, y'_obs)` and its own isotropic information. O(w + F_w) for `w` nodes and
+/// the `F_w` factors on them. Returns how many were written.
 #[cfg_attr(feature = "no-panic", inline(always))]
 fn scatter_unary(
-    nodes: &mut [NodeSlot],
-    first: usize,
+    nodes: &[NodeSlot],
     sources: &[FactorSlot],
     unary: &mut [Unary],
     anchor_information: f64,
     kernel: Kernel,
 ) -> usize {
-    for s in nodes.iter_mut() {
-        s.cursor = 1;
-    }
-    let local = |f: &FactorSlot| f.node.checked_sub(first);
-    for f in sources {
-        if let Some(s) = local(f).and_then(|k| nodes.get_mut(k)) {
-            s.cursor += 1;
-        }
-    }
-    let mut offset = 0;
-    for s in nodes.iter_mut() {
-        let count = s.cursor;
-        s.cursor = offset;
-        offset += count;
-    }
     let w = anchor_information;
-    for (k, s) in nodes.iter_mut().enumerate() {
-        if let Some(u) = unary.get_mut(s.cursor) {
-            let target = Vector2::new(s.prior.along_m, s.prior.normal_m);
-            *u = Unary::new(k, target, Matrix2::new(w, 0.0, 0.0, w));
+    let mut slots = unary.iter_mut();
+    let mut written = 0;
+    for (k, s) in nodes.iter().enumerate() {
+        let Some(u) = slots.next() else {
+            break;
+        };
+        let target = Vector2::new(s.prior.along_m, s.prior.normal_m);
+        *u = Unary::new(k, target, Matrix2::new(w, 0.0, 0.0, w));
+        written += 1;
+        for (_, f) in node_factors(sources, s) {
+            let Some(u) = slots.next() else {
+                break;
+            };
+            let target = Vector2::new(s.prior.along_m, f.lateral_m);
+            let v = f.information;
+            *u = Unary::new(k, target, Matrix2::new(v, 0.0, 0.0, v)).with_kernel(kernel);
+            written += 1;
         }
-        s.cursor += 1;
     }
-    for f in sources {
-        if let Some(k) = local(f)
-            && let Some(s) = nodes.get_mut(k)
-        {
-            if let Some(u) = unary.get_mut(s.cursor) {
-                let target = Vector2::new(s.prior.along_m, f.lateral_m);
-                let v = f.information;
-                *u = Unary::new(k, target, Matrix2::new(v, 0.0, 0.0, v)).with_kernel(kernel);
-            }
-            s.cursor += 1;
-        }
-    }
-    offset.min(unary.len())
+    written
 }
 
 /// Puts `slot` into the last entry of `run_slots` and moves it to keep the slots sorted by

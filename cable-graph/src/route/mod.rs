@@ -100,6 +100,7 @@ mod association;
 mod config;
 mod error;
 mod grid;
+mod index;
 mod map;
 mod nearest;
 mod outcome;

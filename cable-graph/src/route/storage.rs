@@ -8,28 +8,35 @@
 //!
 //! | slice | length | per entry |
 //! |---|---|---|
-//! | `nodes` | `>= n` | 56 B: prior node, envelope bookkeeping, solve scratch |
+//! | `nodes` | `>= n` | 64 B: prior node, envelope bookkeeping, its factor list's ends, solve scratch |
 //! | `estimate` | `>= n` | 16 B |
 //! | `covariance` | `>= n` | 32 B |
 //! | `between` | `>= n - 1` | 48 B |
-//! | `factors` | `F` | 24 B: observation factor sources (node, lateral target, information) |
+//! | `factors` | `F` | 32 B: observation factor sources (node, lateral target, information, next on the node) |
 //! | `unary` | `n + F` | 72 B: the solver's factors, `n` anchors and `F` observations |
 //! | `workspace` | `>= n` | 64 B |
 //! | `observations` | `O` | 32 B: position, time, standard deviation |
 //!
-//! In all `288 n − 48 + 96 F + 32 O` bytes for `n` nodes, `F` observation factors and `O`
+//! In all `296 n − 48 + 104 F + 32 O` bytes for `n` nodes, `F` observation factors and `O`
 //! observations ([`RouteStorage::bytes_for`], with the slice lengths from
 //! [`RouteStorage::node_len`], [`RouteStorage::between_len`] and [`RouteStorage::unary_len`];
 //! `tests/route_storage.rs` checks the table against `size_of` of the slot types): about
-//! 390 B per node with one observation factor per node, 2.9 GB for a 1,000 km route of
-//! 10 million nodes before any observation. The windowed re-solve ([`RouteMap::solve`]) uses
+//! 400 B per node with one observation factor per node, 3.0 GB for a 1,000 km route of
+//! 10 million nodes before any observation (sizes on a 64-bit host; on a 32-bit target the
+//! indices are 4 B and the slots of `nodes` and `factors` 56 B and 24 B). The windowed re-solve ([`RouteMap::solve`]) uses
 //! no more of it than the full one.
 //!
 //! [`RouteMap::solve`]: super::RouteMap::solve
 //!
 //! The solver layer wants unary factors sorted by node; observation factors come run by run,
-//! so they are kept as sources and scattered into `unary` by node (a counting sort, O(w + F)
-//! for a window of `w` nodes) at every solve, each node's anchor first.
+//! so they are kept as sources, indexed by node, and copied into `unary` by node at every
+//! solve, each node's anchor first. The index is a list per node in increasing factor index
+//! (the order the factors were added in): the node's first and last factor in its
+//! [`NodeSlot`], the next one in each [`FactorSlot`]. Factors are only appended (a run's
+//! block after the others) and removed from the end (the current run's block, re-associated
+//! as the run grows), so both are O(1) per factor (a removal walks the node's list to its new
+//! end), and a window of `w` nodes with `F_w` factors on them is written in O(w + F_w),
+//! whatever the number of factors elsewhere.
 
 use cable_frame::CablePoint;
 use nalgebra::{Matrix2, Vector2};
@@ -49,12 +56,19 @@ pub struct NodeSlot {
     pub(crate) cell_lo_m: f64,
     /// Largest along of an accepted observation in `[x_i, x_{i+1})`, -inf if none.
     pub(crate) cell_hi_m: f64,
-    /// Scatter cursor of the node's block in the sorted unary slice (solve-time scratch).
-    pub(crate) cursor: usize,
+    /// Index in `factors` of the node's first observation factor, [`NO_FACTOR`] if none: the
+    /// head of the node's list, which runs in increasing index ([`FactorSlot::next`]).
+    pub(crate) first_factor: usize,
+    /// Index of the node's last observation factor (its list's tail), [`NO_FACTOR`] if none.
+    pub(crate) last_factor: usize,
     /// Lateral curvature of the node's observation factors at the estimate, 1/m^2 (the
-    /// windowed re-solve's scratch; 0 on a node that never had one).
+    /// windowed re-solve's scratch, written for the nodes it reads; 0 on a node without one).
     pub(crate) curvature: f64,
 }
+
+/// The end of a node's list of observation factors ([`NodeSlot::first_factor`],
+/// [`FactorSlot::next`]).
+pub(crate) const NO_FACTOR: usize = usize::MAX;
 
 impl NodeSlot {
     /// An empty slot, for initialising arrays.
@@ -63,7 +77,8 @@ impl NodeSlot {
         nearest_m: f64::NAN,
         cell_lo_m: f64::INFINITY,
         cell_hi_m: f64::NEG_INFINITY,
-        cursor: 0,
+        first_factor: NO_FACTOR,
+        last_factor: NO_FACTOR,
         curvature: 0.0,
     };
 }
@@ -100,7 +115,8 @@ impl Default for ObservationSlot {
 }
 
 /// One observation factor's source: the node, the interpolated lateral target and its
-/// information. Opaque: initialise arrays with [`FactorSlot::ZERO`].
+/// information, and the next factor on the same node. Opaque: initialise arrays with
+/// [`FactorSlot::ZERO`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FactorSlot {
     pub(crate) node: usize,
@@ -108,6 +124,8 @@ pub struct FactorSlot {
     /// `1 / sigma^2` of the observations it is made from (module `association`), 1/m^2,
     /// isotropic.
     pub(crate) information: f64,
+    /// Index of the next factor on `node` (a larger one), [`NO_FACTOR`] at the list's end.
+    pub(crate) next: usize,
 }
 
 impl FactorSlot {
@@ -116,6 +134,7 @@ impl FactorSlot {
         node: 0,
         lateral_m: 0.0,
         information: 0.0,
+        next: NO_FACTOR,
     };
 }
 
@@ -274,7 +293,7 @@ impl<'a> RouteStorage<'a> {
     /// // A 100 km route at 10 m spacing, one factor per node, 20,000 observations.
     /// let (n, f, o) = (10_001, 10_001, 20_000);
     /// let bytes = RouteStorage::bytes_for(n, f, o);
-    /// assert_eq!(bytes, 288 * n - 48 + 96 * f + 32 * o); // the module docs' formula
+    /// assert_eq!(bytes, 296 * n - 48 + 104 * f + 32 * o); // the module docs' formula
     /// assert!(bytes < 5 << 20); // under 5 MiB
     /// ```
     #[must_use]
@@ -334,8 +353,8 @@ impl<'a> RouteStorage<'a> {
 /// `OBS` observations and `2 NODES` observation factors (the route observed twice over).
 ///
 /// `RouteStorage::bytes_for(NODES, 2 NODES, OBS) + 48` bytes (`between` holds `NODES`
-/// entries, one unused): `480 NODES + 32 OBS`, so 100 nodes and 256 observations take about
-/// 56 kB. Too big to be a casual stack local for large `NODES`; put it in a `static` or a
+/// entries, one unused): `504 NODES + 32 OBS` on a 64-bit host (`480 NODES + 32 OBS` on a
+/// 32-bit target), so 100 nodes and 256 observations take about 59 kB (56 kB). Too big to be a casual stack local for large `NODES`; put it in a `static` or a
 /// `Box`, or hand it to the map, which then owns it ([`OwnedRouteMap`](super::OwnedRouteMap):
 /// map and storage in one value, built in place by `RouteMap::idle` and
 /// [`RouteMap::restart`](super::RouteMap::restart)).
