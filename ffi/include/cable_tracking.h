@@ -100,8 +100,15 @@
 #define CT_TRACKER_HEADER_SIZE 19712
 #endif
 
+#if defined(CT_POINTER_WIDTH_64)
+// Bytes of storage per route node.
+#define CT_TRACKER_NODE_SIZE 536
+#endif
+
+#if defined(CT_POINTER_WIDTH_32)
 // Bytes of storage per route node.
 #define CT_TRACKER_NODE_SIZE 512
+#endif
 
 // Bytes of storage per observation.
 #define CT_TRACKER_OBSERVATION_SIZE 32

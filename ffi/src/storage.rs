@@ -6,7 +6,7 @@
 //! | world route points (scratch while the tracker is built) | `n` | 16 B |
 //! | resampled prior (scratch while the tracker is built) | `n` | 16 B |
 //! | node slots, estimates, covariances, shape factors, solver scratch | `n` each | |
-//! | observation factor sources | `2 n` | 24 B |
+//! | observation factor sources | `2 n` | 32 B (24 B on a 32-bit target) |
 //! | unary factors (one anchor per node, then the observation factors) | `3 n` | 72 B |
 //! | observations | `m` | 32 B |
 //!
@@ -54,6 +54,10 @@ pub const CT_TRACKER_HEADER_SIZE: usize = 19904;
 pub const CT_TRACKER_HEADER_SIZE: usize = 19712;
 
 /// Bytes of storage per route node.
+#[cfg(target_pointer_width = "64")]
+pub const CT_TRACKER_NODE_SIZE: usize = 536;
+/// Bytes of storage per route node.
+#[cfg(target_pointer_width = "32")]
 pub const CT_TRACKER_NODE_SIZE: usize = 512;
 
 /// Bytes of storage per observation.

@@ -424,9 +424,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// and when the window would cover more than half the chain, it is the full solve
     /// ([`Self::solve_full`]).
     ///
-    /// Time O(w) per solver iteration for a window of `w` nodes, plus O(F) for the `F`
-    /// observation factors (scanned once for the window's); memory: the map's storage,
-    /// nothing else. The window's width depends on the factors, not on the route's length:
+    /// Time O(w) per solver iteration for a window of `w` nodes, plus O(w + F_w) for the
+    /// `F_w` observation factors on its nodes (indexed by node: the factors elsewhere are not
+    /// visited); memory: the map's storage, nothing else. The window's width depends on the factors, not on the route's length:
     /// where the route is free it is tens of nodes beyond the stretch the run stiffened. The
     /// marginal covariances are recomputed inside the window, conditioned on the held
     /// neighbours (slightly too small near the window's ends), and kept elsewhere; the

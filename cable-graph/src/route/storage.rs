@@ -23,8 +23,8 @@
 //! `tests/route_storage.rs` checks the table against `size_of` of the slot types): about
 //! 400 B per node with one observation factor per node, 3.0 GB for a 1,000 km route of
 //! 10 million nodes before any observation (sizes on a 64-bit host; on a 32-bit target the
-//! indices are 4 B and the slots of `nodes` and `factors` 56 B and 24 B). The windowed re-solve ([`RouteMap::solve`]) uses
-//! no more of it than the full one.
+//! indices are 4 B and the slots of `nodes` and `factors` 56 B and 24 B). The windowed
+//! re-solve ([`RouteMap::solve`]) uses no more of it than the full one.
 //!
 //! [`RouteMap::solve`]: super::RouteMap::solve
 //!
@@ -354,7 +354,8 @@ impl<'a> RouteStorage<'a> {
 ///
 /// `RouteStorage::bytes_for(NODES, 2 NODES, OBS) + 48` bytes (`between` holds `NODES`
 /// entries, one unused): `504 NODES + 32 OBS` on a 64-bit host (`480 NODES + 32 OBS` on a
-/// 32-bit target), so 100 nodes and 256 observations take about 59 kB (56 kB). Too big to be a casual stack local for large `NODES`; put it in a `static` or a
+/// 32-bit target), so 100 nodes and 256 observations take about 59 kB (56 kB). Too big to
+/// be a casual stack local for large `NODES`; put it in a `static` or a
 /// `Box`, or hand it to the map, which then owns it ([`OwnedRouteMap`](super::OwnedRouteMap):
 /// map and storage in one value, built in place by `RouteMap::idle` and
 /// [`RouteMap::restart`](super::RouteMap::restart)).

@@ -77,10 +77,12 @@
 //!
 //! # Cost
 //!
-//! Choosing the window is O(w) for a window of `w` nodes (the doubling at most doubles it),
-//! and the solve O(w) per iteration plus one O(F) pass over the `F` observation factors
-//! (they are kept run by run, not by node); memory is the map's storage, of which the
-//! solve uses the first `w` workspace entries and `w + F_w + 2` unary entries.
+//! Choosing the window is O(w + F_w) for a window of `w` nodes with `F_w` observation
+//! factors on them (the doubling at most doubles it; each node's curvature is written once
+//! per re-solve, from its factors, which the map indexes by node), and the solve O(w) per
+//! iteration plus O(w + F_w) to write its unary factors, whatever the number of factors
+//! elsewhere on the route; memory is the map's storage, of which the solve uses the first
+//! `w` workspace entries and `w + F_w + 2` unary entries.
 
 /// Along and lateral lanes of a per-lane quantity.
 pub(crate) type Lanes = [f64; 2];
