@@ -498,6 +498,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             .evidence
             .filter(|e| windowed && e.hi.saturating_sub(e.lo) + 2 * window::FIRST_MARGIN < n / 2);
         let residual = evidence.map_or([0.0, 0.0], |e| self.evidence_residual(&e));
+        if let Some(e) = evidence {
+            self.run_curvature(e.factors);
+        }
         let mut margin = [window::FIRST_MARGIN; 2];
         // Nodes beyond each evidence edge whose observation curvature is written (at the
         // estimate before this re-solve: a window only moves nodes within them).
@@ -654,11 +657,25 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         self.storage.view().estimate.get(i).copied()
     }
 
+    /// Writes the observation curvature of the nodes of the run's factors `factors` (a block
+    /// of consecutive nodes), so that a node the run's next re-association leaves without
+    /// factors keeps the curvature of the last re-solve in which it had some, as every
+    /// node does (it is read only if a window's bound reaches it).
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn run_curvature(&mut self, factors: (usize, usize)) {
+        let view = self.storage.view();
+        let node = |f: usize| view.factors.get(f).map(|s| s.node);
+        if let (Some(first), Some(last)) = (node(factors.0), node(factors.1.wrapping_sub(1))) {
+            self.observation_curvature(first.min(last), first.max(last));
+        }
+    }
+
     /// Writes the lateral observation curvature at the current estimate (module `window`)
-    /// of the nodes `first..=last` into their slots, O(nodes + their factors):
-    /// `W (ρ'(s) + 2ρ''(s) W e_y²)` summed over the node's observation factors in the order
-    /// they were added, negative terms (outliers of a Cauchy kernel) counted as 0; 0 on a
-    /// node without factors.
+    /// of the nodes `first..=last` that have observation factors into their slots,
+    /// O(nodes + their factors): `W (ρ'(s) + 2ρ''(s) W e_y²)` summed over the node's
+    /// observation factors in the order they were added, negative terms (outliers of a
+    /// Cauchy kernel) counted as 0. A node without factors keeps its value: 0 if it never
+    /// had one, else that of the last re-solve that wrote it.
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn observation_curvature(&mut self, first: usize, last: usize) {
         let kernel = self.config.kernel();
@@ -672,6 +689,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         let nodes = nodes.get_mut(first..=last).unwrap_or(&mut []);
         let estimate = estimate.get(first..=last).unwrap_or(&[]);
         for (s, x) in nodes.iter_mut().zip(estimate) {
+            if s.first_factor == NO_FACTOR {
+                continue;
+            }
             let mut curvature = 0.0;
             for (_, f) in node_factors(sources, s) {
                 let w = f.information;

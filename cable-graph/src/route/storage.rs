@@ -62,7 +62,8 @@ pub struct NodeSlot {
     /// Index of the node's last observation factor (its list's tail), [`NO_FACTOR`] if none.
     pub(crate) last_factor: usize,
     /// Lateral curvature of the node's observation factors at the estimate, 1/m^2 (the
-    /// windowed re-solve's scratch, written for the nodes it reads; 0 on a node without one).
+    /// windowed re-solve's scratch, written for the nodes it reads and those of the latest
+    /// run; 0 on a node that never had one).
     pub(crate) curvature: f64,
 }
 

@@ -64,7 +64,8 @@ fn op() -> impl Strategy<Value = Op> {
 /// Every node's list is the factors in use on it, in increasing index, and ends at its
 /// `last_factor`; the unary factors written for any window are those of a brute-force
 /// filter of all the factors (each node's anchor, then its factors in index order); and
-/// each node's observation curvature is the brute-force sum.
+/// each node's observation curvature is the brute-force sum (and is left alone on a node
+/// without factors).
 fn check_index(map: &mut Map, window: (usize, usize)) {
     let n = map.grid.n;
     let used = map.factors;
@@ -93,16 +94,33 @@ fn check_index(map: &mut Map, window: (usize, usize)) {
         }
     }
     assert_eq!(&indexed[..written], brute.as_slice(), "window {lo}..={hi}");
+    // The curvatures are the map's state between re-solves: put back after the check.
+    let kept: Vec<f64> = nodes.iter().map(|s| s.curvature).collect();
     map.observation_curvature(0, n - 1);
     let view = map.storage.view();
     for (k, (s, x)) in view.nodes[..n].iter().zip(view.estimate).enumerate() {
+        let mut on_node = view.factors[..used]
+            .iter()
+            .filter(|f| f.node == k)
+            .peekable();
+        if on_node.peek().is_none() {
+            assert_eq!(
+                s.curvature.to_bits(),
+                kept[k].to_bits(),
+                "node {k} has no factor"
+            );
+            continue;
+        }
         let mut sum = 0.0_f64;
-        for f in view.factors[..used].iter().filter(|f| f.node == k) {
+        for f in on_node {
             let e = Vector2::new(x.x - s.prior.along_m, x.y - f.lateral_m);
             let (weight, beta) = kernel.weight_curvature(f.information * e.norm_squared(), true);
             sum += f.information * (weight + beta * f.information * e.y * e.y).max(0.0);
         }
         assert_eq!(s.curvature.to_bits(), sum.to_bits(), "node {k}'s curvature");
+    }
+    for (s, c) in map.storage.view_mut().nodes.iter_mut().zip(kept) {
+        s.curvature = c;
     }
 }
 
