@@ -143,17 +143,8 @@ impl PathSegment {
         if !length_m.is_finite() {
             return Err(Error::NonFinite);
         }
-        if length_m < MIN_SEGMENT_M {
-            return Err(Error::DegenerateSegment);
-        }
-        Ok(Self {
-            start,
-            end,
-            length_m,
-            angle_rad: libm::atan2(dy, dx),
-            cos: dx / length_m,
-            sin: dy / length_m,
-        })
+        // `atan2` is within [-pi, pi], which the wrap leaves as it is.
+        Self::try_with_direction(start, end, length_m, libm::atan2(dy, dx))
     }
 
     /// The segment from `start` to `end` where `end` was made as `start + length_m (cos
