@@ -124,6 +124,24 @@ fn check_index(map: &mut Map, window: (usize, usize)) {
     }
 }
 
+/// The paper trial's map over a straight prior of `NODES` nodes `spacing_m` apart at
+/// `y_c = 0`, in owned storage on the heap.
+fn straight_map(spacing_m: f64) -> std::boxed::Box<Map> {
+    let prior: Vec<CablePoint> = (0..NODES)
+        .map(|i| CablePoint::new(spacing_m * i as f64, 0.0))
+        .collect();
+    let mut map = std::boxed::Box::new(Map::idle(RouteBuffers::new()));
+    map.restart(
+        RouteMapConfig::paper_trial(),
+        CableParams::PAPER_TRIAL,
+        SigmaLimits::PAPER_TRIAL,
+        0.5,
+        &prior,
+    )
+    .unwrap();
+    map
+}
+
 /// Feeds `op` to `map` and returns the refusals; a refused observation must leave the whole
 /// map as it was.
 fn apply(map: &mut Map, op: &Op, time_s: &mut f64) -> Vec<RouteError> {
@@ -185,18 +203,7 @@ proptest! {
         spacing_m in prop_oneof![Just(0.5), Just(1.0), 0.3..3.0_f64],
         window in (0..NODES, 0..NODES),
     ) {
-        let prior: Vec<CablePoint> = (0..NODES)
-            .map(|i| CablePoint::new(spacing_m * i as f64, 0.0))
-            .collect();
-        let mut map = std::boxed::Box::new(Map::idle(RouteBuffers::new()));
-        map.restart(
-            RouteMapConfig::paper_trial(),
-            CableParams::PAPER_TRIAL,
-            SigmaLimits::PAPER_TRIAL,
-            0.5,
-            &prior,
-        )
-        .unwrap();
+        let mut map = straight_map(spacing_m);
         let mut time_s = 0.0;
         for op in &ops {
             apply(&mut map, op, &mut time_s);
@@ -211,18 +218,7 @@ proptest! {
 #[test]
 fn surveys_that_fill_the_factor_storage_keep_the_index() {
     // 0.3 m spacing: a run of 0.9 m steps makes about three factors per observation.
-    let prior: Vec<CablePoint> = (0..NODES)
-        .map(|i| CablePoint::new(0.3 * i as f64, 0.0))
-        .collect();
-    let mut map = std::boxed::Box::new(Map::idle(RouteBuffers::new()));
-    map.restart(
-        RouteMapConfig::paper_trial(),
-        CableParams::PAPER_TRIAL,
-        SigmaLimits::PAPER_TRIAL,
-        0.5,
-        &prior,
-    )
-    .unwrap();
+    let mut map = straight_map(0.3);
     let mut time_s = 0.0;
     let mut refusals = Vec::new();
     for survey in 0..5 {
