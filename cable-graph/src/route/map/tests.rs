@@ -195,7 +195,7 @@ fn apply(map: &mut Map, op: &Op, time_s: &mut f64) -> Vec<RouteError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 64 }))]
 
     #[test]
     fn the_node_index_is_a_filter_of_all_factors(
@@ -216,6 +216,7 @@ proptest! {
 /// storage (`2 n`) runs out: the run whose re-association does not fit is refused, and the
 /// index is still the brute-force filter.
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn surveys_that_fill_the_factor_storage_keep_the_index() {
     // 0.3 m spacing: a run of 0.9 m steps makes about three factors per observation.
     let mut map = straight_map(0.3);
