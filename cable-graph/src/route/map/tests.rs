@@ -195,9 +195,10 @@ fn apply(map: &mut Map, op: &Op, time_s: &mut f64) -> Vec<RouteError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 64 }))]
+    #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn the_node_index_is_a_filter_of_all_factors(
         ops in proptest::collection::vec(op(), 1..40),
         spacing_m in prop_oneof![Just(0.5), Just(1.0), 0.3..3.0_f64],
