@@ -90,6 +90,10 @@ use crate::workspace::Workspace;
 ///
 /// On error `out` is left unchanged: it is written only after the factorisation succeeded.
 ///
+/// A problem with bend factors ([`ChainProblem::is_bent`]) needs the bend storage as well
+/// ([`Workspace::with_bend`]); its marginals come from the banded inverse recursion of
+/// [`block_pentadiagonal`](crate::block_pentadiagonal), also O(n).
+///
 /// ```
 /// use cable_graph::{Between, ChainProblem, NodeScratch, Unary, Workspace, marginal_covariances};
 /// use nalgebra::{Matrix2, Vector2};
@@ -118,6 +122,11 @@ pub fn marginal_covariances(
             expected: n,
             found: out.len(),
         });
+    }
+    if problem.is_bent() {
+        let (ws, bend) = workspace.bent_mut(n)?;
+        return crate::block_pentadiagonal::marginals(problem, nodes, ws, bend, out)
+            .map_err(|_| Error::SingularHessian);
     }
     let ws = workspace.nodes_mut(n)?;
     let cfg = Elimination {

@@ -18,6 +18,8 @@ pub enum Input {
     Between,
     /// A [`Unary`](crate::Unary) factor (index into the unary slice).
     Unary,
+    /// A [`Bend`](crate::Bend) factor (index into the bend slice).
+    Bend,
     /// An output slice, such as the marginal covariances.
     Output,
     /// A field of [`SolverConfig`](crate::SolverConfig).
@@ -30,6 +32,7 @@ impl fmt::Display for Input {
             Input::Node => "node",
             Input::Between => "between factor",
             Input::Unary => "unary factor",
+            Input::Bend => "bend factor",
             Input::Output => "output",
             Input::Config => "solver configuration",
         })
@@ -105,6 +108,13 @@ pub enum Error {
     /// information matrices are not all diagonal, or whose unary factors are not sorted by
     /// node: it needs the general path, [`Solver::solve`](crate::Solver::solve).
     NotDecoupled,
+    /// A bent problem ([`ChainProblem::try_new_bent`](crate::ChainProblem::try_new_bent) with
+    /// bend factors) whose unary factors are not sorted by node: its elimination meets each
+    /// node's unary factors in order, and has no scatter passes for unsorted ones.
+    UnsortedUnary {
+        /// The first unary factor whose node is below its predecessor's.
+        index: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -144,6 +154,10 @@ impl fmt::Display for Error {
             Error::InvalidConfig => f.write_str("solver configuration out of range"),
             Error::NotDecoupled => f.write_str(
                 "the problem is not diagonal with sorted unary factors: solve it with the general path",
+            ),
+            Error::UnsortedUnary { index } => write!(
+                f,
+                "unary factor {index} is out of node order: a problem with bend factors needs them sorted"
             ),
             Error::SingularHessian => f.write_str("the Hessian is not positive definite"),
         }

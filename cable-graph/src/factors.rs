@@ -1,4 +1,5 @@
-//! Factor types: plain data, validated once by [`ChainProblem::try_new`](crate::ChainProblem).
+//! Factor types: plain data, validated once by [`ChainProblem::try_new`](crate::ChainProblem)
+//! (or [`ChainProblem::try_new_bent`](crate::ChainProblem::try_new_bent)).
 //!
 //! Factors are plain `Copy` structs with public fields so that a caller can fill a slice of
 //! 100,000 of them in place (from a prior map, or from flash on a microcontroller) without
@@ -10,6 +11,10 @@
 //!
 //! * [`Between`] `i` joins node `i` and node `i + 1`:
 //!   `eᵢ = (x_{i+1} − x_i) − δᵢ`, cost `½ eᵢᵀ Ωᵢ eᵢ`.
+//! * [`Bend`] `i` joins nodes `i`, `i + 1` and `i + 2`: the second difference
+//!   `eᵢ = (x_{i+2} − 2 x_{i+1} + x_i) − κᵢ`, cost `½ eᵢᵀ Ωᵢ eᵢ`. `κᵢ` is the expected second
+//!   difference in metres: for nodes `h` apart along a route of curvature `k`, the lateral
+//!   component of `κ` is about `k h²` (a straight prior has `κ = 0`).
 //! * [`Unary`] on node `k`: `e = x_k − z`, cost `½ ρ(eᵀ W e)`. (The opposite sign convention,
 //!   `z − x_k`, gives the same cost, gradient and Hessian; this crate uses `x_k − z`.)
 
@@ -54,6 +59,49 @@ impl Between {
     pub fn isotropic(delta: Vector2<f64>, sigma_m: f64) -> Self {
         Between {
             delta,
+            information: isotropic_information(sigma_m),
+        }
+    }
+}
+
+/// A quadratic curvature ("bend") factor on three consecutive nodes `i`, `i + 1`, `i + 2`.
+///
+/// Residual `e = (x_{i+2} − 2 x_{i+1} + x_i) − κ` (module docs). The factor's position in the
+/// bend slice is `i`; a bent problem has exactly `n − 2` of them
+/// ([`ChainProblem::try_new_bent`](crate::ChainProblem::try_new_bent)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bend {
+    /// Expected second difference `κ = x_{i+2} − 2 x_{i+1} + x_i`, metres.
+    pub kappa: Vector2<f64>,
+    /// Information `Ω` (inverse covariance, 1/m²), symmetric positive definite.
+    pub information: Matrix2<f64>,
+}
+
+impl Bend {
+    /// A bend factor with a full information matrix.
+    ///
+    /// ```
+    /// use cable_graph::Bend;
+    /// use nalgebra::{Matrix2, Vector2};
+    /// let f = Bend::new(Vector2::new(0.0, 0.01), Matrix2::new(1e4, 0.0, 0.0, 1e4));
+    /// assert_eq!(f.information.m22, 1e4);
+    /// ```
+    pub const fn new(kappa: Vector2<f64>, information: Matrix2<f64>) -> Self {
+        Bend { kappa, information }
+    }
+
+    /// A bend factor with the same standard deviation `sigma_m` on both axes:
+    /// `Ω = I / σ²`.
+    ///
+    /// ```
+    /// use cable_graph::Bend;
+    /// use nalgebra::Vector2;
+    /// let f = Bend::isotropic(Vector2::zeros(), 0.01);
+    /// assert!((f.information.m11 - 1e4).abs() < 1e-9);
+    /// ```
+    pub fn isotropic(kappa: Vector2<f64>, sigma_m: f64) -> Self {
+        Bend {
+            kappa,
             information: isotropic_information(sigma_m),
         }
     }

@@ -9,6 +9,8 @@
 //! * [`kernel`]: robust kernels on the whitened residual norm.
 //! * [`problem`]: the validated problem, its cost and its normal equations.
 //! * [`block_tridiagonal`]: the O(n) block LDLᵀ recursion and the marginal covariances.
+//! * [`block_pentadiagonal`]: the same for problems with bend (curvature) factors, whose
+//!   normal equations are block pentadiagonal.
 //! * [`sweep`]: the two fused passes of one iteration (linearise + eliminate, back-substitute +
 //!   evaluate).
 //! * [`solver`]: the Gauss-Newton / Levenberg-Marquardt loop and its settings.
@@ -20,6 +22,7 @@
 
 mod algebra;
 pub mod bench_problem;
+pub mod block_pentadiagonal;
 pub mod block_tridiagonal;
 pub mod error;
 pub mod factors;
@@ -40,7 +43,7 @@ pub use nalgebra;
 
 pub use block_tridiagonal::marginal_covariances;
 pub use error::{Error, Input};
-pub use factors::{Between, Unary};
+pub use factors::{Bend, Between, Unary};
 pub use kernel::{Kernel, RobustHessian};
 pub use problem::ChainProblem;
 pub use report::{Criterion, Report, Termination};
@@ -50,4 +53,4 @@ pub use route::{
     RouteStore, SolveReport,
 };
 pub use solver::{Method, Solver, SolverConfig};
-pub use workspace::{FixedWorkspace, NodeScratch, Workspace};
+pub use workspace::{BendScratch, FixedWorkspace, NodeScratch, Workspace};

@@ -2,13 +2,15 @@
 //!
 //! # Cost
 //!
-//! For nodes `x₀ … x_{n−1}`, between factors `(δᵢ, Ωᵢ)` for `i = 0 … n−2` and unary factors
-//! `(k, z, W, ρ)`:
+//! For nodes `x₀ … x_{n−1}`, between factors `(δᵢ, Ωᵢ)` for `i = 0 … n−2`, optional bend
+//! factors `(κᵢ, Ψᵢ)` for `i = 0 … n−3` and unary factors `(k, z, W, ρ)`:
 //!
 //! ```text
-//! F(x) = ½ Σᵢ eᵢᵀ Ωᵢ eᵢ  +  ½ Σ_u ρ_u(e_uᵀ W_u e_u),
-//!        eᵢ = x_{i+1} − x_i − δᵢ,        e_u = x_k − z
+//! F(x) = ½ Σᵢ eᵢᵀ Ωᵢ eᵢ  +  ½ Σᵢ bᵢᵀ Ψᵢ bᵢ  +  ½ Σ_u ρ_u(e_uᵀ W_u e_u),
+//!        eᵢ = x_{i+1} − x_i − δᵢ,   bᵢ = x_{i+2} − 2 x_{i+1} + x_i − κᵢ,   e_u = x_k − z
 //! ```
+//!
+//! (the bend sum is empty for a problem built by [`ChainProblem::try_new`]).
 //!
 //! # Linearisation (normal equations)
 //!
@@ -28,24 +30,39 @@
 //! [`block_tridiagonal`](crate::block_tridiagonal) for its solution. The off-diagonal blocks
 //! are the between informations themselves, and `A_j`, `g_j` are formed on the fly by the
 //! [`sweep`](crate::sweep)s, so none of them is ever stored.
+//!
+//! # Bend factors
+//!
+//! A bend factor's Jacobian on its nodes `(i, i+1, i+2)` is `(I, −2I, I)`, so it adds
+//!
+//! ```text
+//! g_i += Ψᵢ bᵢ,   g_{i+1} −= 2 Ψᵢ bᵢ,   g_{i+2} += Ψᵢ bᵢ
+//! H_ii += Ψᵢ,   H_{i+1,i+1} += 4 Ψᵢ,   H_{i+2,i+2} += Ψᵢ
+//! H_{i,i+1} += −2 Ψᵢ,   H_{i+1,i+2} += −2 Ψᵢ,   H_{i,i+2} += Ψᵢ
+//! ```
+//!
+//! and the normal equations become block pentadiagonal: see
+//! [`block_pentadiagonal`](crate::block_pentadiagonal) for their O(n) solution.
 
 use nalgebra::Vector2;
 
 use crate::algebra::Sym2;
 use crate::error::{Error, Input};
-use crate::factors::{Between, InformationFault, Unary, check_information, is_finite_vec};
+use crate::factors::{Bend, Between, InformationFault, Unary, check_information, is_finite_vec};
 use crate::kernel::Kernel;
 
 /// A chain of `n` nodes with its factors, validated once.
 ///
 /// Holding one proves that every factor is finite, every information matrix is symmetric
 /// positive definite, every unary factor names an existing node, every kernel scale is valid
-/// and there are exactly `n − 1` between factors. The slices are borrowed immutably, so they
+/// and there are exactly `n − 1` between factors (and either no bend factor or exactly
+/// `n − 2`, with the unary factors then sorted by node). The slices are borrowed immutably, so they
 /// cannot change afterwards; solves then trust them.
 #[derive(Debug, Clone, Copy)]
 pub struct ChainProblem<'a> {
     n: usize,
     between: &'a [Between],
+    bend: &'a [Bend],
     unary: &'a [Unary],
     robust: bool,
     sorted: bool,
@@ -79,6 +96,39 @@ impl<'a> ChainProblem<'a> {
         between: &'a [Between],
         unary: &'a [Unary],
     ) -> Result<Self, Error> {
+        Self::try_new_bent(nodes, between, &[], unary)
+    }
+
+    /// Validate a chain of `nodes` nodes with bend (curvature) factors as well.
+    ///
+    /// `bend` is either empty (then this is [`Self::try_new`], and the problem is solved
+    /// exactly as that one's) or holds exactly `nodes − 2` factors, `bend[i]` on nodes `i`,
+    /// `i + 1`, `i + 2` ([`Bend`]). With bend factors the normal equations are block
+    /// pentadiagonal ([`block_pentadiagonal`](crate::block_pentadiagonal)), the unary factors
+    /// must be sorted by node ([`Error::UnsortedUnary`] otherwise), and a solve needs a bend
+    /// workspace ([`Workspace::with_bend`](crate::Workspace::with_bend)). The bend factors
+    /// are validated as the between factors are (finite `κ`, symmetric positive definite
+    /// information) and reported with [`Input::Bend`].
+    ///
+    /// ```
+    /// use cable_graph::{Bend, Between, ChainProblem, Error, Input, Unary};
+    /// use nalgebra::Vector2;
+    /// let between = [Between::isotropic(Vector2::new(1.0, 0.0), 0.5); 2];
+    /// let bend = [Bend::isotropic(Vector2::zeros(), 0.01)];
+    /// let unary = [Unary::isotropic(0, Vector2::zeros(), 1.0)];
+    /// let problem = ChainProblem::try_new_bent(3, &between, &bend, &unary).unwrap();
+    /// assert!(problem.is_bent());
+    /// assert_eq!(
+    ///     ChainProblem::try_new_bent(3, &between, &[bend[0]; 2], &unary).unwrap_err(),
+    ///     Error::LengthMismatch { input: Input::Bend, expected: 1, found: 2 }
+    /// );
+    /// ```
+    pub fn try_new_bent(
+        nodes: usize,
+        between: &'a [Between],
+        bend: &'a [Bend],
+        unary: &'a [Unary],
+    ) -> Result<Self, Error> {
         if nodes < 2 {
             return Err(Error::TooFewNodes { nodes });
         }
@@ -99,7 +149,25 @@ impl<'a> ChainProblem<'a> {
             check_information(&f.information)
                 .map_err(|fault| fault_error(fault, Input::Between, index))?;
         }
-        let mut diagonal = between.iter().all(|f| is_diagonal(&f.information));
+        if !bend.is_empty() && bend.len() != nodes - 2 {
+            return Err(Error::LengthMismatch {
+                input: Input::Bend,
+                expected: nodes - 2,
+                found: bend.len(),
+            });
+        }
+        for (index, f) in bend.iter().enumerate() {
+            if !is_finite_vec(&f.kappa) {
+                return Err(Error::NonFinite {
+                    input: Input::Bend,
+                    index,
+                });
+            }
+            check_information(&f.information)
+                .map_err(|fault| fault_error(fault, Input::Bend, index))?;
+        }
+        let mut diagonal = between.iter().all(|f| is_diagonal(&f.information))
+            && bend.iter().all(|f| is_diagonal(&f.information));
         let mut previous_node = 0;
         let mut sorted = true;
         for (index, f) in unary.iter().enumerate() {
@@ -125,9 +193,15 @@ impl<'a> ChainProblem<'a> {
                 return Err(Error::InvalidKernelScale { index });
             }
         }
+        if !bend.is_empty()
+            && let Some(index) = first_unsorted(unary)
+        {
+            return Err(Error::UnsortedUnary { index });
+        }
         Ok(ChainProblem {
             n: nodes,
             between,
+            bend,
             unary,
             robust: unary.iter().any(|f| f.kernel != Kernel::Quadratic),
             sorted,
@@ -156,7 +230,12 @@ impl<'a> ChainProblem<'a> {
         self.sorted
     }
 
-    /// Whether every information matrix (between `Ω` and unary `W`) is diagonal: both
+    /// Whether the problem has bend factors ([`Self::try_new_bent`]).
+    pub fn is_bent(&self) -> bool {
+        !self.bend.is_empty()
+    }
+
+    /// Whether every information matrix (between and bend `Ω`, unary `W`) is diagonal: both
     /// off-diagonal entries exactly `0.0`. Then the `x` and `y` components of the normal
     /// equations decouple, and a solve of a sorted problem runs its sweeps with diagonal
     /// blocks, `x` and `y` as two lanes, which is faster (the private `sweep::diag` module's
@@ -181,6 +260,11 @@ impl<'a> ChainProblem<'a> {
         self.between
     }
 
+    /// The bend factors (empty unless [`Self::is_bent`]).
+    pub fn bend(&self) -> &'a [Bend] {
+        self.bend
+    }
+
     /// The unary factors.
     pub fn unary(&self) -> &'a [Unary] {
         self.unary
@@ -203,6 +287,12 @@ impl<'a> ChainProblem<'a> {
         for (pair, f) in nodes.windows(2).zip(self.between) {
             if let [a, b] = pair {
                 let e = b - a - f.delta;
+                sum += Sym2::from_matrix(&f.information).quad(&e);
+            }
+        }
+        for (triple, f) in nodes.windows(3).zip(self.bend) {
+            if let [a, b, c] = triple {
+                let e = c - 2.0 * b + a - f.kappa;
                 sum += Sym2::from_matrix(&f.information).quad(&e);
             }
         }
@@ -232,6 +322,14 @@ impl<'a> ChainProblem<'a> {
             None => Ok(()),
         }
     }
+}
+
+/// The index of the first unary factor whose node is below its predecessor's, if any.
+fn first_unsorted(unary: &[Unary]) -> Option<usize> {
+    unary
+        .windows(2)
+        .position(|pair| matches!(pair, [a, b] if b.node < a.node))
+        .map(|i| i + 1)
 }
 
 /// Both off-diagonal entries are exactly zero (`-0.0` included).

@@ -63,8 +63,9 @@ use crate::problem::ChainProblem;
 use crate::report::{Criterion, Report, Termination};
 use crate::sweep::diag::Diag2;
 use crate::sweep::full::Full2;
-use crate::sweep::{Block, Elimination, back_sweep, eliminate_sweep, predicted_step, restore};
-use crate::workspace::{NodeScratch, Workspace};
+use crate::block_pentadiagonal::Pentadiagonal;
+use crate::sweep::{Elimination, Passes, Tridiagonal};
+use crate::workspace::{BendScratch, NodeScratch, Workspace};
 
 /// The optimisation method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -239,13 +240,22 @@ impl Solver {
         nodes: &mut [Vector2<f64>],
         workspace: &mut Workspace<'_>,
     ) -> Result<Report, Error> {
+        if problem.is_bent() {
+            // Bent problems are sorted (checked at construction).
+            let (ws, bend) = Self::bent_scratch(problem, nodes, workspace)?;
+            return if problem.is_diagonal() {
+                self.iterate_robust_or_not(problem, nodes, Pentadiagonal::<Diag2>::new(ws, bend))
+            } else {
+                self.iterate_robust_or_not(problem, nodes, Pentadiagonal::<Full2>::new(ws, bend))
+            };
+        }
         let ws = Self::scratch(problem, nodes, workspace)?;
         // Diagonal informations decouple x and y: diagonal blocks (sorted unary factors only;
         // the general blocks scatter unsorted ones).
         if problem.is_diagonal() && problem.is_sorted() {
-            self.iterate_robust_or_not::<Diag2>(problem, nodes, ws)
+            self.iterate_robust_or_not(problem, nodes, Tridiagonal::<Diag2>::new(ws))
         } else {
-            self.iterate_robust_or_not::<Full2>(problem, nodes, ws)
+            self.iterate_robust_or_not(problem, nodes, Tridiagonal::<Full2>::new(ws))
         }
     }
 
@@ -265,11 +275,18 @@ impl Solver {
         nodes: &mut [Vector2<f64>],
         workspace: &mut Workspace<'_>,
     ) -> Result<Report, Error> {
+        if problem.is_bent() {
+            let (ws, bend) = Self::bent_scratch(problem, nodes, workspace)?;
+            if !problem.is_diagonal() {
+                return Err(Error::NotDecoupled);
+            }
+            return self.iterate_robust_or_not(problem, nodes, Pentadiagonal::<Diag2>::new(ws, bend));
+        }
         let ws = Self::scratch(problem, nodes, workspace)?;
         if !(problem.is_diagonal() && problem.is_sorted()) {
             return Err(Error::NotDecoupled);
         }
-        self.iterate_robust_or_not::<Diag2>(problem, nodes, ws)
+        self.iterate_robust_or_not(problem, nodes, Tridiagonal::<Diag2>::new(ws))
     }
 
     /// The workspace's first `n` entries, once `nodes` is checked to hold one per node.
@@ -289,35 +306,53 @@ impl Solver {
         workspace.nodes_mut(n)
     }
 
+    /// The first `n` entries of both storages of a bent problem, once `nodes` is checked.
+    fn bent_scratch<'w>(
+        problem: &ChainProblem<'_>,
+        nodes: &[Vector2<f64>],
+        workspace: &'w mut Workspace<'_>,
+    ) -> Result<(&'w mut [NodeScratch], &'w mut [BendScratch]), Error> {
+        let n = problem.len();
+        if nodes.len() != n {
+            return Err(Error::LengthMismatch {
+                input: Input::Node,
+                expected: n,
+                found: nodes.len(),
+            });
+        }
+        workspace.bent_mut(n)
+    }
+
     /// [`iterate`](Self::iterate) with `ROBUST = problem.is_robust()`.
-    fn iterate_robust_or_not<B: Block>(
+    fn iterate_robust_or_not<P: Passes>(
         &self,
         problem: &ChainProblem<'_>,
         nodes: &mut [Vector2<f64>],
-        ws: &mut [NodeScratch],
+        mut passes: P,
     ) -> Result<Report, Error> {
         if problem.is_robust() {
-            self.iterate::<B, true>(problem, nodes, ws)
+            self.iterate::<P, true>(problem, nodes, &mut passes)
         } else {
-            self.iterate::<B, false>(problem, nodes, ws)
+            self.iterate::<P, false>(problem, nodes, &mut passes)
         }
     }
 
     /// The iteration proper, in place on `nodes` (the estimate `x`, the best accepted one on
-    /// return), with `ws.len() == n`. `ROBUST` must be `problem.is_robust()`; the block type
-    /// `B` must suit the problem ([`Diag2`] requires `problem.is_diagonal() &&
-    /// problem.is_sorted()`).
+    /// return), with `n` entries of storage in `passes`. `ROBUST` must be
+    /// `problem.is_robust()`; the passes must suit the problem (their block type: [`Diag2`]
+    /// requires `problem.is_diagonal() && problem.is_sorted()`; [`Pentadiagonal`] passes for
+    /// a bent problem, [`Tridiagonal`] ones otherwise).
     ///
     /// The nodes are validated by the first elimination sweep, which only reads them: every
     /// node is in at least one between factor (`n ≥ 2`), whose `rᵀΩr` enters the cost through
     /// `+`, `−` and `×` only, so a NaN or infinite coordinate always makes the cost non-finite
     /// (`∞ · 0` and `∞ − ∞` are NaN). Only then is a search for the offending node needed; a
     /// finite cost proves all nodes finite, so no separate validation pass is made.
-    fn iterate<B: Block, const ROBUST: bool>(
+    fn iterate<P: Passes, const ROBUST: bool>(
         &self,
         problem: &ChainProblem<'_>,
         nodes: &mut [Vector2<f64>],
-        ws: &mut [NodeScratch],
+        passes: &mut P,
     ) -> Result<Report, Error> {
         let cfg = &self.config;
         let damped = cfg.method == Method::LevenbergMarquardt;
@@ -347,7 +382,7 @@ impl Solver {
         let mut stepped = false;
         let termination = loop {
             // Sweep 1 at the current estimate: cost, gradient, and the factorisation.
-            let lin = eliminate_sweep::<B, false, ROBUST>(problem, nodes, ws, &elimination);
+            let lin = passes.eliminate::<ROBUST>(problem, nodes, &elimination);
             // Whatever happens next, the parked terms are consumed (or overwritten).
             elimination.reuse = false;
             if report.iterations == 0 && report.initial_cost.is_nan() {
@@ -396,14 +431,14 @@ impl Solver {
 
             // After an accepted step, a step below the tolerance is not worth sweep 2, whose
             // evaluation of the trial point is most of an iteration's work.
-            if stepped && predicted_step::<B>(ws) < cfg.step_tolerance_m {
+            if stepped && passes.predicted_step() < cfg.step_tolerance_m {
                 break Termination::Converged(Criterion::Step);
             }
             // Sweep 2: the step, x moved to the trial point, its cost and gradient there.
-            let trial = back_sweep::<B, ROBUST>(problem, nodes, ws, preferred, report.final_cost);
+            let trial = passes.back::<ROBUST>(problem, nodes, preferred, report.final_cost);
             if !trial.max_step.is_finite() {
                 // The step is unusable: back to the accepted estimate.
-                restore(nodes, ws);
+                passes.restore(nodes);
                 break Termination::NumericalFailure;
             }
             // `delta` is the cost change summed factor by factor, accurate where the
@@ -419,7 +454,7 @@ impl Solver {
                 elimination.hessian = preferred;
                 // With robust kernels, sweep 2 parked the unary terms at the accepted point,
                 // with this Hessian.
-                elimination.reuse = ROBUST && problem.is_sorted();
+                elimination.reuse = ROBUST && P::PARKS && problem.is_sorted();
                 report.final_cost = trial.cost;
                 report.max_gradient = trial.max_gradient;
                 if elimination.lambda > 0.0 {
@@ -437,7 +472,7 @@ impl Solver {
             } else {
                 // Back at x; the next sweep 1 re-linearises there, with the IRLS Hessian,
                 // whose full step cannot increase the cost (kernel docs).
-                restore(nodes, ws);
+                passes.restore(nodes);
                 let rejected = elimination.hessian;
                 elimination.hessian = RobustHessian::Irls;
                 if trial.max_step < cfg.step_tolerance_m {

@@ -12,6 +12,11 @@
 //! One array of structs rather than several parallel slices: each pass of the solver touches
 //! all the fields of a node together, so this keeps them in one or two cache lines, and the
 //! caller has a single length to get right.
+//!
+//! A problem with bend factors ([`ChainProblem::is_bent`](crate::ChainProblem::is_bent)) needs
+//! a second gain per node (its elimination couples each node to the next two): one
+//! [`BendScratch`] per node as well, 32 bytes, given with [`Workspace::with_bend`]. Problems
+//! without bend factors never touch it, so [`NodeScratch`] keeps its size.
 
 use nalgebra::{Matrix2, Vector2};
 
@@ -45,6 +50,28 @@ impl Default for NodeScratch {
     }
 }
 
+/// Per-node working storage that only problems with bend factors use (module docs): the gain
+/// `Eᵢ` of the node two along ([`block_pentadiagonal`](crate::block_pentadiagonal)). Opaque;
+/// 32 bytes per node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BendScratch {
+    /// `Eᵢ = Dᵢ⁻¹ C̃ᵢ` (all of it, or its diagonal in the first column for diagonal blocks).
+    pub(crate) gain: Matrix2<f64>,
+}
+
+impl BendScratch {
+    /// An all-zero entry, for initialising arrays.
+    pub const ZERO: BendScratch = BendScratch {
+        gain: Matrix2::new(0.0, 0.0, 0.0, 0.0),
+    };
+}
+
+impl Default for BendScratch {
+    fn default() -> Self {
+        BendScratch::ZERO
+    }
+}
+
 /// A view of caller-provided working storage: one [`NodeScratch`] per node, at least.
 ///
 /// ```
@@ -56,13 +83,39 @@ impl Default for NodeScratch {
 #[derive(Debug)]
 pub struct Workspace<'a> {
     storage: &'a mut [NodeScratch],
+    bend: &'a mut [BendScratch],
 }
 
 impl<'a> Workspace<'a> {
     /// Wrap caller storage. Any length is accepted here; a solve checks that it holds at least
     /// one entry per node and returns [`Error::StorageTooSmall`](crate::Error) otherwise.
+    /// It has no bend storage: a solve of a problem with bend factors returns
+    /// [`Error::StorageTooSmall`](crate::Error) (use [`Self::with_bend`]).
     pub fn new(storage: &'a mut [NodeScratch]) -> Self {
-        Workspace { storage }
+        Workspace {
+            storage,
+            bend: &mut [],
+        }
+    }
+
+    /// Wrap caller storage for problems with bend factors as well: `bend` needs one entry per
+    /// node too (a solve checks both lengths).
+    ///
+    /// ```
+    /// use cable_graph::{BendScratch, NodeScratch, Workspace};
+    /// let mut storage = vec![NodeScratch::ZERO; 1000];
+    /// let mut bend = vec![BendScratch::ZERO; 1000];
+    /// let workspace = Workspace::with_bend(&mut storage, &mut bend);
+    /// assert_eq!(workspace.capacity(), 1000);
+    /// assert_eq!(workspace.bend_capacity(), 1000);
+    /// ```
+    pub fn with_bend(storage: &'a mut [NodeScratch], bend: &'a mut [BendScratch]) -> Self {
+        Workspace { storage, bend }
+    }
+
+    /// The largest bent chain (in nodes) the bend storage can solve (0 from [`Self::new`]).
+    pub fn bend_capacity(&self) -> usize {
+        self.bend.len()
     }
 
     /// The largest chain (in nodes) this workspace can solve.
@@ -79,6 +132,30 @@ impl<'a> Workspace<'a> {
                 required: n,
                 provided,
             })
+    }
+
+    /// The first `n` entries of both storages, or the size error (of the node storage first).
+    pub(crate) fn bent_mut(
+        &mut self,
+        n: usize,
+    ) -> Result<(&mut [NodeScratch], &mut [BendScratch]), crate::Error> {
+        let provided = self.bend.len();
+        let provided_nodes = self.storage.len();
+        let nodes = self
+            .storage
+            .get_mut(..n)
+            .ok_or(crate::Error::StorageTooSmall {
+                required: n,
+                provided: provided_nodes,
+            })?;
+        let bend = self
+            .bend
+            .get_mut(..n)
+            .ok_or(crate::Error::StorageTooSmall {
+                required: n,
+                provided,
+            })?;
+        Ok((nodes, bend))
     }
 }
 

@@ -78,6 +78,81 @@ use crate::problem::ChainProblem;
 use crate::workspace::NodeScratch;
 use block::Terms;
 
+/// The passes of a solver iteration over one kind of normal equations and its storage: the
+/// solver's loop ([`Solver`](crate::Solver)) is written once over them. [`Tridiagonal`] is
+/// this module's two sweeps; problems with bend factors use the block-pentadiagonal ones
+/// ([`block_pentadiagonal`](crate::block_pentadiagonal)).
+pub(crate) trait Passes {
+    /// A robust back substitution parks the unary terms for the next elimination
+    /// ([`Elimination::reuse`]).
+    const PARKS: bool;
+    /// Sweep 1 ([`eliminate_sweep`]).
+    fn eliminate<const ROBUST: bool>(
+        &mut self,
+        problem: &ChainProblem<'_>,
+        x: &[Vector2<f64>],
+        cfg: &Elimination,
+    ) -> Linearised;
+    /// The largest step component, without taking the step ([`predicted_step`]).
+    fn predicted_step(&self) -> f64;
+    /// Sweep 2 ([`back_sweep`]).
+    fn back<const ROBUST: bool>(
+        &mut self,
+        problem: &ChainProblem<'_>,
+        x: &mut [Vector2<f64>],
+        hessian: RobustHessian,
+        cost: f64,
+    ) -> Trial;
+    /// Undo sweep 2's move ([`restore`]).
+    fn restore(&self, x: &mut [Vector2<f64>]);
+}
+
+/// This module's sweeps with block type `B`, over the node storage (`n` entries).
+pub(crate) struct Tridiagonal<'w, B> {
+    ws: &'w mut [NodeScratch],
+    block: core::marker::PhantomData<fn() -> B>,
+}
+
+impl<'w, B> Tridiagonal<'w, B> {
+    pub(crate) fn new(ws: &'w mut [NodeScratch]) -> Self {
+        Tridiagonal {
+            ws,
+            block: core::marker::PhantomData,
+        }
+    }
+}
+
+impl<B: Block> Passes for Tridiagonal<'_, B> {
+    const PARKS: bool = true;
+    #[inline(always)]
+    fn eliminate<const ROBUST: bool>(
+        &mut self,
+        problem: &ChainProblem<'_>,
+        x: &[Vector2<f64>],
+        cfg: &Elimination,
+    ) -> Linearised {
+        eliminate_sweep::<B, false, ROBUST>(problem, x, self.ws, cfg)
+    }
+    #[inline(always)]
+    fn predicted_step(&self) -> f64 {
+        predicted_step::<B>(self.ws)
+    }
+    #[inline(always)]
+    fn back<const ROBUST: bool>(
+        &mut self,
+        problem: &ChainProblem<'_>,
+        x: &mut [Vector2<f64>],
+        hessian: RobustHessian,
+        cost: f64,
+    ) -> Trial {
+        back_sweep::<B, ROBUST>(problem, x, self.ws, hessian, cost)
+    }
+    #[inline(always)]
+    fn restore(&self, x: &mut [Vector2<f64>]) {
+        restore(x, self.ws);
+    }
+}
+
 /// A pivot block `Dᵢ` was not positive definite.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct NotPositiveDefinite;
