@@ -16,6 +16,11 @@
 //! Unary factors are laid out by node (prior of node `i`, then its observation if it has one),
 //! which keeps the solver's scatter pass sequential in memory.
 //!
+//! The bent chain ([`build_bend`]) is the same chain plus a bend factor on every interior
+//! node, `i = 0 … n−3`: `κᵢ = x0_{i+2} − 2 x0_{i+1} + x0ᵢ` (the prior's own curvature),
+//! `σ = 0.01` m isotropic ([`BEND_SIGMA_M`]), for either variant. Its normal equations are block
+//! pentadiagonal ([`block_pentadiagonal`](crate::block_pentadiagonal)).
+//!
 //! ```
 //! use cable_graph::bench_problem::{self, Variant};
 //! use cable_graph::{Between, ChainProblem, Unary};
@@ -27,12 +32,19 @@
 //! bench_problem::build(Variant::Robust, &mut x0, &mut between, &mut unary).unwrap();
 //! let problem = ChainProblem::try_new(n, &between, &unary).unwrap();
 //! assert_eq!(problem.unary().len(), 110);
+//!
+//! // The bent chain: the same factors and a bend on every interior node.
+//! use cable_graph::Bend;
+//! let mut bend = vec![Bend::isotropic(Vector2::zeros(), 1.0); bench_problem::bend_len(n)];
+//! bench_problem::build_bend(&x0, &mut bend).unwrap();
+//! let bent = ChainProblem::try_new_bent(n, &between, &bend, &unary).unwrap();
+//! assert!(bent.is_bent() && bent.is_diagonal());
 //! ```
 
 use nalgebra::Vector2;
 
 use crate::error::{Error, Input};
-use crate::factors::{Between, Unary};
+use crate::factors::{Bend, Between, Unary};
 use crate::kernel::Kernel;
 
 /// Node spacing along the route, metres.
@@ -47,6 +59,8 @@ pub const OBSERVATION_SIGMA_M: f64 = 3.0;
 pub const OBSERVATION_STRIDE: usize = 10;
 /// Cauchy scale of the robust variant, in whitened units.
 pub const CAUCHY_C: f64 = 1.0;
+/// Bend factor standard deviation of the bent chain, metres.
+pub const BEND_SIGMA_M: f64 = 0.01;
 
 /// Which form of the benchmark.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -90,6 +104,11 @@ pub const fn observation_count(n: usize) -> usize {
 /// Length of the unary slice for `n` nodes: `n` priors plus the observations.
 pub const fn unary_len(n: usize) -> usize {
     n + observation_count(n)
+}
+
+/// Length of the bend slice of the bent chain for `n ≥ 2` nodes, `n − 2`.
+pub const fn bend_len(n: usize) -> usize {
+    n.saturating_sub(2)
 }
 
 /// The prior (and initial) position of node `i`.
@@ -164,6 +183,29 @@ pub fn build(
             let j = i / OBSERVATION_STRIDE;
             *slot = Unary::isotropic(i, observation_target(variant, j), OBSERVATION_SIGMA_M)
                 .with_kernel(kernel);
+        }
+    }
+    Ok(())
+}
+
+/// Fill `bend` (length [`bend_len`]`(n)` for the `n = x0.len() ≥ 2` nodes of a chain built by
+/// [`build`]) with the bent chain's bend factors (module docs). Nothing is written unless the
+/// lengths fit.
+pub fn build_bend(x0: &[Vector2<f64>], bend: &mut [Bend]) -> Result<(), Error> {
+    let n = x0.len();
+    if n < 2 {
+        return Err(Error::TooFewNodes { nodes: n });
+    }
+    if bend.len() != bend_len(n) {
+        return Err(Error::LengthMismatch {
+            input: Input::Bend,
+            expected: bend_len(n),
+            found: bend.len(),
+        });
+    }
+    for (f, triple) in bend.iter_mut().zip(x0.windows(3)) {
+        if let [a, b, c] = triple {
+            *f = Bend::isotropic(c - 2.0 * b + a, BEND_SIGMA_M);
         }
     }
     Ok(())

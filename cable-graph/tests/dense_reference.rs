@@ -4,10 +4,12 @@ mod common;
 
 use cable_graph::bench_problem::Variant;
 use cable_graph::{
-    Criterion, Method, NodeScratch, RobustHessian, SolverConfig, Termination, Workspace,
+    BendScratch, Criterion, Method, NodeScratch, RobustHessian, SolverConfig, Termination, Workspace,
     marginal_covariances,
 };
-use common::{Chain, bench_chain, chain, dense, dense_linear_solution, max_diff};
+use common::{
+    Chain, bench_chain, bent_chain, chain, dense, dense_linear_solution, diagonalised, max_diff,
+};
 use nalgebra::{Matrix2, Vector2};
 use proptest::prelude::*;
 
@@ -30,11 +32,12 @@ fn dense_marginals(chain: &Chain, x: &[Vector2<f64>]) -> Vec<Matrix2<f64>> {
 
 fn marginals(chain: &Chain, x: &[Vector2<f64>]) -> Vec<Matrix2<f64>> {
     let mut storage = vec![NodeScratch::ZERO; x.len()];
+    let mut bend = vec![BendScratch::ZERO; x.len()];
     let mut out = vec![Matrix2::zeros(); x.len()];
     marginal_covariances(
         &chain.problem(),
         x,
-        &mut Workspace::new(&mut storage),
+        &mut Workspace::with_bend(&mut storage, &mut bend),
         &mut out,
     )
     .unwrap();
@@ -116,6 +119,78 @@ proptest! {
                     prop_assert!(fd.abs() < 1e-5 * cost.max(1.0), "fd gradient {fd} at {i},{axis}");
                 }
             }
+        }
+    }
+}
+
+/// A robust solve of `chain` with `hessian` is at a stationary point of the dense cost, with
+/// the dense cost in its report (the checks of `robust_solution_has_zero_gradient`).
+fn check_stationary(
+    chain: &Chain,
+    hessian: RobustHessian,
+    decoupled: bool,
+) -> Result<(), TestCaseError> {
+    let config = SolverConfig {
+        robust_hessian: hessian,
+        max_iterations: 500,
+        ..SolverConfig::default()
+    };
+    let (x, report) = chain.solve_with(config, decoupled);
+    let creeping = matches!(hessian, RobustHessian::Irls)
+        && report.termination == Termination::IterationLimit
+        && report.max_gradient < 1e-6;
+    prop_assert!(report.termination.is_converged() || creeping, "{report:?}");
+    let (cost, g, _) = dense(chain, &x);
+    prop_assert!((cost - report.final_cost).abs() <= 1e-9 * cost.max(1.0));
+    if report.termination == Termination::Converged(Criterion::Gradient) {
+        prop_assert!(g.amax() < 1e-8, "gradient {}", g.amax());
+    } else {
+        prop_assert!(g.amax() < 1e-6, "gradient {} ({report:?})", g.amax());
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 256 }))]
+
+    /// Bend factors: the pentadiagonal elimination (general 2×2 blocks, and the decoupled
+    /// lanes of the diagonalised chain) against the dense solve.
+    #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
+    fn bent_linear_solution_equals_dense_solution(chain in bent_chain(12, false)) {
+        for (chain, decoupled) in [(chain.clone(), false), (diagonalised(chain), true)] {
+            let (x, report) = chain.solve_with(SolverConfig::default(), decoupled);
+            let reference = dense_linear_solution(&chain);
+            let tol = 1e-9 * scale_of(&chain);
+            prop_assert!(max_diff(&x, &reference) < tol, "diff {}", max_diff(&x, &reference));
+            prop_assert!(report.termination.is_converged(), "{report:?}");
+            prop_assert!(report.iterations <= 2, "{report:?}");
+            let (cost, _, _) = dense(&chain, &x);
+            prop_assert!((cost - report.final_cost).abs() <= 1e-9 * cost.max(1.0));
+        }
+    }
+
+    #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
+    fn bent_marginals_equal_dense_inverse(chain in bent_chain(12, true)) {
+        for chain in [chain.clone(), diagonalised(chain)] {
+            let (x, _) = chain.solve(SolverConfig::default());
+            let reference = dense_marginals(&chain, &x);
+            let fast = marginals(&chain, &x);
+            for (i, (a, b)) in fast.iter().zip(&reference).enumerate() {
+                let tol = 1e-9 * b.abs().max().max(1e-3);
+                prop_assert!((a - b).abs().max() < tol, "node {i}: {a} vs {b}");
+                prop_assert_eq!(a.m12, a.m21);
+            }
+        }
+    }
+
+    #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
+    fn bent_robust_solution_has_zero_gradient(chain in bent_chain(10, true)) {
+        for hessian in [RobustHessian::Newton, RobustHessian::Irls] {
+            check_stationary(&chain, hessian, false)?;
+            check_stationary(&diagonalised(chain.clone()), hessian, true)?;
         }
     }
 }

@@ -4,36 +4,51 @@
 #![allow(dead_code)]
 
 use cable_graph::{
-    Between, ChainProblem, Kernel, NodeScratch, Solver, SolverConfig, Unary, Workspace,
+    BendScratch, Bend, Between, ChainProblem, Kernel, NodeScratch, Solver, SolverConfig, Unary,
+    Workspace,
 };
 use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
 use proptest::prelude::*;
 
-/// A random chain: initial nodes, between factors, unary factors.
+/// A random chain: initial nodes, between factors, bend factors (none, or one per interior
+/// node), unary factors.
 #[derive(Debug, Clone)]
 pub struct Chain {
     pub nodes: Vec<Vector2<f64>>,
     pub between: Vec<Between>,
+    pub bend: Vec<Bend>,
     pub unary: Vec<Unary>,
 }
 
 impl Chain {
     pub fn problem(&self) -> ChainProblem<'_> {
-        ChainProblem::try_new(self.nodes.len(), &self.between, &self.unary).unwrap()
+        ChainProblem::try_new_bent(self.nodes.len(), &self.between, &self.bend, &self.unary)
+            .unwrap()
     }
 
     /// Solve with `config`, returning the solution and the report.
     pub fn solve(&self, config: SolverConfig) -> (Vec<Vector2<f64>>, cable_graph::Report) {
+        self.solve_with(config, false)
+    }
+
+    /// Solve with `config` by `Solver::solve`, or by `Solver::solve_decoupled` if `decoupled`.
+    pub fn solve_with(
+        &self,
+        config: SolverConfig,
+        decoupled: bool,
+    ) -> (Vec<Vector2<f64>>, cable_graph::Report) {
         let mut nodes = self.nodes.clone();
         let mut storage = vec![NodeScratch::ZERO; nodes.len()];
-        let report = Solver::try_new(config)
-            .unwrap()
-            .solve(
-                &self.problem(),
-                &mut nodes,
-                &mut Workspace::new(&mut storage),
-            )
-            .unwrap();
+        let mut bend = vec![BendScratch::ZERO; nodes.len()];
+        let mut workspace = Workspace::with_bend(&mut storage, &mut bend);
+        let solver = Solver::try_new(config).unwrap();
+        let problem = self.problem();
+        let report = if decoupled {
+            solver.solve_decoupled(&problem, &mut nodes, &mut workspace)
+        } else {
+            solver.solve(&problem, &mut nodes, &mut workspace)
+        }
+        .unwrap();
         (nodes, report)
     }
 }
@@ -93,20 +108,40 @@ pub fn chain(max_n: usize, robust: bool) -> impl Strategy<Value = Chain> {
                 Chain {
                     nodes,
                     between,
+                    bend: Vec::new(),
                     unary,
                 }
             })
     })
 }
 
+/// A random chain (as [`chain`], 3..=max_n nodes) with a bend factor on every interior node:
+/// random expected second differences and informations from weak to stiff.
+pub fn bent_chain(max_n: usize, robust: bool) -> impl Strategy<Value = Chain> {
+    chain(max_n, robust)
+        .prop_filter("a bent chain has at least 3 nodes", |c| c.nodes.len() >= 3)
+        .prop_flat_map(|c| {
+            let n = c.nodes.len();
+            (
+                Just(c),
+                prop::collection::vec((vec2(1.0), spd(0.05, 50.0)), n - 2),
+            )
+        })
+        .prop_map(|(mut c, bend)| {
+            c.bend = bend.into_iter().map(|(k, w)| Bend::new(k, w)).collect();
+            c
+        })
+}
+
 /// O(n) marginal covariances at `x`.
 pub fn marginals(chain: &Chain, x: &[Vector2<f64>]) -> Vec<Matrix2<f64>> {
     let mut storage = vec![NodeScratch::ZERO; x.len()];
+    let mut bend = vec![BendScratch::ZERO; x.len()];
     let mut out = vec![Matrix2::zeros(); x.len()];
     cable_graph::marginal_covariances(
         &chain.problem(),
         x,
-        &mut Workspace::new(&mut storage),
+        &mut Workspace::with_bend(&mut storage, &mut bend),
         &mut out,
     )
     .unwrap();
@@ -130,6 +165,23 @@ pub fn dense(chain: &Chain, x: &[Vector2<f64>]) -> (f64, DVector<f64>, DMatrix<f
         }
         for (a, sa) in [(i, -1.0), (i + 1, 1.0)] {
             for (b, sb) in [(i, -1.0), (i + 1, 1.0)] {
+                let block = w * (sa * sb);
+                h.fixed_view_mut::<2, 2>(2 * a, 2 * b).add_assign(&block);
+            }
+        }
+    }
+    for (i, f) in chain.bend.iter().enumerate() {
+        let e = x[i + 2] - 2.0 * x[i + 1] + x[i] - f.kappa;
+        let w = f.information;
+        cost += 0.5 * (e.transpose() * w * e)[(0, 0)];
+        let we = w * e;
+        let jacobian = [(i, 1.0), (i + 1, -2.0), (i + 2, 1.0)];
+        for (node, sign) in jacobian {
+            g[2 * node] += sign * we.x;
+            g[2 * node + 1] += sign * we.y;
+        }
+        for (a, sa) in jacobian {
+            for (b, sb) in jacobian {
                 let block = w * (sa * sb);
                 h.fixed_view_mut::<2, 2>(2 * a, 2 * b).add_assign(&block);
             }
@@ -196,6 +248,7 @@ pub fn bench_chain(n: usize, variant: cable_graph::bench_problem::Variant) -> Ch
     Chain {
         nodes,
         between,
+        bend: Vec::new(),
         unary,
     }
 }
@@ -209,6 +262,7 @@ pub fn diagonalised(mut chain: Chain) -> Chain {
         .between
         .iter_mut()
         .for_each(|f| diag(&mut f.information));
+    chain.bend.iter_mut().for_each(|f| diag(&mut f.information));
     chain
         .unary
         .iter_mut()
@@ -219,4 +273,13 @@ pub fn diagonalised(mut chain: Chain) -> Chain {
 /// A random chain (as [`chain`]) whose information matrices are all diagonal.
 pub fn diagonal_chain(max_n: usize, robust: bool) -> impl Strategy<Value = Chain> {
     chain(max_n, robust).prop_map(diagonalised)
+}
+
+/// The bent benchmark chain: [`bench_chain`] with `bench_problem::build_bend`'s bend factors.
+pub fn bench_bent_chain(n: usize, variant: cable_graph::bench_problem::Variant) -> Chain {
+    use cable_graph::bench_problem;
+    let mut chain = bench_chain(n, variant);
+    chain.bend = vec![Bend::isotropic(Vector2::zeros(), 1.0); bench_problem::bend_len(n)];
+    bench_problem::build_bend(&chain.nodes, &mut chain.bend).unwrap();
+    chain
 }
