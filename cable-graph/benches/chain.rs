@@ -1,5 +1,5 @@
 //! Criterion benches of the standard chain problem (defined in `cable_graph::bench_problem`), linear
-//! and robust, n = 100 … 100,000. Graph building is outside the timed region; each iteration
+//! and robust, unbent and bent (a bend factor on every interior node), n = 100 … 100,000. Graph building is outside the timed region; each iteration
 //! resets x = x0 (a copy, timed but small next to a solve) and solves.
 //!
 //! Sample counts and measurement times are kept small for large n: the machines are 2-core
@@ -9,22 +9,40 @@
 use std::time::Duration;
 
 use cable_graph::bench_problem::{self, Variant};
-use cable_graph::{Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unary, Workspace};
+use cable_graph::{
+    Bend, BendScratch, Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unary, Workspace,
+};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Vector2;
 
 fn chain(c: &mut Criterion) {
     let solver = Solver::try_new(SolverConfig::default()).unwrap();
-    for variant in [Variant::Linear, Variant::Robust] {
-        let mut group = c.benchmark_group(format!("chain_{}", variant.name()));
+    for (variant, bent) in [
+        (Variant::Linear, false),
+        (Variant::Robust, false),
+        (Variant::Linear, true),
+        (Variant::Robust, true),
+    ] {
+        let name = format!(
+            "chain_{}{}",
+            variant.name(),
+            if bent { "_bent" } else { "" }
+        );
+        let mut group = c.benchmark_group(name);
         for n in [100usize, 1_000, 10_000, 100_000] {
             let mut x0 = vec![Vector2::zeros(); n];
             let mut between = vec![Between::isotropic(Vector2::zeros(), 1.0); n - 1];
             let mut unary =
                 vec![Unary::isotropic(0, Vector2::zeros(), 1.0); bench_problem::unary_len(n)];
             bench_problem::build(variant, &mut x0, &mut between, &mut unary).unwrap();
-            let problem = ChainProblem::try_new(n, &between, &unary).unwrap();
+            let mut bend = Vec::new();
+            if bent {
+                bend = vec![Bend::isotropic(Vector2::zeros(), 1.0); bench_problem::bend_len(n)];
+                bench_problem::build_bend(&x0, &mut bend).unwrap();
+            }
+            let problem = ChainProblem::try_new_bent(n, &between, &bend, &unary).unwrap();
             let mut storage = vec![NodeScratch::ZERO; n];
+            let mut bend_storage = vec![BendScratch::ZERO; if bent { n } else { 0 }];
             let mut nodes = x0.clone();
             if n >= 10_000 {
                 group.sample_size(10);
@@ -38,7 +56,7 @@ fn chain(c: &mut Criterion) {
             group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
                 b.iter(|| {
                     nodes.copy_from_slice(&x0);
-                    let mut ws = Workspace::new(&mut storage);
+                    let mut ws = Workspace::with_bend(&mut storage, &mut bend_storage);
                     solver.solve(&problem, &mut nodes, &mut ws).unwrap()
                 })
             });

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release -p cable-graph --example chain_bench -- \
-//!     --n N --variant linear|robust [--repeats R] [--general] [--solution FILE]
+//!     --n N --variant linear|robust [--repeats R] [--general] [--bend] [--solution FILE]
 //! ```
 //!
 //! Prints one line `n=N variant=V iterations=K cost=F median_s=T`: `T` is the median wall time
@@ -15,23 +15,29 @@
 //! `--general` gives every shape factor's information a correlation of 0.2 between `x` and
 //! `y` (`Ω₁₂ = Ω₂₁ = 0.2 Ω₁₁`, still positive definite), so that the problem is no longer
 //! diagonal ([`ChainProblem::is_diagonal`]) and the solver takes its general 2×2 block path.
+//!
+//! `--bend` solves the bent chain (`bench_problem::build_bend`: a bend factor on every interior
+//! node, `σ = 0.01` m), whose normal equations are block pentadiagonal; the line then says
+//! `bent`. With `--general` the bend informations are correlated the same way.
 
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use cable_graph::bench_problem::{self, Variant};
-use cable_graph::{Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unary, Workspace};
+use cable_graph::{
+    Bend, BendScratch, Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unary, Workspace,
+};
 use nalgebra::Vector2;
 
-const USAGE: &str =
-    "usage: chain_bench --n N --variant linear|robust [--repeats R] [--general] [--solution FILE]";
+const USAGE: &str = "usage: chain_bench --n N --variant linear|robust [--repeats R] [--general] [--bend] [--solution FILE]";
 
 struct Args {
     n: usize,
     variant: Variant,
     repeats: usize,
     general: bool,
+    bend: bool,
     solution: Option<String>,
 }
 
@@ -40,6 +46,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
     let mut variant = None;
     let mut repeats = 20;
     let mut general = false;
+    let mut bend = false;
     let mut solution = None;
     while let Some(flag) = args.next() {
         let mut value = |name: &str| args.next().ok_or_else(|| format!("{name} needs a value"));
@@ -70,6 +77,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
                     .ok_or_else(|| format!("--repeats: '{v}' is not a positive integer"))?;
             }
             "--general" => general = true,
+            "--bend" => bend = true,
             "--solution" => solution = Some(value("--solution")?),
             "-h" | "--help" => return Err(String::new()),
             other => return Err(format!("unknown argument '{other}'")),
@@ -80,6 +88,7 @@ fn parse_args(mut args: impl Iterator<Item = String>) -> Result<Args, String> {
         variant: variant.ok_or("--variant is required")?,
         repeats,
         general,
+        bend,
         solution,
     })
 }
@@ -111,17 +120,29 @@ fn run(args: &Args) -> Result<(), String> {
     let mut unary = vec![Unary::isotropic(0, Vector2::zeros(), 1.0); bench_problem::unary_len(n)];
     bench_problem::build(args.variant, &mut x0, &mut between, &mut unary)
         .map_err(|e| format!("building the problem: {e}"))?;
+    let mut bend = Vec::new();
+    if args.bend {
+        bend = vec![Bend::isotropic(Vector2::zeros(), 1.0); bench_problem::bend_len(n)];
+        bench_problem::build_bend(&x0, &mut bend).map_err(|e| format!("building: {e}"))?;
+    }
     if args.general {
-        for f in &mut between {
-            let off = 0.2 * f.information.m11;
-            f.information.m12 = off;
-            f.information.m21 = off;
+        let informations = between
+            .iter_mut()
+            .map(|f| &mut f.information)
+            .chain(bend.iter_mut().map(|f| &mut f.information));
+        for information in informations {
+            let off = 0.2 * information.m11;
+            information.m12 = off;
+            information.m21 = off;
         }
     }
-    let problem = ChainProblem::try_new(n, &between, &unary).map_err(|e| e.to_string())?;
+    let problem =
+        ChainProblem::try_new_bent(n, &between, &bend, &unary).map_err(|e| e.to_string())?;
     let solver = Solver::try_new(SolverConfig::default()).map_err(|e| e.to_string())?;
     let mut storage = vec![NodeScratch::ZERO; n];
-    let mut workspace = Workspace::new(&mut storage);
+    // The bend storage only for a bent chain: an unbent solve never touches it.
+    let mut bend_storage = vec![BendScratch::ZERO; if args.bend { n } else { 0 }];
+    let mut workspace = Workspace::with_bend(&mut storage, &mut bend_storage);
     let mut nodes = x0.clone();
 
     let mut times = Vec::with_capacity(args.repeats);
@@ -151,13 +172,14 @@ fn run(args: &Args) -> Result<(), String> {
     // Recomputed independently of the solver's own bookkeeping.
     let cost = problem.cost(&nodes).map_err(|e| e.to_string())?;
     println!(
-        "n={n} variant={}{} iterations={} cost={cost:.12e} median_s={median:.6e}",
+        "n={n} variant={}{}{} iterations={} cost={cost:.12e} median_s={median:.6e}",
         args.variant.name(),
         if problem.is_diagonal() {
             ""
         } else {
             " general"
         },
+        if problem.is_bent() { " bent" } else { "" },
         report.iterations
     );
     if let Some(path) = &args.solution {

@@ -81,8 +81,7 @@ use crate::sweep::block::Block;
 use crate::sweep::diag::Diag2;
 use crate::sweep::full::Full2;
 use crate::sweep::{
-    Elimination, Linearised, NotPositiveDefinite, Passes, Trial, node_unary, restore,
-    save_estimate,
+    Elimination, Linearised, NotPositiveDefinite, Passes, Trial, node_unary, restore, save_estimate,
 };
 use crate::workspace::{BendScratch, NodeScratch};
 
@@ -185,21 +184,11 @@ impl Band for Full2 {
     }
     #[inline(always)]
     fn mat_add(a: Matrix2<f64>, b: Matrix2<f64>) -> Matrix2<f64> {
-        Matrix2::new(
-            a.m11 + b.m11,
-            a.m12 + b.m12,
-            a.m21 + b.m21,
-            a.m22 + b.m22,
-        )
+        Matrix2::new(a.m11 + b.m11, a.m12 + b.m12, a.m21 + b.m21, a.m22 + b.m22)
     }
     #[inline(always)]
     fn mat_sub(a: Matrix2<f64>, b: Matrix2<f64>) -> Matrix2<f64> {
-        Matrix2::new(
-            a.m11 - b.m11,
-            a.m12 - b.m12,
-            a.m21 - b.m21,
-            a.m22 - b.m22,
-        )
+        Matrix2::new(a.m11 - b.m11, a.m12 - b.m12, a.m21 - b.m21, a.m22 - b.m22)
     }
     #[inline(always)]
     fn scale(s: Sym2, k: f64) -> Sym2 {

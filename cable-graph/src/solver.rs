@@ -32,7 +32,11 @@
 //! would only have been followed by the same stop. The estimate is then the accepted one,
 //! with its cost and gradient in the report, short of the step by less than the tolerance.
 //!
-//! The iteration is written once, over the block arithmetic of the sweeps: problems whose
+//! The iteration is written once, over the passes (the tridiagonal [`sweep`](crate::sweep)s,
+//! or for a problem with bend factors the pentadiagonal ones of
+//! [`block_pentadiagonal`](crate::block_pentadiagonal), whose elimination always evaluates
+//! its unary factors itself rather than reading terms parked by the back substitution) and
+//! over the block arithmetic of the sweeps: problems whose
 //! information matrices are all diagonal (and whose unary factors are sorted) run it with
 //! diagonal blocks, `x` and `y` as two decoupled lanes ([`ChainProblem::is_diagonal`]), all
 //! others with symmetric 2×2 blocks; the choice is made once, at the top of the solve. The
@@ -56,6 +60,7 @@
 
 use nalgebra::Vector2;
 
+use crate::block_pentadiagonal::Pentadiagonal;
 use crate::error::{Error, Input};
 use crate::factors::is_finite_vec;
 use crate::kernel::RobustHessian;
@@ -63,7 +68,6 @@ use crate::problem::ChainProblem;
 use crate::report::{Criterion, Report, Termination};
 use crate::sweep::diag::Diag2;
 use crate::sweep::full::Full2;
-use crate::block_pentadiagonal::Pentadiagonal;
 use crate::sweep::{Elimination, Passes, Tridiagonal};
 use crate::workspace::{BendScratch, NodeScratch, Workspace};
 
@@ -209,9 +213,11 @@ impl Solver {
     ///
     /// All inputs are checked before anything the caller owns is written: on `Err`, `nodes`
     /// is exactly as it was. On `Ok`, `nodes` holds the best accepted estimate, whatever the
-    /// [`Termination`]. The solve works in `workspace` (at least one entry per node), never
-    /// allocates, and uses O(1) stack. It works in place: `nodes` is the estimate itself, and
-    /// the workspace holds only the step and the factorisation. The node estimates are checked
+    /// [`Termination`]. The solve works in `workspace` (at least one entry per node, and for a
+    /// problem with bend factors one bend entry per node as well,
+    /// [`Workspace::with_bend`]), never allocates, and uses O(1) stack. It works in place:
+    /// `nodes` is the estimate itself, and the workspace holds only the step and the
+    /// factorisation. The node estimates are checked
     /// by the first sweep, which only reads them (a NaN or infinite node makes its cost
     /// non-finite); no separate validation pass is made.
     ///
@@ -265,6 +271,9 @@ impl Solver {
     /// solves all go through here links none of the general path's code (on the embedded
     /// tracker, about 40 kB of `.text`).
     ///
+    /// A problem with bend factors is accepted if it is diagonal (its unary factors are
+    /// sorted by construction), and solved by the pentadiagonal passes over diagonal blocks.
+    ///
     /// # Errors
     /// Those of [`Self::solve`], and [`Error::NotDecoupled`] for a problem that needs the
     /// general path (`nodes` is then unchanged).
@@ -280,7 +289,11 @@ impl Solver {
             if !problem.is_diagonal() {
                 return Err(Error::NotDecoupled);
             }
-            return self.iterate_robust_or_not(problem, nodes, Pentadiagonal::<Diag2>::new(ws, bend));
+            return self.iterate_robust_or_not(
+                problem,
+                nodes,
+                Pentadiagonal::<Diag2>::new(ws, bend),
+            );
         }
         let ws = Self::scratch(problem, nodes, workspace)?;
         if !(problem.is_diagonal() && problem.is_sorted()) {

@@ -5,8 +5,8 @@ mod common;
 
 use cable_graph::bench_problem::Variant;
 use cable_graph::{
-    Bend, BendScratch, Between, ChainProblem, Criterion, Error, Input, Kernel, NodeScratch,
-    Solver, SolverConfig, Termination, Unary, Workspace, marginal_covariances,
+    Bend, BendScratch, Between, ChainProblem, Criterion, Error, Input, Kernel, NodeScratch, Solver,
+    SolverConfig, Termination, Unary, Workspace, marginal_covariances,
 };
 use common::{Chain, bench_bent_chain, bench_chain, dense, dense_linear_solution, max_diff};
 use nalgebra::{Matrix2, Vector2};
@@ -35,7 +35,10 @@ fn solver() -> Solver {
 }
 
 fn bits(nodes: &[Vector2<f64>]) -> Vec<(u64, u64)> {
-    nodes.iter().map(|v| (v.x.to_bits(), v.y.to_bits())).collect()
+    nodes
+        .iter()
+        .map(|v| (v.x.to_bits(), v.y.to_bits()))
+        .collect()
 }
 
 fn construction_error(chain: &Chain) -> Error {
@@ -178,7 +181,11 @@ fn solve_errors_leave_the_nodes_unchanged() {
         input: Input::Node,
         index: 4,
     };
-    check(&mut nodes, &mut Workspace::with_bend(&mut storage, &mut bend), nan);
+    check(
+        &mut nodes,
+        &mut Workspace::with_bend(&mut storage, &mut bend),
+        nan,
+    );
     // The decoupled entry refuses a non-diagonal bent problem.
     let mut tilted = valid(6);
     tilted.bend[2].information = Matrix2::new(2.0, 0.5, 0.5, 1.0);

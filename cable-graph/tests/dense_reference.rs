@@ -4,8 +4,8 @@ mod common;
 
 use cable_graph::bench_problem::Variant;
 use cable_graph::{
-    BendScratch, Criterion, Method, NodeScratch, RobustHessian, SolverConfig, Termination, Workspace,
-    marginal_covariances,
+    BendScratch, Criterion, Method, NodeScratch, RobustHessian, SolverConfig, Termination,
+    Workspace, marginal_covariances,
 };
 use common::{
     Chain, bench_chain, bent_chain, chain, dense, dense_linear_solution, diagonalised, max_diff,

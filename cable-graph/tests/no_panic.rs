@@ -83,3 +83,40 @@ fn solver_entry_points_link_without_panics() {
     .unwrap();
     assert!(covariance.iter().all(|c| c.m11 > 0.0));
 }
+
+/// The solver's entry points on a bent problem (bend factors: the block-pentadiagonal passes,
+/// general and diagonal blocks) and its marginals.
+#[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
+fn bent_solver_entry_points_link_without_panics() {
+    use cable_graph::{Bend, BendScratch, Between, ChainProblem, Kernel, NodeScratch, Solver};
+    use cable_graph::{SolverConfig, Unary, Workspace, marginal_covariances};
+    use nalgebra::{Matrix2, Vector2};
+    let between = [Between::isotropic(black_box(Vector2::new(1.0, 0.0)), 0.1); 4];
+    let unary = [
+        Unary::isotropic(0, Vector2::zeros(), 0.01),
+        Unary::isotropic(4, black_box(Vector2::new(4.0, 1.0)), 0.1)
+            .with_kernel(Kernel::Cauchy { c: 1.0 }),
+    ];
+    let diagonal = [Bend::isotropic(black_box(Vector2::new(0.0, 0.01)), 0.05); 3];
+    let tilted = [Bend::new(
+        Vector2::zeros(),
+        black_box(Matrix2::new(4.0, 1.0, 1.0, 2.0)),
+    ); 3];
+    let solver = Solver::try_new(SolverConfig::default()).unwrap();
+    let mut storage = [NodeScratch::ZERO; 5];
+    let mut bend_storage = [BendScratch::ZERO; 5];
+    let mut covariance = [Matrix2::zeros(); 5];
+    for bend in [&diagonal, &tilted] {
+        let problem = ChainProblem::try_new_bent(5, &between, bend, &unary).unwrap();
+        let mut nodes = [Vector2::zeros(); 5];
+        let mut workspace = Workspace::with_bend(&mut storage, &mut bend_storage);
+        let report = solver.solve(&problem, &mut nodes, &mut workspace).unwrap();
+        assert!(report.termination.is_converged());
+        let mut decoupled = [Vector2::zeros(); 5];
+        let b = solver.solve_decoupled(&problem, &mut decoupled, &mut workspace);
+        assert_eq!(b.is_ok(), problem.is_diagonal());
+        marginal_covariances(&problem, &nodes, &mut workspace, &mut covariance).unwrap();
+        assert!(covariance.iter().all(|c| c.m11 > 0.0));
+    }
+}

@@ -4,7 +4,7 @@
 #![allow(dead_code)]
 
 use cable_graph::{
-    BendScratch, Bend, Between, ChainProblem, Kernel, NodeScratch, Solver, SolverConfig, Unary,
+    Bend, BendScratch, Between, ChainProblem, Kernel, NodeScratch, Solver, SolverConfig, Unary,
     Workspace,
 };
 use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
