@@ -71,6 +71,41 @@
 //!
 //! carrying `Σ_{i+1,i+1}`, `Σ_{i+1,i+2}`, `Σ_{i+2,i+2}` from node to node:
 //! [`marginal_covariances`](crate::marginal_covariances) computes it for bent problems.
+//!
+//! # Example
+//!
+//! A straight prior of 20 nodes with one lateral observation in the middle: the between
+//! factors alone would let the route step out to it and straight back (first differences),
+//! the bend factors make it take a smooth arc.
+//!
+//! ```
+//! use cable_graph::{
+//!     Bend, BendScratch, Between, ChainProblem, NodeScratch, Solver, SolverConfig, Unary,
+//!     Workspace, marginal_covariances,
+//! };
+//! use nalgebra::{Matrix2, Vector2};
+//! let n = 20;
+//! let between = vec![Between::isotropic(Vector2::new(1.0, 0.0), 0.5); n - 1];
+//! let bend = vec![Bend::isotropic(Vector2::zeros(), 0.05); n - 2];
+//! let mut unary: Vec<Unary> =
+//!     (0..n).map(|i| Unary::isotropic(i, Vector2::new(i as f64, 0.0), 10.0)).collect();
+//! unary.insert(11, Unary::isotropic(10, Vector2::new(10.0, 3.0), 0.5)); // sorted by node
+//! let problem = ChainProblem::try_new_bent(n, &between, &bend, &unary)?;
+//! let mut storage = vec![NodeScratch::ZERO; n];
+//! let mut bend_storage = vec![BendScratch::ZERO; n];
+//! let mut workspace = Workspace::with_bend(&mut storage, &mut bend_storage);
+//! let mut nodes: Vec<Vector2<f64>> = (0..n).map(|i| Vector2::new(i as f64, 0.0)).collect();
+//! let solver = Solver::try_new(SolverConfig::default())?;
+//! let report = solver.solve(&problem, &mut nodes, &mut workspace)?;
+//! assert_eq!(report.iterations, 1); // linear
+//! // A smooth bump: the neighbours of node 10 move almost as far, the shape is concave.
+//! assert!(nodes[10].y > nodes[9].y && nodes[9].y > nodes[8].y && nodes[8].y > 0.0);
+//! assert!(nodes[10].y - nodes[9].y < nodes[9].y - nodes[8].y);
+//! let mut covariance = vec![Matrix2::zeros(); n];
+//! marginal_covariances(&problem, &nodes, &mut workspace, &mut covariance)?;
+//! assert!(covariance[10].m22 < covariance[0].m22);
+//! # Ok::<(), cable_graph::Error>(())
+//! ```
 
 use nalgebra::{Matrix2, Vector2};
 
