@@ -81,17 +81,21 @@ fn progress(total: u64) -> anyhow::Result<ProgressBar> {
     Ok(bar)
 }
 
-/// `--ablation`: the paper's method, all improvements, and all but each one.
+/// `--ablation`: the paper's method, the default improvements, all but each one of them,
+/// and the default ones with each of the others.
 fn ablation(cli: &Cli, scenario: &Scenario, seed: u64) -> anyhow::Result<()> {
+    let default = ImprovementSet::DEFAULT;
     let mut configurations: Vec<(String, Option<ImprovementSet>)> = vec![
         ("paper's method".into(), None),
-        ("all improvements".into(), Some(ImprovementSet::ALL)),
+        ("all improvements".into(), Some(default)),
     ];
     for i in Improvement::ALL {
-        configurations.push((
-            format!("all but {}", i.name()),
-            Some(ImprovementSet::ALL.without(i)),
-        ));
+        let (label, set) = if default.contains(i) {
+            ("all but", default.without(i))
+        } else {
+            ("all and", default.with(i))
+        };
+        configurations.push((format!("{label} {}", i.name()), Some(set)));
     }
     let bar = progress(cli.runs * configurations.len() as u64)?;
     let mut rows = Vec::new();
@@ -186,7 +190,7 @@ fn real_main() -> anyhow::Result<()> {
     println!();
     let detector = report::detector_label(&setup.scenario);
     let label = |set: ImprovementSet| {
-        if set == ImprovementSet::ALL {
+        if set == ImprovementSet::DEFAULT {
             format!("Improved rules, {detector}")
         } else if set == ImprovementSet::NONE {
             format!("Paper's rules, {detector}")

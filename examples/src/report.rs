@@ -447,7 +447,7 @@ fn notes(setup: &Setup, s: &Summary) -> String {
 pub fn table_notes(setup: &Setup, s: &Summary, set: ImprovementSet) -> String {
     let rules = if set == ImprovementSet::NONE {
         "the paper's rules"
-    } else if set == ImprovementSet::ALL {
+    } else if set == ImprovementSet::DEFAULT {
         "the improved rules"
     } else {
         "the scenario's rules"

@@ -419,7 +419,7 @@ impl TrackerParams {
     /// A message naming an unknown improvement, or a list given with `method = "paper"`.
     pub fn improvement_set(&self) -> Result<ImprovementSet, String> {
         match (&self.improvements, self.method) {
-            (None, TrackerMethod::Improved) => Ok(ImprovementSet::ALL),
+            (None, TrackerMethod::Improved) => Ok(ImprovementSet::DEFAULT),
             (None, TrackerMethod::Paper) => Ok(ImprovementSet::NONE),
             (Some(_), TrackerMethod::Paper) => Err(
                 "tracker.improvements: method = \"paper\" flies none; give the list without it"

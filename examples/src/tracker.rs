@@ -97,6 +97,8 @@ struct Buffers {
     unary: Vec<cable_graph::Unary>,
     workspace: Vec<NodeScratch>,
     observations: Vec<ObservationSlot>,
+    bend: Vec<cable_graph::Bend>,
+    bend_workspace: Vec<cable_graph::BendScratch>,
 }
 
 impl Buffers {
@@ -114,6 +116,8 @@ impl Buffers {
             unary: vec![UNARY_ZERO; lengths.unary],
             workspace: vec![NodeScratch::ZERO; lengths.workspace],
             observations: vec![ObservationSlot::ZERO; lengths.observations],
+            bend: vec![cable_graph::route::BEND_ZERO; RouteStorage::bend_len(n)],
+            bend_workspace: vec![cable_graph::BendScratch::ZERO; n],
         }
     }
 
@@ -128,6 +132,7 @@ impl Buffers {
             workspace: &mut self.workspace,
             observations: &mut self.observations,
         })
+        .map(|s| s.with_bend(&mut self.bend, &mut self.bend_workspace))
         .map_err(|e| format!("route storage: {e}"))
     }
 }

@@ -25,7 +25,10 @@ fn a_scenario_names_its_improvements() {
             .with(Improvement::LineChecks)
     );
     let s = with_tracker_line("").unwrap();
-    assert_eq!(s.tracker.improvement_set().unwrap(), ImprovementSet::ALL);
+    assert_eq!(
+        s.tracker.improvement_set().unwrap(),
+        ImprovementSet::DEFAULT
+    );
     let s = with_tracker_line(r#"method = "paper""#).unwrap();
     assert_eq!(s.tracker.improvement_set().unwrap(), ImprovementSet::NONE);
     let e = with_tracker_line(r#"improvements = ["bearing"]"#).unwrap_err();

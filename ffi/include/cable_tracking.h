@@ -92,12 +92,12 @@
 
 #if defined(CT_POINTER_WIDTH_64)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19904
+#define CT_TRACKER_HEADER_SIZE 19976
 #endif
 
 #if defined(CT_POINTER_WIDTH_32)
 // Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
-#define CT_TRACKER_HEADER_SIZE 19712
+#define CT_TRACKER_HEADER_SIZE 19768
 #endif
 
 #if defined(CT_POINTER_WIDTH_64)

@@ -338,7 +338,10 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
     };
     let enabled = match (
         c.improvements != 0,
-        ImprovementSet::from_bits(c.improvement_set),
+        // The C ABI's tracker storage has no room for the curvature prior's bend factors:
+        // the `CT_IMPROVEMENT_` bits are the default set's.
+        ImprovementSet::from_bits(c.improvement_set)
+            .filter(|set| set.bits() & !ImprovementSet::DEFAULT.bits() == 0),
     ) {
         (false, _) => ImprovementSet::NONE,
         (true, Some(set)) => set,
@@ -381,11 +384,12 @@ pub(crate) fn to_library(c: &ct_settings) -> Result<TrackerSettings, ct_status> 
             anchor_sigma_m: (c.has_anchor_sigma != 0).then_some(c.anchor_sigma_m),
             anchor_correlation,
             along_sigma_m: c.along_sigma_m,
-            // Not in the C settings: the tracker's `run_span`, `lateral_runs` and
-            // `free_heading` switches set them.
+            // Not in the C settings: the tracker's `run_span`, `lateral_runs`,
+            // `free_heading` and `curvature` switches set them.
             min_run_span_m: 0.0,
             run_gap_m: 0.0,
             free_heading: false,
+            curvature_scale: 0.0,
         },
         limits,
         cable,

@@ -48,10 +48,10 @@ pub const CT_TRACKER_ALIGN: usize = 8;
 
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "64")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 19904;
+pub const CT_TRACKER_HEADER_SIZE: usize = 19976;
 /// Bytes of the storage's fixed part (the tracker, its envelope table and its last report).
 #[cfg(target_pointer_width = "32")]
-pub const CT_TRACKER_HEADER_SIZE: usize = 19712;
+pub const CT_TRACKER_HEADER_SIZE: usize = 19768;
 
 /// Bytes of storage per route node.
 #[cfg(target_pointer_width = "64")]

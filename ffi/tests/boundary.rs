@@ -265,6 +265,11 @@ fn an_improvement_set_builds_and_an_unknown_bit_is_refused() {
     assert_eq!(build(&s), CT_OK);
     s.improvement_set = 1 << 15;
     assert_eq!(build(&s), CT_INVALID_SETTINGS);
+    // The curvature prior's bit: its bend storage is not in the C ABI's tracker.
+    s.improvement_set = cable_search::ImprovementSet::NONE
+        .with(cable_search::Improvement::Curvature)
+        .bits();
+    assert_eq!(build(&s), CT_INVALID_SETTINGS);
     // Without improvements the set is not read.
     s.improvements = 0;
     assert_eq!(build(&s), CT_OK);

@@ -20,7 +20,11 @@ fn names_are_unique_and_round_trip() {
     }
     assert_eq!(ImprovementSet::ALL.iter().count(), Improvement::ALL.len());
     assert_eq!(ImprovementSet::NONE.iter().count(), 0);
-    assert_eq!(ImprovementSet::default(), ImprovementSet::ALL);
+    assert_eq!(ImprovementSet::default(), ImprovementSet::DEFAULT);
+    assert_eq!(
+        ImprovementSet::ALL.without(Improvement::Curvature),
+        ImprovementSet::DEFAULT
+    );
     let set: ImprovementSet = [Improvement::LineChecks, Improvement::MissBudget]
         .into_iter()
         .collect();
@@ -55,10 +59,11 @@ fn the_paper_method_has_no_improvement_end_to_end() {
         assert_eq!(config.route().min_run_span_m(), 0.0);
         assert_eq!(config.route().run_gap_m(), 0.0);
         assert!(!config.route().free_heading());
+        assert_eq!(config.route().curvature_scale(), 0.0);
         assert_eq!(config.run_gap_frames(), None);
     }
     let all = TrackerSettings::paper_trial(camera()).build().unwrap();
-    assert_eq!(all.improvements(), ImprovementSet::ALL);
+    assert_eq!(all.improvements(), ImprovementSet::DEFAULT);
     assert!(all.zigzag_at_once() && all.detector().line_checks());
     // The route map's own settings, with the tracker's run span (change 11), free heading
     // (change 13) and run gap (change 14).
@@ -77,20 +82,39 @@ fn the_paper_method_has_no_improvement_end_to_end() {
     let mut given = TrackerSettings::paper_trial(camera());
     given.route.min_run_span_m = 2.5;
     assert_eq!(given.build().unwrap().route().min_run_span_m(), 2.5);
-    let off = given.with_improvements(ImprovementSet::ALL.without(Improvement::RunSpan));
+    let off = given.with_improvements(ImprovementSet::DEFAULT.without(Improvement::RunSpan));
     assert_eq!(off.build().unwrap().route().min_run_span_m(), 0.0);
     // So is a run gap, and switched off it is the paper's distance test.
     let mut given = TrackerSettings::paper_trial(camera());
     given.route.run_gap_m = 6.0;
     assert_eq!(given.build().unwrap().route().run_gap_m(), 6.0);
-    let off = given.with_improvements(ImprovementSet::ALL.without(Improvement::LateralRuns));
+    let off = given.with_improvements(ImprovementSet::DEFAULT.without(Improvement::LateralRuns));
     let off = off.build().unwrap();
     assert_eq!((off.route().run_gap_m(), off.run_gap_frames()), (0.0, None));
+    // The curvature prior is off by default; on, it is the tracker's scale, or the one the
+    // route settings give.
+    assert_eq!(all.route().curvature_scale(), 0.0);
+    let on = TrackerSettings::paper_trial(camera())
+        .with_improvements(ImprovementSet::ALL)
+        .build()
+        .unwrap();
+    assert_eq!(
+        on.route().curvature_scale(),
+        cable_search::Improvements::CURVATURE_SCALE
+    );
+    let mut given = TrackerSettings::paper_trial(camera());
+    given.route.curvature_scale = 3.5;
+    assert_eq!(given.build().unwrap().route().curvature_scale(), 0.0);
+    let off = given.with_improvements(ImprovementSet::ALL);
+    assert_eq!(off.build().unwrap().route().curvature_scale(), 3.5);
 }
 
 #[test]
 fn each_switch_turns_off_its_change_alone() {
-    let all = TrackerSettings::paper_trial(camera()).build().unwrap();
+    let all = TrackerSettings::paper_trial(camera())
+        .with_improvements(ImprovementSet::ALL)
+        .build()
+        .unwrap();
     for i in Improvement::ALL {
         let but = TrackerSettings::paper_trial(camera())
             .with_improvements(ImprovementSet::ALL.without(i))
@@ -112,6 +136,7 @@ fn each_switch_turns_off_its_change_alone() {
             but.route().free_heading() != all.route().free_heading(),
             but.route().run_gap_m() != all.route().run_gap_m()
                 || but.run_gap_frames() != all.run_gap_frames(),
+            but.route().curvature_scale() != all.route().curvature_scale(),
         ];
         let which: Vec<usize> = (0..differs.len()).filter(|&k| differs[k]).collect();
         let expected = Improvement::ALL.iter().position(|j| *j == i).unwrap();

@@ -72,7 +72,7 @@ fn a_bad_camera_or_cable_gives_its_crates_error() {
 #[test]
 fn improvements_are_written_and_read_by_name() {
     use cable_search::{Improvement, ImprovementSet};
-    let set = ImprovementSet::ALL.without(Improvement::LocalSearch);
+    let set = ImprovementSet::DEFAULT.without(Improvement::LocalSearch);
     let settings = TrackerSettings::paper_trial(camera()).with_improvements(set);
     let text = toml::to_string(&settings).unwrap();
     assert!(

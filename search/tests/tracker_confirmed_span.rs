@@ -61,7 +61,7 @@ fn a_sparse_run_leaves_the_full_band_a_dense_one_closes_it() {
     let sparse = [0, 10, 20];
     let dense = [0, 3, 6, 9, 12];
     let sigma_max = 14.14;
-    let on = ImprovementSet::ALL
+    let on = ImprovementSet::DEFAULT
         .without(Improvement::LocalSearch)
         .without(Improvement::LateralRuns);
     let (offset, sigma) = first_search_after_acceptance(on, &sparse);

@@ -37,7 +37,7 @@ fn a_run_reaches_across_at_most_the_frame_limit() {
     let most = usize::try_from(Improvements::RUN_GAP_FRAMES).unwrap();
     // The spans and the bearings checks do not apply to a vehicle holding still: only the
     // frame count differs between these cases.
-    let on = ImprovementSet::ALL.without(Improvement::RunSpan);
+    let on = ImprovementSet::DEFAULT.without(Improvement::RunSpan);
     assert!(
         accepts(on, most + 1),
         "{most} frames without a line between lines"

@@ -118,6 +118,19 @@ pub struct RouteMapSettings {
     /// allowance holds the cable parallel to the prior next to every observation.
     #[cfg_attr(feature = "serde", serde(default))]
     pub free_heading: bool,
+    /// The curvature shape prior, in lay curvatures (finite, non-negative; module docs, "The
+    /// factors"). 0 leaves it out: the first-difference shape factors alone, the paper's
+    /// form. Positive: a bend factor on every three consecutive nodes holds the second
+    /// difference of the estimate to the prior's with lateral standard deviation
+    /// `curvature_scale h^2 / R0` (`h` the node spacing, `R0 = T0 / (mu_n w)` the cable's
+    /// lay radius, the tightest bend seabed friction holds it in at lay tension), and the
+    /// first-difference factors hold the lateral shift per spacing to `psi_max h` (the
+    /// envelope's heading allowance) instead of the catenary's allowance. The map then needs
+    /// bend storage ([`RouteStorage::with_bend`](super::RouteStorage::with_bend)) and solves
+    /// the whole chain at every re-solve (the window's bound holds for the first-difference
+    /// shape only).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub curvature_scale: f64,
 }
 
 impl RouteMapSettings {
@@ -138,6 +151,7 @@ impl RouteMapSettings {
             min_run_span_m: 0.0,
             run_gap_m: 0.0,
             free_heading: false,
+            curvature_scale: 0.0,
         }
     }
 
@@ -232,6 +246,9 @@ impl TryFrom<RouteMapSettings> for RouteMapConfig {
         if !(s.run_gap_m.is_finite() && s.run_gap_m >= 0.0) {
             return Err(RouteError::InvalidConfig(ConfigField::RunGap));
         }
+        if !(s.curvature_scale.is_finite() && s.curvature_scale >= 0.0) {
+            return Err(RouteError::InvalidConfig(ConfigField::CurvatureScale));
+        }
         Ok(Self::from_checked(s))
     }
 }
@@ -255,6 +272,7 @@ pub struct RouteMapConfig {
     min_run_span_m: f64,
     run_gap_m: f64,
     free_heading: bool,
+    curvature_scale: f64,
 }
 
 impl RouteMapConfig {
@@ -329,6 +347,7 @@ impl RouteMapConfig {
             min_run_span_m: s.min_run_span_m,
             run_gap_m: s.run_gap_m,
             free_heading: s.free_heading,
+            curvature_scale: s.curvature_scale,
         }
     }
 
@@ -424,6 +443,7 @@ impl RouteMapConfig {
             min_run_span_m: self.min_run_span_m,
             run_gap_m: self.run_gap_m,
             free_heading: self.free_heading,
+            curvature_scale: self.curvature_scale,
         }
     }
 
@@ -493,6 +513,18 @@ impl RouteMapConfig {
     #[must_use]
     pub fn free_heading(&self) -> bool {
         self.free_heading
+    }
+
+    /// The curvature shape prior's standard deviation, in lay curvatures (0: none).
+    #[must_use]
+    pub fn curvature_scale(&self) -> f64 {
+        self.curvature_scale
+    }
+
+    /// Whether the shape has bend factors (a positive [`Self::curvature_scale`]).
+    #[must_use]
+    pub fn is_bent(&self) -> bool {
+        self.curvature_scale > 0.0
     }
 }
 

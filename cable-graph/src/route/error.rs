@@ -19,6 +19,9 @@ pub enum Capacity {
     Observations,
     /// Observation factors (the unary slice beyond one anchor per node).
     Factors,
+    /// Bend factors and their solver scratch, for a configuration with a curvature shape
+    /// prior ([`RouteStorage::with_bend`](super::RouteStorage::with_bend)).
+    Bend,
 }
 
 impl fmt::Display for Capacity {
@@ -27,6 +30,7 @@ impl fmt::Display for Capacity {
             Self::Nodes => "node storage",
             Self::Observations => "observation storage",
             Self::Factors => "observation factor storage",
+            Self::Bend => "bend factor storage",
         })
     }
 }
@@ -60,6 +64,8 @@ pub enum ConfigField {
     SigmaMax,
     /// The envelope table's step (in place: [`RouteMap::restart`](super::RouteMap::restart)).
     EnvelopeStep,
+    /// The curvature shape prior's scale: finite and non-negative.
+    CurvatureScale,
 }
 
 impl fmt::Display for ConfigField {
@@ -75,6 +81,7 @@ impl fmt::Display for ConfigField {
             Self::MinRunSpan => "minimum run span",
             Self::RunGap => "run gap",
             Self::SigmaMax => "the envelope's sigma_max",
+            Self::CurvatureScale => "curvature scale",
             Self::EnvelopeStep => "the envelope table's step",
         })
     }

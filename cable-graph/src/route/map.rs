@@ -23,7 +23,7 @@ use super::store::RouteStore;
 use super::window::{self, GainBound, Lanes};
 #[cfg(feature = "marginals")]
 use crate::marginal_covariances;
-use crate::{Between, ChainProblem, Kernel, Solver, SolverConfig, Unary, Workspace};
+use crate::{Bend, Between, ChainProblem, Kernel, Solver, SolverConfig, Unary, Workspace};
 
 /// Relative tolerance on the prior's even spacing.
 const SPACING_TOLERANCE: f64 = 1e-6;
@@ -63,21 +63,30 @@ struct Checked {
 }
 
 impl Checked {
-    /// Checks `prior`, the node capacity, the envelope's `sigma_max` (the anchor's default
-    /// standard deviation) and the solver settings, in that order.
+    /// Checks `prior`, the node capacity and, for a curvature shape prior, the bend capacity
+    /// (`capacity`), the envelope's `sigma_max` (the anchor's default standard deviation)
+    /// and the solver settings, in that order.
     fn new(
         config: &RouteMapConfig,
         limits: SigmaLimits,
         prior: &[CablePoint],
-        node_capacity: usize,
+        capacity: (usize, usize),
     ) -> Result<Self, RouteError> {
         let n = prior.len();
         let grid = check_prior(prior)?;
+        let (node_capacity, bend_capacity) = capacity;
         if n > node_capacity {
             return Err(RouteError::StorageTooSmall {
                 what: Capacity::Nodes,
                 required: n,
                 provided: node_capacity,
+            });
+        }
+        if config.is_bent() && n > bend_capacity {
+            return Err(RouteError::StorageTooSmall {
+                what: Capacity::Bend,
+                required: n,
+                provided: bend_capacity,
             });
         }
         if !sigma_in_range(limits.max_m()) {
@@ -165,7 +174,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     /// # Errors
     /// [`RouteError::TooFewNodes`], [`RouteError::NonFinitePrior`],
     /// [`RouteError::PriorNotIncreasing`], [`RouteError::PriorNotEvenlySpaced`],
-    /// [`RouteError::StorageTooSmall`] when the storage holds fewer nodes than the prior,
+    /// [`RouteError::StorageTooSmall`] when the storage holds fewer nodes than the prior (or,
+    /// for a configuration with a curvature shape prior, its bend slices do:
+    /// [`Capacity::Bend`](super::Capacity)),
     /// [`RouteError::InvalidConfig`] with [`ConfigField::SigmaMax`](super::ConfigField) for
     /// an envelope whose `sigma_max` is outside [`MIN_SIGMA_M`, `MAX_SIGMA_M`](super::MAX_SIGMA_M)
     /// (it is the anchor's default standard deviation), or for an iteration limit the solver
@@ -176,12 +187,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         prior: &[CablePoint],
         storage: S,
     ) -> Result<Self, RouteError> {
-        let checked = Checked::new(
-            &config,
-            envelope.limits(),
-            prior,
-            storage.view().node_capacity(),
-        )?;
+        let view = storage.view();
+        let capacity = (view.node_capacity(), view.bend_capacity());
+        let checked = Checked::new(&config, envelope.limits(), prior, capacity)?;
         let mut map = Self::idle_with(storage, envelope);
         map.install(config, checked, prior)?;
         Ok(map)
@@ -255,7 +263,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         envelope_step_m: f64,
         prior: &[CablePoint],
     ) -> Result<(), RouteError> {
-        let checked = Checked::new(&config, limits, prior, self.storage.view().node_capacity())?;
+        let checked = Checked::new(&config, limits, prior, self.capacity())?;
         // The step is the envelope's only input left to check; `rebuild` checks it before
         // it writes anything, and it is the first write.
         self.envelope
@@ -300,7 +308,7 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         for (x, p) in slices.estimate.iter_mut().zip(prior) {
             *x = Vector2::new(p.along_m, p.normal_m);
         }
-        self.shape = ShapeModel::new(&config, &self.envelope);
+        self.shape = ShapeModel::new(&config, &self.envelope, grid.spacing_m);
         self.config = config;
         self.solver = solver;
         self.grid = grid;
@@ -485,6 +493,9 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             // An idle map: nothing to solve.
             return Err(RouteError::TooFewNodes);
         }
+        // The window's bound (module `window`) rests on the chain being tridiagonal: a map
+        // with bend factors solves the whole chain every time.
+        let windowed = windowed && !self.shape.is_bent();
         let tolerance = self.solver.config().window_tolerance_m;
         let tau = 0.5 * tolerance;
         // Within the window tolerance, not the exact fixed point: the windowed solve stops at
@@ -654,6 +665,12 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
         self.shape
     }
 
+    /// The store's node capacity and bend capacity.
+    fn capacity(&self) -> (usize, usize) {
+        let view = self.storage.view();
+        (view.node_capacity(), view.bend_capacity())
+    }
+
     #[cfg_attr(feature = "no-panic", inline(always))]
     fn estimate_at(&self, i: usize) -> Option<Vector2<f64>> {
         self.storage.view().estimate.get(i).copied()
@@ -767,6 +784,8 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             factors,
             unary,
             workspace,
+            bend,
+            bend_workspace,
             ..
         } = self.storage.view_mut();
         let nodes = nodes.get_mut(..n).ok_or(too_small(n))?;
@@ -813,16 +832,41 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
             used += 1;
         }
         let unary = unary.get(..used).ok_or(too_small(n))?;
-        let problem = ChainProblem::try_new(w, window_between, unary)?;
+        // The window's bend factors (a bent map's window is the whole chain, `resolve`).
+        let window_bend: &[Bend] = if shape.is_bent() {
+            let count = w.saturating_sub(2);
+            let window_bend = bend.get_mut(..count).ok_or(too_small(n))?;
+            for (k, f) in window_bend.iter_mut().enumerate() {
+                let i = lo + k;
+                if let (Some(a), Some(b), Some(c)) =
+                    (nodes.get(i), nodes.get(i + 1), nodes.get(i + 2))
+                {
+                    *f = bend_factor(&shape, a, b, c);
+                }
+            }
+            window_bend
+        } else {
+            &[]
+        };
+        let problem = ChainProblem::try_new_bent(w, window_between, window_bend, unary)?;
         let estimate = estimate.get_mut(lo..=hi).ok_or(too_small(n))?;
         let workspace = workspace.get_mut(..w).ok_or(too_small(n))?;
-        let report = solver.solve_decoupled(&problem, estimate, &mut Workspace::new(workspace))?;
+        let bend_workspace = if shape.is_bent() {
+            bend_workspace.get_mut(..w).ok_or(too_small(n))?
+        } else {
+            &mut []
+        };
+        let report = solver.solve_decoupled(
+            &problem,
+            estimate,
+            &mut Workspace::with_bend(workspace, bend_workspace),
+        )?;
         let covariance = covariance.get_mut(lo..=hi).ok_or(too_small(n))?;
         #[cfg(feature = "marginals")]
         let marginals = marginal_covariances(
             &problem,
             estimate,
-            &mut Workspace::new(workspace),
+            &mut Workspace::with_bend(workspace, bend_workspace),
             covariance,
         )
         .is_ok();
@@ -1271,12 +1315,19 @@ fn prior_delta(a: &NodeSlot, b: &NodeSlot) -> Vector2<f64> {
     )
 }
 
-/// What the shape factors are made of besides the envelope: the along-track information and
-/// the heading allowance (0 for the paper's shape factor).
+/// What the shape factors are made of besides the envelope: the along-track information,
+/// the heading allowance (0 for the paper's shape factor) and the curvature shape prior
+/// (none for the paper's).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct ShapeModel {
     along_information: f64,
     heading_allowance_rad: f64,
+    /// `1 / sigma_b^2` of a bend factor, 1/m^2; 0 without a curvature shape prior.
+    bend_information: f64,
+    /// With a curvature shape prior, the first-difference factors' lateral allowance, m:
+    /// `psi_max h`, the shift over one spacing of a cable at the envelope's heading
+    /// allowance; 0 without one.
+    bent_lateral_allowance_m: f64,
 }
 
 impl ShapeModel {
@@ -1284,12 +1335,34 @@ impl ShapeModel {
     const PAPER_IDLE: Self = ShapeModel {
         along_information: 0.0,
         heading_allowance_rad: 0.0,
+        bend_information: 0.0,
+        bent_lateral_allowance_m: 0.0,
     };
 
-    /// The model of `config` over `envelope`, computed once when a route is installed
-    /// (a square root for the heading allowance), not per shape factor.
-    fn new<const E: usize>(config: &RouteMapConfig, envelope: &Envelope<E>) -> Self {
+    /// The model of `config` over `envelope` for nodes `spacing_m` apart, computed once when
+    /// a route is installed (a square root for the heading allowance), not per shape factor.
+    ///
+    /// The curvature shape prior: a cable that seabed friction holds against a sideways pull
+    /// bends with curvature at most `1 / R0 = mu_n w / T0` (its lay radius), so the second
+    /// difference of its lateral offset over a spacing `h`, `y_{i+2} - 2 y_{i+1} + y_i ~
+    /// y'' h^2`, changes from the prior's by about `h^2 / R0`; the bend factor's standard
+    /// deviation is `sigma_b = curvature_scale h^2 / R0`.
+    fn new<const E: usize>(
+        config: &RouteMapConfig,
+        envelope: &Envelope<E>,
+        spacing_m: f64,
+    ) -> Self {
         let a = config.along_sigma_m();
+        let (bend_information, bent_lateral_allowance_m) = if config.is_bent() {
+            let sigma_b = config.curvature_scale() * spacing_m * spacing_m
+                / envelope.params().initial_radius_m();
+            (
+                1.0 / (sigma_b * sigma_b),
+                envelope.heading_allowance_rad() * spacing_m,
+            )
+        } else {
+            (0.0, 0.0)
+        };
         ShapeModel {
             along_information: 1.0 / (a * a),
             heading_allowance_rad: if config.free_heading() {
@@ -1297,7 +1370,15 @@ impl ShapeModel {
             } else {
                 0.0
             },
+            bend_information,
+            bent_lateral_allowance_m,
         }
+    }
+
+    /// Whether the shape has bend factors.
+    #[cfg_attr(feature = "no-panic", inline(always))]
+    fn is_bent(&self) -> bool {
+        self.bend_information > 0.0
     }
 }
 
@@ -1305,6 +1386,7 @@ impl ShapeModel {
 ///
 /// ```text
 /// a_lat = max( y(d + h) - y(d),  psi_max h )      (psi_max = 0: the paper's)
+/// a_lat = psi_max h                               (with a curvature shape prior)
 /// ```
 ///
 /// where `y(d + h) - y(d)` is the lateral shift the catenary allows over one spacing at the
@@ -1314,7 +1396,12 @@ impl ShapeModel {
 /// ([`Envelope::heading_allowance_rad`]). The envelope's profile grows from a point where
 /// the cable is parallel to the prior; an observation says where the cable is, not which
 /// way it runs, so without the second term a cable that crosses the prior at an angle cannot
-/// be followed: next to every observation the estimate keeps the prior's direction.
+/// be followed: next to every observation the estimate keeps the prior's direction. With a
+/// curvature shape prior the bend factors ([`bend_factor`]) hold the shape, and the first
+/// difference only holds the heading relative to the prior, to the heading allowance,
+/// whatever the distance to an observation: without it nothing but the anchors would set
+/// the heading of a route seen at one place, and they tilt it back towards the prior away
+/// from that place.
 #[cfg_attr(feature = "no-panic", inline(always))]
 fn shape_factor<const E: usize>(
     envelope: &Envelope<E>,
@@ -1323,14 +1410,28 @@ fn shape_factor<const E: usize>(
     b: &NodeSlot,
 ) -> Between {
     let delta = prior_delta(a, b);
-    let d = nearest::segment_distance_m(a, b).unwrap_or(f64::INFINITY);
-    let a_lat = envelope
-        .segment_allowance_m(d, delta.x)
-        .max(shape.heading_allowance_rad * delta.x);
+    let a_lat = if shape.is_bent() {
+        shape.bent_lateral_allowance_m
+    } else {
+        let d = nearest::segment_distance_m(a, b).unwrap_or(f64::INFINITY);
+        envelope
+            .segment_allowance_m(d, delta.x)
+            .max(shape.heading_allowance_rad * delta.x)
+    };
     Between::new(
         delta,
         Matrix2::new(shape.along_information, 0.0, 0.0, 1.0 / (a_lat * a_lat)),
     )
+}
+
+/// The bend factor on consecutive nodes `a`, `b`, `c`: the estimate's second difference held
+/// to the prior's, `e = (x_c - 2 x_b + x_a) - (x0_c - 2 x0_b + x0_a)`, with information
+/// `I / sigma_b^2` ([`ShapeModel::new`]).
+#[cfg_attr(feature = "no-panic", inline(always))]
+fn bend_factor(shape: &ShapeModel, a: &NodeSlot, b: &NodeSlot, c: &NodeSlot) -> Bend {
+    let kappa = prior_delta(b, c) - prior_delta(a, b);
+    let w = shape.bend_information;
+    Bend::new(kappa, Matrix2::new(w, 0.0, 0.0, w))
 }
 
 /// Whether `next` continues the run whose last observation is `last`: within `d_obs` of it

@@ -115,7 +115,7 @@ pub use error::{Capacity, ConfigField, RouteError};
 pub use map::{OwnedRouteMap, RouteMap};
 pub use outcome::{FilterOutcome, RouteNode, SolveReport};
 pub use storage::{
-    BETWEEN_ZERO, FactorSlot, NodeSlot, ObservationSlot, RouteBuffers, RouteSlices, RouteStorage,
-    UNARY_ZERO,
+    BEND_ZERO, BETWEEN_ZERO, FactorSlot, NodeSlot, ObservationSlot, RouteBuffers, RouteSlices,
+    RouteStorage, UNARY_ZERO,
 };
 pub use store::RouteStore;

@@ -43,7 +43,7 @@ use nalgebra::{Matrix2, Vector2};
 
 use super::error::{Capacity, RouteError};
 use super::store::sealed::View;
-use crate::{Between, NodeScratch, Unary};
+use crate::{Bend, BendScratch, Between, NodeScratch, Unary};
 
 /// Per-node state of the route map. Opaque: initialise arrays with [`NodeSlot::ZERO`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -150,6 +150,19 @@ impl Default for FactorSlot {
 pub const UNARY_ZERO: Unary =
     Unary::new(0, Vector2::new(0.0, 0.0), Matrix2::new(1.0, 0.0, 0.0, 1.0));
 
+/// A placeholder bend factor for initialising storage arrays.
+pub const BEND_ZERO: Bend = Bend::new(Vector2::new(0.0, 0.0), Matrix2::new(1.0, 0.0, 0.0, 1.0));
+
+/// The nodes a curvature shape prior fits in with these bend slices: `min(bend + 2,
+/// workspace)`, 0 when either is empty.
+pub(crate) fn bend_capacity(bend: &[Bend], workspace: &[BendScratch]) -> usize {
+    if bend.is_empty() || workspace.is_empty() {
+        0
+    } else {
+        bend.len().saturating_add(2).min(workspace.len())
+    }
+}
+
 /// A placeholder between factor for initialising storage arrays.
 pub const BETWEEN_ZERO: Between =
     Between::new(Vector2::new(0.0, 0.0), Matrix2::new(1.0, 0.0, 0.0, 1.0));
@@ -189,6 +202,10 @@ pub struct RouteStorage<'a> {
     pub(crate) unary: &'a mut [Unary],
     pub(crate) workspace: &'a mut [NodeScratch],
     pub(crate) observations: &'a mut [ObservationSlot],
+    /// Bend factors, `n - 2` for `n` nodes, or empty without a curvature shape prior.
+    pub(crate) bend: &'a mut [Bend],
+    /// The solver's bend scratch, one per node, or empty.
+    pub(crate) bend_workspace: &'a mut [BendScratch],
     node_capacity: usize,
 }
 
@@ -261,8 +278,68 @@ impl<'a> RouteStorage<'a> {
             unary: slices.unary,
             workspace: slices.workspace,
             observations: slices.observations,
+            bend: &mut [],
+            bend_workspace: &mut [],
             node_capacity,
         })
+    }
+
+    /// The same storage with room for a curvature shape prior
+    /// ([`RouteMapSettings::curvature_scale`](super::RouteMapSettings::curvature_scale)):
+    /// `bend` holds the bend factors (`n - 2` for `n` nodes, [`Self::bend_len`]) and
+    /// `workspace` the solver's scratch for them (one per node), 48 B and 32 B per entry.
+    /// A map whose configuration has no curvature prior never touches them.
+    ///
+    /// ```
+    /// use cable_graph::route::{BEND_ZERO, BETWEEN_ZERO, UNARY_ZERO};
+    /// use cable_graph::{
+    ///     BendScratch, FactorSlot, NodeScratch, NodeSlot, ObservationSlot, RouteSlices,
+    ///     RouteStorage,
+    /// };
+    /// use nalgebra::{Matrix2, Vector2};
+    /// let n = 1_000;
+    /// let (mut nodes, mut estimate) = (vec![NodeSlot::ZERO; n], vec![Vector2::zeros(); n]);
+    /// let (mut covariance, mut between) = (vec![Matrix2::zeros(); n], vec![BETWEEN_ZERO; n]);
+    /// let (mut factors, mut unary) = (vec![FactorSlot::ZERO; n], vec![UNARY_ZERO; 2 * n]);
+    /// let (mut workspace, mut observations) =
+    ///     (vec![NodeScratch::ZERO; n], vec![ObservationSlot::ZERO; 1_000]);
+    /// let mut bend = vec![BEND_ZERO; RouteStorage::bend_len(n)];
+    /// let mut bend_workspace = vec![BendScratch::ZERO; n];
+    /// let storage = RouteStorage::try_new(RouteSlices {
+    ///     nodes: &mut nodes,
+    ///     estimate: &mut estimate,
+    ///     covariance: &mut covariance,
+    ///     between: &mut between,
+    ///     factors: &mut factors,
+    ///     unary: &mut unary,
+    ///     workspace: &mut workspace,
+    ///     observations: &mut observations,
+    /// })?
+    /// .with_bend(&mut bend, &mut bend_workspace);
+    /// assert_eq!(storage.bend_capacity(), n);
+    /// # Ok::<(), cable_graph::RouteError>(())
+    /// ```
+    #[must_use]
+    pub fn with_bend(self, bend: &'a mut [Bend], workspace: &'a mut [BendScratch]) -> Self {
+        Self {
+            bend,
+            bend_workspace: workspace,
+            ..self
+        }
+    }
+
+    /// Entries needed in the bend slice for `nodes` nodes: one bend factor per three
+    /// consecutive nodes.
+    #[must_use]
+    pub const fn bend_len(nodes: usize) -> usize {
+        nodes.saturating_sub(2)
+    }
+
+    /// The largest route, in nodes, whose curvature shape prior the bend slices hold (0
+    /// without them).
+    #[must_use]
+    pub fn bend_capacity(&self) -> usize {
+        bend_capacity(self.bend, self.bend_workspace)
     }
 
     /// Entries needed in each per-node slice (`nodes`, `estimate`, `covariance`,
@@ -324,6 +401,8 @@ impl<'a> RouteStorage<'a> {
             unary: self.unary,
             workspace: self.workspace,
             observations: self.observations,
+            bend: self.bend,
+            bend_workspace: self.bend_workspace,
             node_capacity: self.node_capacity,
         }
     }
@@ -408,6 +487,8 @@ impl<const NODES: usize, const OBS: usize> RouteBuffers<NODES, OBS> {
             unary: self.unary.as_flattened_mut(),
             workspace: &mut self.workspace,
             observations: &mut self.observations,
+            bend: &mut [],
+            bend_workspace: &mut [],
             node_capacity: NODES,
         }
     }
@@ -424,6 +505,8 @@ impl<const NODES: usize, const OBS: usize> RouteBuffers<NODES, OBS> {
             unary: self.unary.as_flattened(),
             workspace: &self.workspace,
             observations: &self.observations,
+            bend: &[],
+            bend_workspace: &[],
         }
     }
 }

@@ -18,7 +18,7 @@
 use nalgebra::{Matrix2, Vector2};
 
 use super::storage::{FactorSlot, NodeSlot, ObservationSlot, RouteBuffers, RouteStorage};
-use crate::{Between, NodeScratch, Unary};
+use crate::{Bend, BendScratch, Between, NodeScratch, Unary};
 
 /// Storage a [`RouteMap`](super::RouteMap) can live in: [`RouteStorage`] (borrowed caller
 /// slices) or [`RouteBuffers`] (owned arrays). Sealed.
@@ -30,8 +30,8 @@ impl<const NODES: usize, const OBS: usize> RouteStore for RouteBuffers<NODES, OB
 
 pub(crate) mod sealed {
     use super::{
-        Between, FactorSlot, Matrix2, NodeScratch, NodeSlot, ObservationSlot, RouteStorage, Unary,
-        Vector2,
+        Bend, BendScratch, Between, FactorSlot, Matrix2, NodeScratch, NodeSlot, ObservationSlot,
+        RouteStorage, Unary, Vector2,
     };
 
     /// The store's slices, shared.
@@ -45,6 +45,8 @@ pub(crate) mod sealed {
         pub(crate) unary: &'s [Unary],
         pub(crate) workspace: &'s [NodeScratch],
         pub(crate) observations: &'s [ObservationSlot],
+        pub(crate) bend: &'s [Bend],
+        pub(crate) bend_workspace: &'s [BendScratch],
     }
 
     impl View<'_> {
@@ -65,6 +67,12 @@ pub(crate) mod sealed {
                 .min(self.covariance.len())
                 .min(self.workspace.len())
                 .min(self.between.len().saturating_add(1))
+        }
+
+        /// The largest route whose curvature shape prior the store holds (as
+        /// [`RouteStorage::bend_capacity`]).
+        pub(crate) fn bend_capacity(&self) -> usize {
+            crate::route::storage::bend_capacity(self.bend, self.bend_workspace)
         }
     }
 
@@ -92,6 +100,8 @@ impl sealed::Access for RouteStorage<'_> {
             unary: self.unary,
             workspace: self.workspace,
             observations: self.observations,
+            bend: self.bend,
+            bend_workspace: self.bend_workspace,
         }
     }
 

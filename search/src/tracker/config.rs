@@ -107,6 +107,12 @@ impl TryFrom<TrackerSettings> for TrackerConfig {
             route.min_run_span_m = Improvements::MIN_RUN_SPAN_M;
         }
         route.free_heading = on(Improvement::FreeHeading);
+        // As for the span: off, no curvature prior; on, the settings' scale or the tracker's.
+        if !on(Improvement::Curvature) {
+            route.curvature_scale = 0.0;
+        } else if route.curvature_scale == 0.0 {
+            route.curvature_scale = Improvements::CURVATURE_SCALE;
+        }
         // As for the span: off, the paper's distance test; on, the settings' gap or the
         // tracker's.
         if !on(Improvement::LateralRuns) {

@@ -62,11 +62,18 @@ pub enum Improvement {
     /// ([`RouteMapSettings::run_gap_m`](cable_graph::route::RouteMapSettings)), instead of
     /// within `d_obs` in distance.
     LateralRuns,
+    /// Change 15: the route graph's shape prior is the cable's curvature: a bend factor on
+    /// every three consecutive nodes, of standard deviation
+    /// [`Improvements::CURVATURE_SCALE`](super::Improvements::CURVATURE_SCALE) lay
+    /// curvatures ([`RouteMapSettings::curvature_scale`](cable_graph::route::RouteMapSettings)),
+    /// instead of the first difference alone, so that the estimate takes the shape the
+    /// observations show and carries it on past the last one.
+    Curvature,
 }
 
 impl Improvement {
     /// Every improvement, in the order of the tracker's module docs.
-    pub const ALL: [Self; 14] = [
+    pub const ALL: [Self; 15] = [
         Self::ZigzagAtOnce,
         Self::BearingFusion,
         Self::LocalSearch,
@@ -81,6 +88,7 @@ impl Improvement {
         Self::ConfirmedSpan,
         Self::FreeHeading,
         Self::LateralRuns,
+        Self::Curvature,
     ];
 
     /// The name of a mission file or a scenario (`"bearing_fusion"`, ...).
@@ -108,6 +116,7 @@ impl Improvement {
             Self::ConfirmedSpan => "confirmed_span",
             Self::FreeHeading => "free_heading",
             Self::LateralRuns => "lateral_runs",
+            Self::Curvature => "curvature",
         }
     }
 
@@ -122,14 +131,15 @@ impl Improvement {
     }
 }
 
-/// A set of [`Improvement`]s: those in force. [`Self::ALL`] is this workspace's tracker,
-/// [`Self::NONE`] the paper's method.
+/// A set of [`Improvement`]s: those in force. [`Self::DEFAULT`] is this workspace's tracker,
+/// [`Self::ALL`] every improvement, [`Self::NONE`] the paper's method.
 ///
 /// ```
 /// use cable_search::{Improvement, ImprovementSet};
-/// let set = ImprovementSet::ALL.without(Improvement::LocalSearch);
+/// let set = ImprovementSet::DEFAULT.without(Improvement::LocalSearch);
 /// assert!(!set.contains(Improvement::LocalSearch));
 /// assert!(set.contains(Improvement::BearingFusion));
+/// assert!(!set.contains(Improvement::Curvature));
 /// assert_eq!(set.iter().count(), 13);
 /// assert_eq!(ImprovementSet::NONE.with(Improvement::LocalSearch).iter().count(), 1);
 /// ```
@@ -141,6 +151,10 @@ impl ImprovementSet {
     pub const NONE: Self = Self(0);
     /// Every improvement.
     pub const ALL: Self = Self((1 << Improvement::ALL.len()) - 1);
+    /// This workspace's tracker: every improvement but those that are not yet the default
+    /// ([`Improvement::Curvature`], which needs bend storage the owned tracker and the C ABI
+    /// do not provide, and solves the whole route at every re-solve).
+    pub const DEFAULT: Self = Self(Self::ALL.0 & !(1 << Improvement::Curvature as u16));
 
     /// Whether `improvement` is in the set.
     #[must_use]
@@ -189,9 +203,9 @@ impl ImprovementSet {
 }
 
 impl Default for ImprovementSet {
-    /// [`Self::ALL`].
+    /// [`Self::DEFAULT`].
     fn default() -> Self {
-        Self::ALL
+        Self::DEFAULT
     }
 }
 

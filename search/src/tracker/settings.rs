@@ -268,7 +268,7 @@ impl TrackerSettings {
     /// use cable_detect_tiles::Camera;
     /// use cable_search::{Improvement, ImprovementSet, TrackerSettings};
     /// let camera = Camera::try_new(60f32.to_radians(), 46f32.to_radians(), 2.0)?;
-    /// let all_but = ImprovementSet::ALL.without(Improvement::LocalSearch);
+    /// let all_but = ImprovementSet::DEFAULT.without(Improvement::LocalSearch);
     /// let config = TrackerSettings::paper_trial(camera).with_improvements(all_but).build()?;
     /// assert_eq!((config.improvements(), config.local_search_m()), (all_but, 0.0));
     /// let none = TrackerSettings::paper_trial(camera).with_improvements(ImprovementSet::NONE);
@@ -361,15 +361,20 @@ impl Improvements {
     /// misses (the tracker's own count, [`Self::RUN_GAP_FRAMES`], bounds them).
     pub const RUN_GAP_M: f64 = 10.0;
 
+    /// Change 15 (`curvature`): the bend factors' standard deviation, in lay curvatures
+    /// `1 / R0`, when the route settings leave
+    /// [`RouteMapSettings::curvature_scale`](cable_graph::route::RouteMapSettings) at 0.
+    pub const CURVATURE_SCALE: f64 = 2.0;
+
     /// Change 14 (`lateral_runs`): the most classified frames without a line between two
     /// observations of one run; one more ends the run. A cable followed at the CPU rate
     /// gives a line in about one frame of three; isolated false positives at a fast image
     /// rate are tens of frames apart, and must not chain into a run across the gap.
     pub const RUN_GAP_FRAMES: u32 = 4;
 
-    /// All of the changes at their defaults.
+    /// The default changes ([`ImprovementSet::DEFAULT`]) at their defaults.
     pub const DEFAULT: Self = Self {
-        enabled: ImprovementSet::ALL,
+        enabled: ImprovementSet::DEFAULT,
         route_bearing_sigma_rad: Self::DEFAULT_ROUTE_BEARING_SIGMA_RAD,
         local_search_m: Self::DEFAULT_LOCAL_SEARCH_M,
         follow_miss_frames: Self::DEFAULT_FOLLOW_MISS_FRAMES,

@@ -12,7 +12,7 @@ pub type PaperBuffers = RouteBuffers<100, 256>;
 
 /// The paper-trial tracker over `buffers`, surveying x_c from 0 to 118.8 m.
 pub fn paper_tracker(buffers: &mut PaperBuffers) -> Tracker<'_, 3, 2048> {
-    paper_tracker_with(buffers, ImprovementSet::ALL)
+    paper_tracker_with(buffers, ImprovementSet::DEFAULT)
 }
 
 /// The same with only the given improvements.
