@@ -29,8 +29,9 @@ pub struct Cli {
     /// those of the first runs, up to this many, to `run-*` subdirectories.
     #[arg(long, default_value_t = 0)]
     pub max_plots: u64,
-    /// Fly the paper's method, all improvements, and all but each one, on the same seeds,
-    /// and print one row per configuration (an array of objects with `--json`).
+    /// Fly the paper's method, the default improvements, all but each one of them and the
+    /// default ones with each of the others, on the same seeds, and print one row per
+    /// configuration (an array of objects with `--json`).
     #[arg(long)]
     pub ablation: bool,
     /// Time every tracker step (wall clock) and report, per survey kind, the median, the

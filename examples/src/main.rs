@@ -87,7 +87,7 @@ fn ablation(cli: &Cli, scenario: &Scenario, seed: u64) -> anyhow::Result<()> {
     let default = ImprovementSet::DEFAULT;
     let mut configurations: Vec<(String, Option<ImprovementSet>)> = vec![
         ("paper's method".into(), None),
-        ("all improvements".into(), Some(default)),
+        ("default improvements".into(), Some(default)),
     ];
     for i in Improvement::ALL {
         let (label, set) = if default.contains(i) {

@@ -120,17 +120,21 @@ fn the_ablation_flies_every_configuration_on_the_same_seeds() {
     let names = |row: &serde_json::Value| row["improvements"].as_array().unwrap().len();
     assert_eq!(rows[0]["configuration"], "paper's method");
     assert_eq!(names(&rows[0]), 0);
-    assert_eq!(rows[1]["configuration"], "all improvements");
-    assert_eq!(names(&rows[1]), Improvement::ALL.len());
+    assert_eq!(rows[1]["configuration"], "default improvements");
+    let default = ImprovementSet::DEFAULT.iter().count();
+    assert_eq!(names(&rows[1]), default);
     for (row, i) in rows[2..].iter().zip(Improvement::ALL) {
-        assert_eq!(row["configuration"], format!("all but {}", i.name()));
-        assert_eq!(names(row), Improvement::ALL.len() - 1);
-        assert!(
-            !row["improvements"]
-                .as_array()
-                .unwrap()
-                .contains(&i.name().into())
-        );
+        let listed = row["improvements"]
+            .as_array()
+            .unwrap()
+            .contains(&i.name().into());
+        if ImprovementSet::DEFAULT.contains(i) {
+            assert_eq!(row["configuration"], format!("all but {}", i.name()));
+            assert_eq!((names(row), listed), (default - 1, false));
+        } else {
+            assert_eq!(row["configuration"], format!("all and {}", i.name()));
+            assert_eq!((names(row), listed), (default + 1, true));
+        }
     }
     for row in rows {
         assert_eq!(

@@ -10,6 +10,8 @@
 //! shape        e_i = (x_{i+1} - x_i) - (x0_{i+1} - x0_i)      Omega_i = diag(1/a_along^2, 1/a_lat,i^2)
 //! observation  e_k = z_k - x_k                                 W = I / sigma_obs^2, Cauchy kernel
 //! anchor       e_k = x0_k - x_k                                W = I / (m sigma_anchor^2)
+//! bend         e_i = (x_{i+2} - 2 x_{i+1} + x_i)
+//!                    - (x0_{i+2} - 2 x0_{i+1} + x0_i)           Omega = I / sigma_b^2   (optional)
 //! ```
 //!
 //! * `a_lat,i = envelope.segment_allowance_m(d_i, h)`: the lateral shift the catenary allows
@@ -28,6 +30,14 @@
 //!   `x_c,k` is the correspondence itself. A tight `a_along` keeps every node at its `x_c` so
 //!   that the map stays a function `y_c(x_c)` and the interpolating queries stay exact.
 //! * Observation factors: see [`association`](self) below.
+//! * Bend factors, with a curvature shape prior ([`RouteMapSettings::curvature_scale`] `= c >
+//!   0`): `sigma_b = c h^2 / R0`, where `R0 = T0 / (mu_n w)` is the cable's lay radius, the
+//!   tightest bend friction holds it in (121 m for the trial cable: `sigma_b` = 2.4 cm at
+//!   `c = 2`, `h = 1.2 m`). The estimate may then take any shape whose curvature departs from
+//!   the prior's by a few lay curvatures, and carries the slope the observations show on past
+//!   the last one; the first-difference factors then hold `a_lat,i = psi_max h` at every node.
+//!   The normal equations are block pentadiagonal ([`crate::block_pentadiagonal`]), and every
+//!   re-solve is of the whole chain.
 //! * Anchors: every node is anchored towards its prior, so the problem stays well posed with no
 //!   observation. With [`AnchorCorrelation::CatenaryLength`] (the default), the `m` nodes of one
 //!   catenary length share one `sigma_anchor = sigma_max` measurement.

@@ -16,8 +16,12 @@
 //! | `unary` | `n + F` | 72 B: the solver's factors, `n` anchors and `F` observations |
 //! | `workspace` | `>= n` | 64 B |
 //! | `observations` | `O` | 32 B: position, time, standard deviation |
+//! | `bend` (optional) | `>= n - 2` | 48 B: bend factors, for a curvature shape prior |
+//! | `bend_workspace` (optional) | `>= n` | 32 B: the bent solve's scratch |
 //!
-//! In all `296 n − 48 + 104 F + 32 O` bytes for `n` nodes, `F` observation factors and `O`
+//! In all `296 n − 48 + 104 F + 32 O` bytes (without the optional bend slices, which a map
+//! with a curvature shape prior needs: [`RouteStorage::with_bend`], 80 B more per node) for
+//! `n` nodes, `F` observation factors and `O`
 //! observations ([`RouteStorage::bytes_for`], with the slice lengths from
 //! [`RouteStorage::node_len`], [`RouteStorage::between_len`] and [`RouteStorage::unary_len`];
 //! `tests/route_storage.rs` checks the table against `size_of` of the slot types): about

@@ -47,6 +47,8 @@ pub struct Host {
     unary: Vec<cable_graph::Unary>,
     workspace: Vec<NodeScratch>,
     observations: Vec<ObservationSlot>,
+    bend: Vec<cable_graph::Bend>,
+    bend_workspace: Vec<cable_graph::BendScratch>,
 }
 
 impl Host {
@@ -61,7 +63,17 @@ impl Host {
             unary: vec![UNARY_ZERO; n + factors],
             workspace: vec![NodeScratch::ZERO; n],
             observations: vec![ObservationSlot::ZERO; observations],
+            bend: Vec::new(),
+            bend_workspace: Vec::new(),
         }
+    }
+
+    /// The same storage with room for a curvature shape prior.
+    pub fn with_bend(mut self) -> Self {
+        let n = self.nodes.len();
+        self.bend = vec![cable_graph::route::BEND_ZERO; RouteStorage::bend_len(n)];
+        self.bend_workspace = vec![cable_graph::BendScratch::ZERO; n];
+        self
     }
 
     /// The slices as the route map's validated storage.
@@ -77,5 +89,6 @@ impl Host {
             observations: &mut self.observations,
         })
         .unwrap()
+        .with_bend(&mut self.bend, &mut self.bend_workspace)
     }
 }

@@ -120,7 +120,8 @@
 //! [`Improvement`], switched on or off by name in [`Improvements::enabled`] (an
 //! [`ImprovementSet`]; in a mission file or a `cable-survey` scenario,
 //! `improvements = ["bearing_fusion", "local_search", ...]`). [`TrackerSettings::paper_trial`]
-//! has all of them; [`TrackerSettings::paper_method`] none: the paper's method end to end,
+//! has the default ones ([`ImprovementSet::DEFAULT`]: all but `curvature`, change 15);
+//! [`TrackerSettings::paper_method`] none: the paper's method end to end,
 //! tracker, cost function and detection rule. A switch that is off gives the paper's
 //! behaviour whatever its parameter says. Each change is physically motivated:
 //!
@@ -231,6 +232,21 @@
 //!     combined inspection, 60.9 % without the change, 100 % with the limit of 4). Off,
 //!     the paper's distance test. Cost: one `u32` of tracker state, one comparison per
 //!     observation.
+//! 15. **`curvature`** (cable-graph; not in the default set): the route graph's shape prior
+//!     is the cable's curvature. A bend factor on every three consecutive nodes holds the
+//!     second difference of the estimate to the prior's with standard deviation
+//!     [`Improvements::CURVATURE_SCALE`] (2) lay curvatures, `2 h^2 / R0`, and the
+//!     first-difference factors hold the heading relative to the prior to `psi_max h` at
+//!     every node instead of the catenary's allowance, which is stiff next to every
+//!     observation
+//!     ([`RouteMapSettings::curvature_scale`](cable_graph::route::RouteMapSettings::curvature_scale)).
+//!     The estimate then takes the slope and bend the observations show and carries them
+//!     on past the last one, where the first difference turns back to the prior's
+//!     direction. Off by default because the route map then solves the whole chain at every
+//!     accepted run (its window's bound holds for a tridiagonal chain only), and because
+//!     it needs bend storage (80 B per node) that the owned tracker and the C ABI do not
+//!     have. Cost: the pentadiagonal solve, about 1.6 to 5 times the tridiagonal one per
+//!     iteration (the cable-graph README has the figures).
 //!
 //!     Together, on seeds the choices were not made on (13 and 14 were tuned on seeds
 //!     7001 to 7060 and 101 to 200): `field-trial` seeds 1 to 100, combined inspection
@@ -248,9 +264,10 @@
 //! cargo run --release -p cable-survey -- --ablation --scenario examples/scenarios/field-trial.toml --runs 20
 //! ```
 //!
-//! flies the paper's method, all improvements, and all but each one (`--json` for an array
-//! of objects); the workspace README shows its tables for the field trial, its GPU variant
-//! and the earlier simulation's rates.
+//! flies the paper's method, the default improvements, all but each one of them and the
+//! default ones with each of the others (`--json` for an array of objects); the workspace
+//! README shows its tables for the field trial, its GPU variant and the earlier
+//! simulation's rates.
 //!
 //! # Navigation faults
 //!
