@@ -849,17 +849,10 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     #[must_use]
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn lateral_m(&self, along_m: f64) -> Option<f64> {
-        if !(along_m >= self.grid.first_m && along_m <= self.grid.last_m) {
+        if !self.on_route(along_m) {
             return None;
         }
-        let nodes = self.nodes_slice();
-        let estimate = self.storage.view().estimate;
-        let i = self.grid.cell(nodes, along_m);
-        let (a, b) = (nodes.get(i)?, nodes.get(i + 1)?);
-        let (ya, yb) = (estimate.get(i)?.y, estimate.get(i + 1)?.y);
-        let dx = b.prior.along_m - a.prior.along_m;
-        let t = ((along_m - a.prior.along_m) / dx).clamp(0.0, 1.0);
-        Some(ya + t * (yb - ya))
+        self.lateral_in_cell_m(self.grid.cell(self.nodes_slice(), along_m), along_m)
     }
 
     /// The envelope at `x_c = along_m`: `sigma(d)` with `d` the along-route distance to the
@@ -869,7 +862,48 @@ impl<'a, const E: usize, S: RouteStore> RouteMap<'a, E, S> {
     #[must_use]
     #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
     pub fn sigma_m(&self, along_m: f64) -> f64 {
-        match nearest::distance_m(self.nodes_slice(), &self.grid, along_m) {
+        self.sigma_at_distance_m(nearest::distance_m(self.nodes_slice(), &self.grid, along_m))
+    }
+
+    /// `(lateral_m(x), sigma_m(x))` at `x_c = along_m`, `None` where [`Self::lateral_m`] is
+    /// (outside the route, NaN): both answers with the node interval around `x` looked up
+    /// once ([`Self::lateral_m`] and [`Self::sigma_m`] each look it up). The same values as
+    /// the two calls, bit for bit: on the route the envelope's distance is found in the same
+    /// interval and `x` needs no clamping. O(1). What a corridor asks at every point it is
+    /// probed.
+    #[must_use]
+    #[cfg_attr(feature = "no-panic", no_panic::no_panic)]
+    pub fn lateral_and_sigma_m(&self, along_m: f64) -> Option<(f64, f64)> {
+        if !self.on_route(along_m) {
+            return None;
+        }
+        let nodes = self.nodes_slice();
+        let cell = self.grid.cell(nodes, along_m);
+        let lateral_m = self.lateral_in_cell_m(cell, along_m)?;
+        let sigma_m = self.sigma_at_distance_m(nearest::distance_in_cell_m(nodes, cell, along_m));
+        Some((lateral_m, sigma_m))
+    }
+
+    /// Whether `along_m` lies on the route, `first <= x <= last` (false for NaN).
+    fn on_route(&self, along_m: f64) -> bool {
+        along_m >= self.grid.first_m && along_m <= self.grid.last_m
+    }
+
+    /// [`Self::lateral_m`] at `along_m` (on the route) in its node interval `cell`:
+    /// `y = y_i + t (y_{i+1} - y_i)`, `t = clamp((x - x_i) / (x_{i+1} - x_i), 0, 1)`.
+    fn lateral_in_cell_m(&self, cell: usize, along_m: f64) -> Option<f64> {
+        let nodes = self.nodes_slice();
+        let estimate = self.storage.view().estimate;
+        let (a, b) = (nodes.get(cell)?, nodes.get(cell + 1)?);
+        let (ya, yb) = (estimate.get(cell)?.y, estimate.get(cell + 1)?.y);
+        let dx = b.prior.along_m - a.prior.along_m;
+        let t = ((along_m - a.prior.along_m) / dx).clamp(0.0, 1.0);
+        Some(ya + t * (yb - ya))
+    }
+
+    /// `sigma(d)` for the distance `d` to the nearest observation, `sigma_max` without one.
+    fn sigma_at_distance_m(&self, distance_m: Option<f64>) -> f64 {
+        match distance_m {
             Some(d) => self.envelope.sigma_m(d),
             None => self.envelope.limits().max_m(),
         }
@@ -1374,7 +1408,8 @@ fn check_prior(prior: &[CablePoint]) -> Result<Grid, RouteError> {
     {
         return Err(RouteError::NonFinitePrior { index });
     }
-    let spacing_m = (last.along_m - first.along_m) / (n - 1) as f64;
+    let grid = Grid::new(first.along_m, last.along_m, n);
+    let spacing_m = grid.spacing_m;
     let scale = libm::fmax(libm::fabs(first.along_m), libm::fabs(last.along_m));
     let tolerance = SPACING_TOLERANCE * spacing_m + 1e-12 * scale;
     for (i, pair) in prior.windows(2).enumerate() {
@@ -1393,10 +1428,5 @@ fn check_prior(prior: &[CablePoint]) -> Result<Grid, RouteError> {
             return Err(RouteError::PriorNotEvenlySpaced { index: i + 1 });
         }
     }
-    Ok(Grid {
-        first_m: first.along_m,
-        last_m: last.along_m,
-        spacing_m,
-        n,
-    })
+    Ok(grid)
 }

@@ -93,10 +93,18 @@ pub(crate) fn distance_m(nodes: &[NodeSlot], grid: &Grid, along_m: f64) -> Optio
     }
     let p = grid.clamp(along_m);
     let outside = libm::fabs(along_m - p);
-    let i = grid.cell(nodes, p);
-    let a = nodes.get(i)?;
+    let best = distance_in_cell_m(nodes, grid.cell(nodes, p), p)?;
+    Some(best + outside)
+}
+
+/// `d` at `along_m` on the route (`first <= along_m <= last`) in the interval `cell` that
+/// [`Grid::cell`] gives for it, or `None` without observations: what [`distance_m`] answers
+/// there (its `outside` is 0), for a caller that has the interval already.
+pub(crate) fn distance_in_cell_m(nodes: &[NodeSlot], cell: usize, along_m: f64) -> Option<f64> {
+    let p = along_m;
+    let a = nodes.get(cell)?;
     let mut best = f64::INFINITY;
-    for s in [Some(a), nodes.get(i + 1)].into_iter().flatten() {
+    for s in [Some(a), nodes.get(cell + 1)].into_iter().flatten() {
         let d = libm::fabs(p - s.nearest_m);
         if d < best {
             best = d;
@@ -108,11 +116,17 @@ pub(crate) fn distance_m(nodes: &[NodeSlot], grid: &Grid, along_m: f64) -> Optio
         } else if p > a.cell_hi_m {
             p - a.cell_hi_m
         } else {
-            (p - a.cell_lo_m).min(a.cell_hi_m - p)
+            min_m(p - a.cell_lo_m, a.cell_hi_m - p)
         };
-        best = best.min(inside);
+        best = min_m(best, inside);
     }
-    best.is_finite().then_some(best + outside)
+    best.is_finite().then_some(best)
+}
+
+/// `a.min(b)` for `b` not NaN (`b` if `a` is NaN, as `f64::min`), by one comparison:
+/// `f64::min` is a library call (`fmin`) on a target without a double-precision FPU.
+fn min_m(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
 }
 
 /// Adds `observations` to the bookkeeping that [`rebuild`] made, in time proportional to the

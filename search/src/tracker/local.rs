@@ -68,8 +68,8 @@ impl<'r, 'm, 'a, const E: usize, S: RouteStore> LocalCorridor<'r, 'm, 'a, E, S> 
     /// The local band `[lo, hi]` at `along_m`, if it applies there and meets the route's.
     fn band(&self, along_m: f64) -> Option<(f64, f64)> {
         let distance = self.trusted_distance_m(along_m)?;
-        let c = self.route.centre_m(along_m)?;
-        self.band_about(distance, c, self.route.half_width_m(along_m))
+        let (c, s) = self.route.centre_and_half_width_m(along_m)?;
+        self.band_about(distance, c, s)
     }
 
     /// `|x - x_o|`, m, where the local centre is trusted (within `D_trust`), else `None`.
@@ -114,8 +114,7 @@ impl<const E: usize, S: RouteStore> Corridor for LocalCorridor<'_, '_, '_, E, S>
 
     /// The route corridor's centre and half width looked up once for both answers.
     fn centre_and_half_width_m(&self, along_m: f64) -> Option<(f64, f64)> {
-        let c = self.route.centre_m(along_m)?;
-        let s = self.route.half_width_m(along_m);
+        let (c, s) = self.route.centre_and_half_width_m(along_m)?;
         let band = self
             .trusted_distance_m(along_m)
             .and_then(|distance| self.band_about(distance, c, s));

@@ -538,11 +538,12 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
             bearing_rad: beta,
         };
         // Outside the corridor's along range there is no envelope to judge by: it steers.
-        let outside = corridor.centre_m(at).is_some_and(|centre| {
-            let beyond_m =
-                libm::fabs(observation.position().normal_m - centre) - corridor.half_width_m(at);
-            beyond_m > self.config.ret().threshold_m()
-        });
+        let outside = corridor
+            .centre_and_half_width_m(at)
+            .is_some_and(|(centre, half_width)| {
+                let beyond_m = libm::fabs(observation.position().normal_m - centre) - half_width;
+                beyond_m > self.config.ret().threshold_m()
+            });
         Ok(Some((observation, (!outside).then_some(waypoint))))
     }
 

@@ -90,6 +90,13 @@ impl<'m, 'a, const E: usize, S: RouteStore> RouteCorridor<'m, 'a, E, S> {
     }
 }
 
+impl<const E: usize, S: RouteStore> RouteCorridor<'_, '_, E, S> {
+    /// The half width from the envelope `sigma`: `min(max(sigma, floor), cap)`.
+    fn bounded_m(&self, sigma_m: f64) -> f64 {
+        min_f64(max_f64(sigma_m, self.floor_m), self.cap_m)
+    }
+}
+
 impl<const E: usize, S: RouteStore> Corridor for RouteCorridor<'_, '_, E, S> {
     fn centre_m(&self, along_m: f64) -> Option<f64> {
         if along_m >= self.first_m && along_m <= self.last_m {
@@ -100,10 +107,17 @@ impl<const E: usize, S: RouteStore> Corridor for RouteCorridor<'_, '_, E, S> {
     }
 
     fn half_width_m(&self, along_m: f64) -> f64 {
-        min_f64(
-            max_f64(self.route.sigma_m(along_m), self.floor_m),
-            self.cap_m,
-        )
+        self.bounded_m(self.route.sigma_m(along_m))
+    }
+
+    /// Both from one route lookup ([`RouteMap::lateral_and_sigma_m`], which finds the node
+    /// interval once): the same values as the two calls, bit for bit.
+    fn centre_and_half_width_m(&self, along_m: f64) -> Option<(f64, f64)> {
+        if !(along_m >= self.first_m && along_m <= self.last_m) {
+            return None;
+        }
+        let (centre_m, sigma_m) = self.route.lateral_and_sigma_m(along_m)?;
+        Some((centre_m, self.bounded_m(sigma_m)))
     }
 
     fn along_range(&self) -> (f64, f64) {
