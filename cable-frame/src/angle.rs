@@ -8,7 +8,11 @@ use core::f64::consts::PI;
 /// loses precision, however many turns the input holds. NaN and infinity give NaN. An angle
 /// already in `[-pi, pi]` is returned as it is, without the call: there the quotient
 /// `angle / 2 pi` lies in `[-1/2, 1/2]` and rounds to 0 (ties to even), so `remainder`
-/// returns the angle itself.
+/// returns the angle itself. An angle within one turn of that range, `pi < |angle| < 3 pi`,
+/// is `angle -/+ 2 pi`, also without the call: the quotient rounds to `+/-1` there, and the
+/// difference is exact (Sterbenz: `angle` is within a factor 2 of `2 pi`), so it is the
+/// remainder itself, bit for bit (tested against `libm::remainder`). A turn and a half
+/// exactly is left to `remainder` (a tie, rounded to the even quotient).
 ///
 /// ```
 /// use cable_frame::wrap_angle_rad;
@@ -19,6 +23,14 @@ use core::f64::consts::PI;
 pub fn wrap_angle_rad(angle_rad: f64) -> f64 {
     if (-PI..=PI).contains(&angle_rad) {
         return angle_rad;
+    }
+    // `3 pi` rounds to the f64 `1.5 (2 pi)` exactly, the tie, which stays out.
+    if angle_rad > PI && angle_rad < 3.0 * PI {
+        return angle_rad - 2.0 * PI;
+    }
+    if angle_rad < -PI && angle_rad > -3.0 * PI {
+        // Negated from the positive side: `-2 pi` gives `-0`, as `remainder` does.
+        return -(-angle_rad - 2.0 * PI);
     }
     libm::remainder(angle_rad, 2.0 * PI)
 }
@@ -35,6 +47,35 @@ mod tests {
         for a in special.into_iter().chain(steps).filter(|a| a.abs() <= PI) {
             let by_remainder = libm::remainder(a, 2.0 * PI);
             assert_eq!(wrap_angle_rad(a).to_bits(), by_remainder.to_bits(), "{a}");
+        }
+    }
+
+    #[test]
+    fn an_angle_within_a_turn_of_the_range_is_what_remainder_gives() {
+        let three_pi = 3.0 * PI;
+        let edges = [
+            PI.next_up(),
+            three_pi.next_down(),
+            three_pi,
+            three_pi.next_up(),
+            2.0 * PI,
+            1.5 * PI,
+        ];
+        let steps = (0..=200_000).map(|k| PI + f64::from(k) * (2.0 * PI / 200_000.0));
+        // Multiples of 2 pi by odd factors of ulps near the edges, and both signs.
+        let near = (1..200).flat_map(|k| {
+            let ulp = f64::from(k) * f64::EPSILON;
+            [
+                PI * (1.0 + ulp),
+                three_pi * (1.0 - ulp),
+                2.0 * PI * (1.0 + ulp),
+            ]
+        });
+        for a in edges.into_iter().chain(steps).chain(near) {
+            for a in [a, -a] {
+                let by_remainder = libm::remainder(a, 2.0 * PI);
+                assert_eq!(wrap_angle_rad(a).to_bits(), by_remainder.to_bits(), "{a}");
+            }
         }
     }
 

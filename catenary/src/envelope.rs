@@ -96,7 +96,19 @@ impl SigmaLimits {
             self.max_m
         } else {
             // Not `f64::clamp`, which asserts `min <= max`: that was checked at construction.
-            lateral_m.max(self.min_m).min(self.max_m)
+            // Nor `f64::max` / `f64::min`, library calls (`fmax`, `fmin`) on a target without
+            // a double-precision FPU: their comparisons for operands that are not NaN, so the
+            // same bits as `lateral_m.max(min).min(max)`.
+            let above_min = if lateral_m < self.min_m {
+                self.min_m
+            } else {
+                lateral_m
+            };
+            if above_min < self.max_m {
+                above_min
+            } else {
+                self.max_m
+            }
         }
     }
 }

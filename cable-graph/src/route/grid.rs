@@ -71,19 +71,22 @@ impl Grid {
         }
     }
 
-    /// `along_m` clamped onto `[first, last]`; NaN gives `first` (as
-    /// `along_m.max(first).min(last)`).
+    /// `along_m` clamped onto `[first, last]`; NaN gives `first`. Bit for bit
+    /// `along_m.max(first).min(last)`.
     pub fn clamp(&self, along_m: f64) -> f64 {
         // Not `f64::clamp`, which asserts `min <= max` (true here by construction, but not
         // provable by the compiler): the per-frame paths must be panic-free. Nor `f64::max` /
         // `f64::min`: library calls (`fmax`, `fmin`) on a target without a double-precision
-        // FPU, where two comparisons do.
-        if !(along_m >= self.first_m) {
-            self.first_m
-        } else if along_m > self.last_m {
-            self.last_m
-        } else {
+        // FPU, where their two comparisons (the same ones, `first` and `last` not NaN) do.
+        let above_first = if along_m >= self.first_m {
             along_m
+        } else {
+            self.first_m
+        };
+        if above_first < self.last_m {
+            above_first
+        } else {
+            self.last_m
         }
     }
 }
