@@ -119,6 +119,11 @@ pub trait TrackFrame {
     /// memory).
     type Fix: Copy + core::fmt::Debug + Default;
 
+    /// Whether the lookups read their [`KpHint`]: true for a route frame (the default),
+    /// false for a straight frame, which ignores it, so that a caller can skip the work of
+    /// making one (the same answers either way).
+    const USES_HINT: bool = true;
+
     /// The fix to keep for a pose located at `kp_m` with world position `world`.
     fn fix(kp_m: f64, world: Point2<f64>) -> Self::Fix;
 
@@ -196,6 +201,8 @@ pub trait TrackFrame {
 /// a non-finite input.
 impl TrackFrame for CableFrame {
     type Fix = ();
+
+    const USES_HINT: bool = false;
 
     fn fix(_kp_m: f64, _world: Point2<f64>) -> Self::Fix {}
 

@@ -1,5 +1,5 @@
 //! Calls every entry point that carries `#[no_panic]` (the solver, and `RouteMap`'s
-//! `add_observation`, `add_observation_with_sigma_m`, `end_run`, `solve`, `solve_full`, `lateral_m`, `sigma_m`, `start_follow_up` and
+//! `add_observation`, `add_observation_with_sigma_m`, `end_run`, `solve`, `solve_full`, `lateral_m`, `sigma_m`, `lateral_and_sigma_m`, `start_follow_up` and
 //! `continue_follow_up`), so
 //! that a release build with the `no-panic` feature links them and fails if the compiler cannot
 //! prove one panic-free.
@@ -43,6 +43,8 @@ fn route_map_entry_points_link_without_panics() {
     let lateral = map.lateral_m(black_box(21.0)).unwrap();
     let sigma = map.sigma_m(black_box(30.0));
     assert!(lateral.abs() < 3.0 && (3.0..=14.14).contains(&sigma));
+    let both = map.lateral_and_sigma_m(black_box(30.0)).unwrap();
+    assert_eq!(both, (map.lateral_m(30.0).unwrap(), sigma));
     map.start_follow_up().unwrap();
     map.continue_follow_up().unwrap();
 }

@@ -223,6 +223,12 @@ proptest! {
         }
         for q in &queries {
             let s = map.sigma_m(*q);
+            // The one-lookup query answers both, bit for bit, where the centre is defined.
+            let bits = |(y, s): (f64, f64)| (y.to_bits(), s.to_bits());
+            prop_assert_eq!(
+                map.lateral_and_sigma_m(*q).map(bits),
+                map.lateral_m(*q).map(|y| bits((y, s)))
+            );
             prop_assert!(s >= limits.min_m() && s <= limits.max_m());
             match brute(*q) {
                 None => prop_assert_eq!(s, limits.max_m()),

@@ -9,6 +9,7 @@
 
 use cable_frame::CablePoint;
 
+use crate::clamp::{max_f64, min_f64};
 use crate::error::Error;
 
 /// An estimated route and the search envelope about it, in the cable frame.
@@ -71,8 +72,8 @@ pub(crate) fn tangent_slope<C: Corridor + ?Sized>(
 ) -> Option<f64> {
     let (first, last) = corridor.along_range();
     let half = 0.5 * baseline_m;
-    let lo = (along_m - half).max(first);
-    let hi = (along_m + half).min(last);
+    let lo = max_f64(along_m - half, first);
+    let hi = min_f64(along_m + half, last);
     if hi.is_nan() || lo.is_nan() || hi <= lo {
         return None;
     }

@@ -131,8 +131,8 @@ impl<const E: usize, S: RouteStore> Corridor for LocalCorridor<'_, '_, '_, E, S>
     fn along_range(&self) -> (f64, f64) {
         let (first, last) = self.route.along_range();
         (
-            first.max(self.anchor.along_m - self.trust_m),
-            last.min(self.anchor.along_m + self.trust_m),
+            max_f64(first, self.anchor.along_m - self.trust_m),
+            min_f64(last, self.anchor.along_m + self.trust_m),
         )
     }
 }

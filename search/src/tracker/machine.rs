@@ -562,9 +562,15 @@ impl<'a, const N: usize, const E: usize, F: TrackFrame, S: RouteStore> Tracker<'
     ) -> Result<CableObservation, TrackerError> {
         let seen = body.position();
         let offset = BodyOffset::try_new(f64::from(seen.forward_m), f64::from(seen.starboard_m))?;
-        let world = pose_at_image.body_to_world(&offset);
-        let reach_m = (world - input.pose.position()).norm();
-        let hint = self.window(position.along_m, reach_m);
+        // A frame that ignores the hint (a straight one) is not given one: the same answer,
+        // without the detection's world point and its distance.
+        let hint = if F::USES_HINT {
+            let world = pose_at_image.body_to_world(&offset);
+            let reach_m = (world - input.pose.position()).norm();
+            self.window(position.along_m, reach_m)
+        } else {
+            None
+        };
         let at = self
             .frame
             .track_detection(pose_at_image, &offset, hint)

@@ -45,8 +45,8 @@ impl<'m, 'a, const E: usize, S: RouteStore> RouteCorridor<'m, 'a, E, S> {
         let interval = route.interval();
         Self {
             route,
-            first_m: first_m.max(interval.start_m()),
-            last_m: last_m.min(interval.end_m()),
+            first_m: max_f64(first_m, interval.start_m()),
+            last_m: min_f64(last_m, interval.end_m()),
             cap_m: f64::INFINITY,
             floor_m: 0.0,
         }
