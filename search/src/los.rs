@@ -223,12 +223,24 @@ impl PathSegment {
     /// Non-finite positions give non-finite results; the steering calls check first.
     #[must_use]
     pub fn track_errors(&self, position: CablePoint) -> TrackErrors {
-        let dx = position.along_m - self.start.along_m;
-        let dy = position.normal_m - self.start.normal_m;
+        let (dx, dy) = self.offset_m(position);
         TrackErrors {
-            along_track_m: dx * self.cos + dy * self.sin,
+            along_track_m: self.along_track_of_m(dx, dy),
             cross_track_m: -dx * self.sin + dy * self.cos,
         }
+    }
+
+    /// `position - p_k`, m.
+    fn offset_m(&self, position: CablePoint) -> (f64, f64) {
+        (
+            position.along_m - self.start.along_m,
+            position.normal_m - self.start.normal_m,
+        )
+    }
+
+    /// `s = dx cos(pi_p) + dy sin(pi_p)` of the offset `(dx, dy)` from `p_k`, m.
+    fn along_track_of_m(&self, dx: f64, dy: f64) -> f64 {
+        dx * self.cos + dy * self.sin
     }
 
     /// `length - s`: the along-track distance from `position` still to go to `p_{k+1}`, m
@@ -244,7 +256,9 @@ impl PathSegment {
     /// ```
     #[must_use]
     pub fn remaining_m(&self, position: CablePoint) -> f64 {
-        self.length_m - self.track_errors(position).along_track_m
+        // Only the `s` of `track_errors` (the same bits), not its `e`.
+        let (dx, dy) = self.offset_m(position);
+        self.length_m - self.along_track_of_m(dx, dy)
     }
 }
 
