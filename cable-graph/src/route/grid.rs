@@ -8,8 +8,6 @@ pub(crate) struct Grid {
     pub first_m: f64,
     pub last_m: f64,
     pub spacing_m: f64,
-    /// `1 / h`, for the cell guess (a multiplication instead of a division per query).
-    pub per_spacing: f64,
     pub n: usize,
 }
 
@@ -19,32 +17,17 @@ impl Grid {
         first_m: 0.0,
         last_m: 0.0,
         spacing_m: 0.0,
-        per_spacing: 0.0,
         n: 0,
     };
-
-    /// The grid of `n` nodes from `first_m` to `last_m`: `h = (last - first) / (n - 1)`.
-    pub fn new(first_m: f64, last_m: f64, n: usize) -> Self {
-        let spacing_m = (last_m - first_m) / n.saturating_sub(1) as f64;
-        Self {
-            first_m,
-            last_m,
-            spacing_m,
-            per_spacing: 1.0 / spacing_m,
-            n,
-        }
-    }
 
     /// The interval `i` in `0 ..= n-2` with `x_i <= along < x_{i+1}` (the last interval is
     /// closed); points before the first node give 0, beyond the last `n - 2`. NaN gives 0.
     ///
-    /// The guess `floor((along - first) (1 / h))` is corrected against the stored node
-    /// positions, so that rounding in the guess (the reciprocal's, the product's) never puts
-    /// a point in the wrong interval: the answer is the one interval the node positions give,
-    /// whatever the guess.
+    /// The guess `floor((along - first) / h)` is corrected against the stored node positions,
+    /// so that rounding in the division never puts a point in the wrong interval.
     pub fn cell(&self, nodes: &[NodeSlot], along_m: f64) -> usize {
         let last_cell = self.n.saturating_sub(2);
-        let guess = (along_m - self.first_m) * self.per_spacing;
+        let guess = (along_m - self.first_m) / self.spacing_m;
         // Finite and clamped before the cast: no saturation surprises.
         let mut i = if guess.is_finite() && guess > 0.0 {
             (guess as usize).min(last_cell)

@@ -1408,8 +1408,7 @@ fn check_prior(prior: &[CablePoint]) -> Result<Grid, RouteError> {
     {
         return Err(RouteError::NonFinitePrior { index });
     }
-    let grid = Grid::new(first.along_m, last.along_m, n);
-    let spacing_m = grid.spacing_m;
+    let spacing_m = (last.along_m - first.along_m) / (n - 1) as f64;
     let scale = libm::fmax(libm::fabs(first.along_m), libm::fabs(last.along_m));
     let tolerance = SPACING_TOLERANCE * spacing_m + 1e-12 * scale;
     for (i, pair) in prior.windows(2).enumerate() {
@@ -1428,5 +1427,10 @@ fn check_prior(prior: &[CablePoint]) -> Result<Grid, RouteError> {
             return Err(RouteError::PriorNotEvenlySpaced { index: i + 1 });
         }
     }
-    Ok(grid)
+    Ok(Grid {
+        first_m: first.along_m,
+        last_m: last.along_m,
+        spacing_m,
+        n,
+    })
 }
