@@ -21,16 +21,21 @@ use core::f64::consts::PI;
 /// ```
 #[must_use]
 pub fn wrap_angle_rad(angle_rad: f64) -> f64 {
-    if (-PI..=PI).contains(&angle_rad) {
+    // One comparison each (`fabs` and the sign are bit operations; NaN fails both).
+    let magnitude = libm::fabs(angle_rad);
+    if magnitude <= PI {
         return angle_rad;
     }
     // `3 pi` rounds to the f64 `1.5 (2 pi)` exactly, the tie, which stays out.
-    if angle_rad > PI && angle_rad < 3.0 * PI {
-        return angle_rad - 2.0 * PI;
-    }
-    if angle_rad < -PI && angle_rad > -3.0 * PI {
-        // Negated from the positive side: `-2 pi` gives `-0`, as `remainder` does.
-        return -(-angle_rad - 2.0 * PI);
+    if magnitude < 3.0 * PI {
+        // The negative side negated from the positive: `-2 pi` gives `-0`, as `remainder`
+        // does.
+        let wrapped = magnitude - 2.0 * PI;
+        return if angle_rad.is_sign_negative() {
+            -wrapped
+        } else {
+            wrapped
+        };
     }
     libm::remainder(angle_rad, 2.0 * PI)
 }

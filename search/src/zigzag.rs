@@ -343,7 +343,8 @@ struct Probe {
 struct Ray {
     x_v: f64,
     y_v: f64,
-    d: f64,
+    /// The survey direction: `x = x_v + d t` with `d = +/-1`.
+    direction: SurveyDirection,
     slope: f64,
     t_max: f64,
     x_limit: f64,
@@ -356,7 +357,12 @@ impl Ray {
         let x = if t >= self.t_max {
             self.x_limit
         } else {
-            self.x_v + self.d * t
+            // `x_v + d t` with `d = +/-1`: `x_v + t` or `x_v - t`, the same bits without the
+            // multiplication.
+            match self.direction {
+                SurveyDirection::Increasing => self.x_v + t,
+                SurveyDirection::Decreasing => self.x_v - t,
+            }
         };
         let y = self.y_v + self.slope * t;
         let (centre, sigma) = sample(corridor, x)?;
@@ -517,7 +523,7 @@ impl ZigZag {
             let ray = Ray {
                 x_v: vehicle.along_m,
                 y_v: vehicle.normal_m,
-                d,
+                direction,
                 slope,
                 t_max,
                 x_limit,
