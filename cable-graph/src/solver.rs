@@ -308,15 +308,7 @@ impl Solver {
         nodes: &[Vector2<f64>],
         workspace: &'w mut Workspace<'_>,
     ) -> Result<&'w mut [NodeScratch], Error> {
-        let n = problem.len();
-        if nodes.len() != n {
-            return Err(Error::LengthMismatch {
-                input: Input::Node,
-                expected: n,
-                found: nodes.len(),
-            });
-        }
-        workspace.nodes_mut(n)
+        workspace.nodes_mut(Self::node_count(problem, nodes)?)
     }
 
     /// The first `n` entries of both storages of a bent problem, once `nodes` is checked.
@@ -325,15 +317,22 @@ impl Solver {
         nodes: &[Vector2<f64>],
         workspace: &'w mut Workspace<'_>,
     ) -> Result<(&'w mut [NodeScratch], &'w mut [BendScratch]), Error> {
+        workspace.bent_mut(Self::node_count(problem, nodes)?)
+    }
+
+    /// The problem's node count `n`, once `nodes` is checked to hold one estimate per node
+    /// (their values are checked by the first sweep).
+    fn node_count(problem: &ChainProblem<'_>, nodes: &[Vector2<f64>]) -> Result<usize, Error> {
         let n = problem.len();
-        if nodes.len() != n {
-            return Err(Error::LengthMismatch {
+        if nodes.len() == n {
+            Ok(n)
+        } else {
+            Err(Error::LengthMismatch {
                 input: Input::Node,
                 expected: n,
                 found: nodes.len(),
-            });
+            })
         }
-        workspace.bent_mut(n)
     }
 
     /// [`iterate`](Self::iterate) with `ROBUST = problem.is_robust()`.
