@@ -62,11 +62,12 @@ fn rotated(l1: f64, l2: f64, theta: f64) -> [[f64; 2]; 2] {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(if cfg!(miri) { 1 } else { 12 }))]
+    #![proptest_config(ProptestConfig::with_cases(12))]
 
     /// Below the floor (3 m, 9 m^2) every step and the tracker are bit-identical to a pass
     /// without a covariance.
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn a_covariance_below_the_floor_is_the_default(
         l1 in 0.0_f64..=9.0, ratio in 0.0_f64..=1.0, theta in -3.2_f64..3.2,
     ) {
@@ -81,6 +82,7 @@ proptest! {
     /// A larger covariance moves the estimate less towards the observations (from the prior
     /// at 7.5 m towards the cable at 5.5 m).
     #[test]
+    #[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
     fn a_larger_covariance_pulls_less(
         l1 in 9.0_f64..400.0, more in 0.0_f64..400.0, theta in -3.2_f64..3.2,
     ) {
@@ -92,6 +94,7 @@ proptest! {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn the_covariance_sets_the_weight() {
     let default = lateral_after(None);
     let loose = lateral_after(Some([[100.0, 0.0], [0.0, 100.0]]));
@@ -100,6 +103,7 @@ fn the_covariance_sets_the_weight() {
 }
 
 #[test]
+#[cfg_attr(miri, ignore)] // slow under Miri: over 3 ms natively
 fn bad_covariances_are_refused_by_name_and_change_nothing() {
     let mut buffers = Box::new(PaperBuffers::new());
     let mut tracker = paper_tracker(&mut buffers);
