@@ -104,8 +104,10 @@ struct Buffers {
 impl Buffers {
     /// Storage for `n` nodes, two observation factors per node (the initial and the
     /// follow-up survey, whose factors the route map keeps together with the
-    /// `kept_evidence` improvement), and `observations` observations.
-    fn new(n: usize, observations: usize) -> Self {
+    /// `kept_evidence` improvement), and `observations` observations; with `bent`, room for
+    /// the `curvature` improvement's bend factors (80 B more per node, none without it).
+    fn new(n: usize, observations: usize, bent: bool) -> Self {
+        let bend_nodes = if bent { n } else { 0 };
         let lengths = RouteStorageLengths::new(n, 2 * n, observations);
         Self {
             nodes: vec![NodeSlot::ZERO; lengths.nodes],
@@ -116,8 +118,8 @@ impl Buffers {
             unary: vec![UNARY_ZERO; lengths.unary],
             workspace: vec![NodeScratch::ZERO; lengths.workspace],
             observations: vec![ObservationSlot::ZERO; lengths.observations],
-            bend: vec![cable_graph::route::BEND_ZERO; RouteStorage::bend_len(n)],
-            bend_workspace: vec![cable_graph::BendScratch::ZERO; n],
+            bend: vec![cable_graph::route::BEND_ZERO; RouteStorage::bend_len(bend_nodes)],
+            bend_workspace: vec![cable_graph::BendScratch::ZERO; bend_nodes],
         }
     }
 
@@ -252,7 +254,7 @@ fn fly_in_frame<F: TrackFrame + Copy>(
     // surveys.
     let limit_s = setup.time_limit_s();
     let max_obs = (2.0 * limit_s / sc.camera.processing_period_s).ceil() as usize + 16;
-    let mut buffers = Buffers::new(n, max_obs.min(4_000_000));
+    let mut buffers = Buffers::new(n, max_obs.min(4_000_000), cfg.route().is_bent());
     let storage = buffers.storage()?;
     let dir = direction(sc.survey.direction);
     let tracker = Tracker::try_new(cfg, frame, setup.interval, dir, prior, storage)
